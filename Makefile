@@ -1,0 +1,48 @@
+# connctl: `make run` sets up and serves; `make test` sets up and runs every test and check.
+SHELL := /bin/bash
+.DEFAULT_GOAL := run
+
+# Debian packages the build needs (libopenblas-dev: clarabel's SDP support).
+SYSTEM_PACKAGES := libopenblas-dev pkg-config
+VENV := .venv
+PY_TOOLS := openapi-spec-validator==0.9.0
+BIND ?= 127.0.0.1:8080
+
+.PHONY: run test setup system-deps venv build lint unit contract bench clean
+
+setup: system-deps venv
+
+system-deps:
+	@bash scripts/system-deps.sh $(SYSTEM_PACKAGES)
+
+$(VENV)/.installed: Makefile
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check $(PY_TOOLS)
+	touch $@
+
+venv: $(VENV)/.installed
+
+build: system-deps
+	cargo build --release --locked
+
+run: build
+	./target/release/connctl serve --bind $(BIND)
+
+lint:
+	cargo fmt --all -- --check
+	cargo clippy --release --locked --all-targets -- -D warnings
+
+unit:
+	cargo test --release --locked
+
+contract: venv
+	bash api/check-openapi.sh
+
+test: setup lint unit contract
+
+bench: system-deps
+	cargo bench --locked
+
+clean:
+	cargo clean
+	rm -rf $(VENV)

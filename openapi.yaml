@@ -1,0 +1,410 @@
+openapi: 3.1.0
+info:
+  title: connctl
+  version: 0.1.0
+  summary: Multi-robot connectivity control as a service.
+  description: |
+    Graph Laplacians and spectra for multi-robot networks.
+
+    Conventions (see `ARCHITECTURE.md`):
+    - JSON field names are snake_case; unknown fields are rejected (422).
+    - Per-agent vectors and matrices are arrays of rows: `positions` has shape (n, d).
+    - Nodes are 0-based. A directed edge `[i, j]` means agent i uses agent j's
+      state (i pursues j) and puts `-w` at `L[i][j]`.
+    - Every 4xx/5xx body is an RFC 9457 problem (`application/problem+json`).
+      Validation failures (422) list every offending value with a JSON pointer.
+    - How a computation ended is data (`status`), never an error status code.
+    - Limits (defaults; `GET /version` reports the values in force):
+      100 000 nodes, 2 000 000 edges, 32 MiB bodies, dense spectra up to 2000
+      nodes, dense matrices up to 1000 nodes, 10 s per request.
+  license:
+    name: MIT OR Apache-2.0
+    identifier: MIT OR Apache-2.0
+servers:
+  - url: http://127.0.0.1:8080
+paths:
+  /v1/graph/laplacian:
+    post:
+      operationId: graphLaplacian
+      summary: Incidence, adjacency, degree and Laplacian matrices of a graph.
+      description: |
+        The oriented incidence matrix is m x n, row-edge column-vertex, +1 at
+        the edge's first node (tail) and -1 at its second (head). Undirected:
+        L = B^T W B = D - A. Directed: L = D_out - A. At most 1000 nodes.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/LaplacianRequest'}
+            examples:
+              fig1:
+                summary: The problem set's Fig. 1 graph
+                externalValue: api/examples/laplacian_fig1.request.json
+      responses:
+        '200':
+          description: The matrices.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/LaplacianResponse'}
+              examples:
+                fig1:
+                  externalValue: api/examples/laplacian_fig1.response.json
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '504': {$ref: '#/components/responses/Timeout'}
+  /v1/graph/spectrum:
+    post:
+      operationId: graphSpectrum
+      summary: Laplacian spectrum, connectivity, Fiedler vector and lambda_2 gradients.
+      description: |
+        Undirected graphs: real eigenvalues ascending, lambda_2 and the unit
+        Fiedler vector (first significant entry positive). Directed graphs:
+        complex eigenvalues (general eigensolver) sorted by real then imaginary
+        part, `balanced` and `rooted_out_branching` with its root set.
+
+        `method`: `dense` (full spectrum, at most 2000 nodes), `sparse`
+        (shift-invert Lanczos on a sparse Cholesky factor: lambda_2 and the
+        Fiedler vector only, `complete: false`, undirected only) or `auto`
+        (dense up to 2000 nodes, sparse above).
+
+        An eigenvalue is zero when its modulus is at most `zero_tolerance`
+        = 1000 n eps ||L||_inf. Components are counted from the edge list.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/SpectrumRequest'}
+            examples:
+              fig1:
+                summary: The problem set's Fig. 1 graph
+                externalValue: api/examples/spectrum_fig1.request.json
+              cyclic_pursuit:
+                summary: Cyclic pursuit of four robots
+                externalValue: api/examples/spectrum_cyclic_pursuit.request.json
+              proximity_gradient:
+                summary: Smooth proximity graph with lambda_2 gradients
+                externalValue: api/examples/spectrum_proximity.request.json
+      responses:
+        '200':
+          description: The spectrum (or a structured `numerical_error` status).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/SpectrumResponse'}
+              examples:
+                fig1:
+                  externalValue: api/examples/spectrum_fig1.response.json
+                cyclic_pursuit:
+                  externalValue: api/examples/spectrum_cyclic_pursuit.response.json
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '504': {$ref: '#/components/responses/Timeout'}
+  /healthz:
+    get:
+      operationId: healthz
+      summary: Liveness.
+      responses:
+        '200':
+          description: The process is alive.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Status'}
+  /readyz:
+    get:
+      operationId: readyz
+      summary: Readiness; 503 once shutdown has begun.
+      responses:
+        '200':
+          description: Ready to take requests.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Status'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /version:
+    get:
+      operationId: version
+      summary: Name, version and the limits in force.
+      responses:
+        '200':
+          description: Version and limits.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Version'}
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus metrics (text exposition format).
+      responses:
+        '200':
+          description: Metrics.
+          content:
+            text/plain:
+              schema: {type: string}
+  /openapi.yaml:
+    get:
+      operationId: openapi
+      summary: This document.
+      responses:
+        '200':
+          description: The OpenAPI document.
+          content:
+            application/yaml:
+              schema: {type: string}
+components:
+  responses:
+    MalformedJson:
+      description: The body is not JSON.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    TooLarge:
+      description: The body exceeds the size limit.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    UnsupportedMediaType:
+      description: The Content-Type is not application/json.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Invalid:
+      description: JSON of the wrong shape or with invalid values; `errors` names each field.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Overloaded:
+      description: The solve budget is full (or the server is shutting down); retry after `Retry-After` seconds.
+      headers:
+        Retry-After:
+          schema: {type: integer, minimum: 0}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Timeout:
+      description: The computation exceeded the request's time budget and was stopped.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+  schemas:
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status, detail]
+      properties:
+        type: {type: string, description: 'A URI reference: /problems/validation, /problems/not-found, ...'}
+        title: {type: string}
+        status: {type: integer, minimum: 400, maximum: 599}
+        detail: {type: string}
+        errors:
+          type: array
+          items:
+            type: object
+            required: [pointer, detail]
+            properties:
+              pointer: {type: string, description: RFC 6901 JSON pointer into the request body.}
+              detail: {type: string}
+            additionalProperties: false
+      additionalProperties: false
+    Status:
+      type: object
+      required: [status]
+      properties:
+        status: {type: string}
+      additionalProperties: false
+    Version:
+      type: object
+      required: [name, version, limits]
+      properties:
+        name: {type: string}
+        version: {type: string}
+        limits:
+          type: object
+          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, max_body_bytes,
+                     solve_workers, max_pending, request_timeout_ms, body_timeout_ms]
+          properties:
+            max_nodes: {type: integer, minimum: 1}
+            max_edges: {type: integer, minimum: 0}
+            dense_max_nodes: {type: integer, minimum: 1}
+            matrix_max_nodes: {type: integer, minimum: 1}
+            max_body_bytes: {type: integer, minimum: 1}
+            solve_workers: {type: integer, minimum: 1}
+            max_pending: {type: integer, minimum: 1}
+            request_timeout_ms: {type: integer, minimum: 0}
+            body_timeout_ms: {type: integer, minimum: 0}
+          additionalProperties: false
+      additionalProperties: false
+    Node:
+      type: integer
+      minimum: 0
+      description: 0-based node index, below `n`.
+    Edge:
+      type: array
+      items: {$ref: '#/components/schemas/Node'}
+      minItems: 2
+      maxItems: 2
+      description: '[i, j]; for directed graphs, i pursues j.'
+    Weight:
+      type: number
+      exclusiveMinimum: 0
+      maximum: 1.0e12
+    Point:
+      type: array
+      items: {type: number, minimum: -1.0e9, maximum: 1.0e9}
+      minItems: 1
+      maxItems: 3
+    Proximity:
+      type: object
+      description: |
+        Disk graph: i and j are linked when ||p_i - p_j|| <= radius. `weight`:
+        `constant` (1) or `smooth`: a(d) = exp((R^2 - d^2)^2 / sigma) - 1,
+        sigma = R^4 / ln 2, so a(0) = 1, a(R) = 0, C^1 at R.
+      required: [positions, radius]
+      properties:
+        positions:
+          type: array
+          minItems: 1
+          items: {$ref: '#/components/schemas/Point'}
+          description: n x d, all rows the same length d in 1..3.
+        radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+        weight: {type: string, enum: [constant, smooth], default: constant}
+      additionalProperties: false
+    LaplacianRequest:
+      type: object
+      description: 'A graph: `n` and `edges` (optional `weights`, `directed`), or `proximity`.'
+      properties:
+        n: {type: integer, minimum: 1, description: Node count.}
+        edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+          default: []
+          description: No self loops or duplicates ([i, j] and [j, i] are the same undirected edge).
+        weights:
+          type: array
+          items: {$ref: '#/components/schemas/Weight'}
+          description: Parallel to `edges`; default all 1.
+        directed: {type: boolean, default: false}
+        proximity: {$ref: '#/components/schemas/Proximity'}
+      additionalProperties: false
+    SpectrumRequest:
+      type: object
+      description: 'The graph (as in LaplacianRequest) plus spectrum options.'
+      properties:
+        n: {type: integer, minimum: 1}
+        edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+          default: []
+        weights:
+          type: array
+          items: {$ref: '#/components/schemas/Weight'}
+        directed: {type: boolean, default: false}
+        proximity: {$ref: '#/components/schemas/Proximity'}
+        eigenvectors: {type: boolean, default: false, description: Return eigenvectors (dense method only).}
+        method: {type: string, enum: [dense, sparse, auto], default: auto}
+        gradient: {type: boolean, default: false, description: 'Return d lambda_2 / d w (and d lambda_2 / d x for proximity graphs); undirected only.'}
+      additionalProperties: false
+    Matrix:
+      type: array
+      items:
+        type: array
+        items: {type: number}
+    LaplacianResponse:
+      type: object
+      required: [n, directed, edges, weights, incidence, adjacency, degree, laplacian]
+      properties:
+        n: {type: integer, minimum: 1}
+        directed: {type: boolean}
+        edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+          description: Edge order of the incidence rows.
+        weights:
+          type: array
+          items: {type: number}
+        incidence: {$ref: '#/components/schemas/Matrix'}
+        adjacency: {$ref: '#/components/schemas/Matrix'}
+        degree:
+          type: array
+          items: {type: number}
+          description: Weighted degrees (out-degrees when directed).
+        laplacian: {$ref: '#/components/schemas/Matrix'}
+      additionalProperties: false
+    Lambda2Gradient:
+      type: object
+      required: [weights, positions, simple]
+      properties:
+        weights:
+          type: array
+          items: {type: number}
+          description: d lambda_2 / d w_ij = (v_i - v_j)^2 per edge; a supergradient when lambda_2 is not simple.
+        positions:
+          oneOf:
+            - {$ref: '#/components/schemas/Matrix'}
+            - {type: 'null'}
+          description: d lambda_2 / d x (n x d) for proximity graphs, else null.
+        simple: {type: boolean, description: 'True when lambda_2 is simple (and the graph connected), so these are gradients.'}
+      additionalProperties: false
+    SpectrumResponse:
+      type: object
+      required: [status, n, directed, method, complete, eigenvalues, eigenvalues_imag, zero_tolerance,
+                 zero_multiplicity, components, component_labels, connected, algebraic_connectivity,
+                 fiedler_vector, lambda2_multiplicity, fiedler_residual, iterations, convergence_rate,
+                 balanced, rooted_out_branching, roots]
+      properties:
+        status:
+          type: string
+          enum: [solved, numerical_error]
+          description: '`numerical_error`: the eigensolver failed; spectral fields are empty or null, combinatorial ones stand.'
+        status_detail: {type: string}
+        n: {type: integer, minimum: 1}
+        directed: {type: boolean}
+        method: {type: string, enum: [dense, sparse, auto]}
+        complete: {type: boolean, description: False when only the smallest eigenvalues were computed (sparse).}
+        eigenvalues:
+          type: array
+          items: {type: number}
+          description: Real parts, ascending (ties by imaginary part). Sparse method, [0, lambda_2].
+        eigenvalues_imag:
+          type: array
+          items: {type: number}
+        eigenvectors:
+          $ref: '#/components/schemas/Matrix'
+          description: n x n, column k pairs with eigenvalue k (real parts).
+        eigenvectors_imag:
+          $ref: '#/components/schemas/Matrix'
+          description: Imaginary parts (directed graphs).
+        zero_tolerance: {type: number, minimum: 0}
+        zero_multiplicity: {type: ['integer', 'null'], minimum: 0}
+        components: {type: integer, minimum: 1, description: Connected (weak) components, from the edge list.}
+        component_labels:
+          type: array
+          items: {type: integer, minimum: 0}
+        connected: {type: boolean}
+        algebraic_connectivity: {type: ['number', 'null'], description: 'lambda_2 (undirected, n >= 2).'}
+        fiedler_vector:
+          type: ['array', 'null']
+          items: {type: number}
+        lambda2_multiplicity: {type: ['integer', 'null'], minimum: 1}
+        fiedler_residual: {type: ['number', 'null'], minimum: 0, description: '||L v - lambda_2 v||.'}
+        iterations: {type: integer, minimum: 0, description: Lanczos steps (sparse); 0 for dense.}
+        convergence_rate: {type: ['number', 'null'], description: Smallest real part over the nonzero eigenvalues.}
+        balanced: {type: ['boolean', 'null'], description: 'Directed only: 1^T L = 0.'}
+        rooted_out_branching: {type: ['boolean', 'null'], description: 'Directed only: consensus is reached.'}
+        roots:
+          type: ['array', 'null']
+          items: {type: integer, minimum: 0}
+          description: Directed only, the agents whose state reaches everyone.
+        edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+          description: Proximity requests only, the edges built.
+        weights:
+          type: array
+          items: {type: number}
+        gradient: {$ref: '#/components/schemas/Lambda2Gradient'}
+      additionalProperties: false

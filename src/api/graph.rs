@@ -1,0 +1,325 @@
+//! `POST /v1/graph/laplacian` and `POST /v1/graph/spectrum`.
+
+use axum::extract::State;
+use axum::Json;
+use serde::{Deserialize, Serialize};
+
+use super::error::ApiError;
+use super::extract::JsonBody;
+use super::graph_input::{edges_of, EdgeWire, GraphFields, ProximityInput};
+use super::AppState;
+use crate::config::Config;
+use crate::deadline::Deadline;
+use crate::graph::{matrices, Graph};
+use crate::spectral::{self, gradient, Method, SpectralError, SpectrumOptions};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaplacianRequest {
+    pub n: Option<usize>,
+    pub edges: Option<Vec<EdgeWire>>,
+    pub weights: Option<Vec<f64>>,
+    #[serde(default)]
+    pub directed: bool,
+    pub proximity: Option<ProximityInput>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct LaplacianResponse {
+    pub n: usize,
+    pub directed: bool,
+    pub edges: Vec<[usize; 2]>,
+    pub weights: Vec<f64>,
+    pub incidence: Vec<Vec<f64>>,
+    pub adjacency: Vec<Vec<f64>>,
+    pub degree: Vec<f64>,
+    pub laplacian: Vec<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodWire {
+    Dense,
+    Sparse,
+    #[default]
+    Auto,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpectrumRequest {
+    pub n: Option<usize>,
+    pub edges: Option<Vec<EdgeWire>>,
+    pub weights: Option<Vec<f64>>,
+    #[serde(default)]
+    pub directed: bool,
+    pub proximity: Option<ProximityInput>,
+    #[serde(default)]
+    pub eigenvectors: bool,
+    #[serde(default)]
+    pub method: MethodWire,
+    #[serde(default)]
+    pub gradient: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Lambda2Gradient {
+    /// d lambda_2 / d w per edge (a supergradient when lambda_2 is not simple).
+    pub weights: Vec<f64>,
+    /// d lambda_2 / d x (n x d), for proximity graphs only.
+    pub positions: Option<Vec<Vec<f64>>>,
+    /// True when lambda_2 is simple, so these are true gradients.
+    pub simple: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SpectrumResponse {
+    pub status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub status_detail: Option<String>,
+    pub n: usize,
+    pub directed: bool,
+    pub method: &'static str,
+    pub complete: bool,
+    pub eigenvalues: Vec<f64>,
+    pub eigenvalues_imag: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eigenvectors: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eigenvectors_imag: Option<Vec<Vec<f64>>>,
+    pub zero_tolerance: f64,
+    pub zero_multiplicity: Option<usize>,
+    pub components: usize,
+    pub component_labels: Vec<usize>,
+    pub connected: bool,
+    pub algebraic_connectivity: Option<f64>,
+    pub fiedler_vector: Option<Vec<f64>>,
+    pub lambda2_multiplicity: Option<usize>,
+    pub fiedler_residual: Option<f64>,
+    pub iterations: usize,
+    pub convergence_rate: Option<f64>,
+    pub balanced: Option<bool>,
+    pub rooted_out_branching: Option<bool>,
+    pub roots: Option<Vec<usize>>,
+    /// The edges and weights built from `proximity`, so gradients can be read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub edges: Option<Vec<[usize; 2]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gradient: Option<Lambda2Gradient>,
+}
+
+pub async fn laplacian(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<LaplacianRequest>,
+) -> Result<Json<LaplacianResponse>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    let res = state
+        .budget
+        .run(budget, move |_| laplacian_response(&config, req))
+        .await?;
+    Ok(Json(res))
+}
+
+pub async fn spectrum(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<SpectrumRequest>,
+) -> Result<Json<SpectrumResponse>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    let res = state
+        .budget
+        .run(budget, move |deadline| {
+            spectrum_response(&config, req, &deadline)
+        })
+        .await?;
+    Ok(Json(res))
+}
+
+/// The laplacian endpoint without HTTP (also the CLI's `laplacian`).
+pub fn laplacian_response(
+    config: &Config,
+    req: LaplacianRequest,
+) -> Result<LaplacianResponse, ApiError> {
+    let fields = GraphFields {
+        n: req.n,
+        edges: edges_of(req.edges),
+        weights: req.weights,
+        directed: req.directed,
+        proximity: req.proximity,
+    };
+    let g = fields.build(config)?;
+    if g.n() > config.matrix_max_nodes {
+        return Err(ApiError::invalid(
+            "/n",
+            format!(
+                "dense matrices are returned for at most {} nodes; use /v1/graph/spectrum for larger graphs",
+                config.matrix_max_nodes
+            ),
+        ));
+    }
+    Ok(LaplacianResponse {
+        n: g.n(),
+        directed: g.is_directed(),
+        incidence: matrices::to_rows(&matrices::incidence(&g)),
+        adjacency: matrices::to_rows(&matrices::adjacency(&g)),
+        degree: matrices::degrees(&g),
+        laplacian: matrices::to_rows(&matrices::laplacian(&g)),
+        edges: g.edges().to_vec(),
+        weights: g.weights().to_vec(),
+    })
+}
+
+/// The spectrum endpoint without HTTP (also the CLI's `spectrum`).
+pub fn spectrum_response(
+    config: &Config,
+    req: SpectrumRequest,
+    deadline: &Deadline,
+) -> Result<SpectrumResponse, ApiError> {
+    let proximity = req.proximity.clone();
+    let fields = GraphFields {
+        n: req.n,
+        edges: edges_of(req.edges),
+        weights: req.weights,
+        directed: req.directed,
+        proximity: req.proximity,
+    };
+    let g = fields.build(config)?;
+    if req.gradient && g.is_directed() {
+        return Err(ApiError::invalid(
+            "/gradient",
+            "lambda_2 gradients are defined for undirected graphs",
+        ));
+    }
+    let opts = SpectrumOptions {
+        eigenvectors: req.eigenvectors,
+        method: match req.method {
+            MethodWire::Dense => Method::Dense,
+            MethodWire::Sparse => Method::Sparse,
+            MethodWire::Auto => Method::Auto,
+        },
+        dense_max_nodes: config.dense_max_nodes,
+    };
+    if req.eigenvectors && opts.method == Method::Sparse {
+        return Err(ApiError::invalid(
+            "/eigenvectors",
+            "the sparse method computes only the Fiedler vector",
+        ));
+    }
+    let s = match spectral::spectrum(&g, &opts, deadline) {
+        Ok(s) => s,
+        Err(SpectralError::TimedOut) => {
+            return Err(ApiError::Timeout(config.request_timeout.as_millis()))
+        }
+        Err(SpectralError::Unsupported(msg)) => return Err(ApiError::invalid("/method", msg)),
+        Err(SpectralError::NoConvergence(msg)) => return Ok(unsolved(&g, &opts, msg)),
+    };
+    let all_finite = s
+        .eigenvalues
+        .iter()
+        .chain(&s.eigenvalues_imag)
+        .all(|x| x.is_finite())
+        && s.fiedler
+            .as_ref()
+            .is_none_or(|f| f.vector.iter().all(|x| x.is_finite()));
+    if !all_finite {
+        return Ok(unsolved(
+            &g,
+            &opts,
+            "the eigensolver produced non-finite values".into(),
+        ));
+    }
+    let gradient = req.gradient.then(|| {
+        let f = s.fiedler.as_ref();
+        let v = f
+            .map(|f| f.vector.clone())
+            .unwrap_or_else(|| vec![0.0; g.n()]);
+        Lambda2Gradient {
+            weights: gradient::lambda2_weight_gradient(&g, &v),
+            positions: proximity.as_ref().map(|p| {
+                gradient::lambda2_position_gradient(&g, &p.positions, p.radius, p.weight.into(), &v)
+            }),
+            simple: f.is_some_and(|f| f.multiplicity.is_none_or(|m| m == 1) && s.connected),
+        }
+    });
+    let (evec, evec_im) = match s.eigenvectors {
+        Some(e) => (Some(e.re), e.im),
+        None => (None, None),
+    };
+    let from_proximity = proximity.is_some();
+    Ok(SpectrumResponse {
+        status: "solved",
+        status_detail: None,
+        n: g.n(),
+        directed: g.is_directed(),
+        method: method_name(s.method),
+        complete: s.complete,
+        eigenvalues: s.eigenvalues,
+        eigenvalues_imag: s.eigenvalues_imag,
+        eigenvectors: evec,
+        eigenvectors_imag: evec_im,
+        zero_tolerance: s.zero_tolerance,
+        zero_multiplicity: Some(s.zero_multiplicity),
+        components: s.components,
+        component_labels: s.component_labels,
+        connected: s.connected,
+        algebraic_connectivity: s.fiedler.as_ref().map(|f| f.lambda2),
+        lambda2_multiplicity: s.fiedler.as_ref().and_then(|f| f.multiplicity),
+        fiedler_residual: s.fiedler.as_ref().map(|f| f.residual),
+        iterations: s.fiedler.as_ref().map_or(0, |f| f.iterations),
+        fiedler_vector: s.fiedler.map(|f| f.vector),
+        convergence_rate: s.convergence_rate,
+        balanced: s.balanced,
+        rooted_out_branching: s.roots.as_ref().map(Option::is_some),
+        roots: s.roots.flatten(),
+        edges: from_proximity.then(|| g.edges().to_vec()),
+        weights: from_proximity.then(|| g.weights().to_vec()),
+        gradient,
+    })
+}
+
+fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Dense => "dense",
+        Method::Sparse => "sparse",
+        Method::Auto => "auto",
+    }
+}
+
+/// A structured failure: the combinatorial facts stand, the spectral ones are null.
+fn unsolved(g: &Graph, opts: &SpectrumOptions, detail: String) -> SpectrumResponse {
+    let (labels, count) = crate::graph::components::components(g);
+    let directed = g.is_directed();
+    let roots = directed.then(|| crate::graph::components::out_branching_roots(g));
+    SpectrumResponse {
+        status: "numerical_error",
+        status_detail: Some(detail),
+        n: g.n(),
+        directed,
+        method: method_name(opts.method),
+        complete: false,
+        eigenvalues: Vec::new(),
+        eigenvalues_imag: Vec::new(),
+        eigenvectors: None,
+        eigenvectors_imag: None,
+        zero_tolerance: spectral::zero_tolerance(g),
+        zero_multiplicity: None,
+        components: count,
+        component_labels: labels,
+        connected: count == 1,
+        algebraic_connectivity: None,
+        fiedler_vector: None,
+        lambda2_multiplicity: None,
+        fiedler_residual: None,
+        iterations: 0,
+        convergence_rate: None,
+        balanced: directed.then(|| crate::graph::components::is_balanced(g)),
+        rooted_out_branching: roots.as_ref().map(Option::is_some),
+        roots: roots.flatten(),
+        edges: None,
+        weights: None,
+        gradient: None,
+    }
+}

@@ -1,0 +1,59 @@
+//! Operational endpoints: liveness, readiness, version and limits, metrics, the contract.
+
+use std::sync::atomic::Ordering;
+
+use axum::extract::State;
+use axum::http::{header, StatusCode};
+use axum::response::IntoResponse;
+use axum::Json;
+use serde_json::json;
+
+use super::AppState;
+
+/// The contract, compiled in so the served copy always matches the binary.
+pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
+
+pub async fn healthz() -> impl IntoResponse {
+    Json(json!({"status": "ok"}))
+}
+
+pub async fn readyz(State(state): State<AppState>) -> impl IntoResponse {
+    if state.ready.load(Ordering::Acquire) {
+        (StatusCode::OK, Json(json!({"status": "ready"}))).into_response()
+    } else {
+        super::error::ApiError::Overloaded.into_response()
+    }
+}
+
+pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
+    let c = &state.config;
+    Json(json!({
+        "name": env!("CARGO_PKG_NAME"),
+        "version": env!("CARGO_PKG_VERSION"),
+        "limits": {
+            "max_nodes": c.graph.max_nodes,
+            "max_edges": c.graph.max_edges,
+            "dense_max_nodes": c.dense_max_nodes,
+            "matrix_max_nodes": c.matrix_max_nodes,
+            "max_body_bytes": c.max_body_bytes,
+            "solve_workers": c.solve_workers,
+            "max_pending": c.max_pending,
+            "request_timeout_ms": c.request_timeout.as_millis() as u64,
+            "body_timeout_ms": c.body_timeout.as_millis() as u64,
+        }
+    }))
+}
+
+pub async fn metrics(State(state): State<AppState>) -> impl IntoResponse {
+    (
+        [(
+            header::CONTENT_TYPE,
+            "text/plain; version=0.0.4; charset=utf-8",
+        )],
+        state.metrics.render(),
+    )
+}
+
+pub async fn openapi() -> impl IntoResponse {
+    ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI_YAML)
+}

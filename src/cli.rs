@@ -1,0 +1,93 @@
+//! The `connctl` command line: `serve`, and one-shot commands that print
+//! exactly the JSON the matching endpoint returns.
+
+use std::io::Read;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::api::{self, ApiError};
+use crate::config::Config;
+use crate::deadline::Deadline;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "connctl",
+    version,
+    about = "Multi-robot connectivity control service"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the HTTP service.
+    Serve {
+        /// Listen address; `127.0.0.1:0` picks a free port and logs it.
+        #[arg(long, env = "CONNCTL_BIND")]
+        bind: Option<std::net::SocketAddr>,
+    },
+    /// Print the spectrum of the graph in FILE (`-` for stdin), as POST /v1/graph/spectrum.
+    Spectrum { file: PathBuf },
+    /// Print the matrices of the graph in FILE (`-` for stdin), as POST /v1/graph/laplacian.
+    Laplacian { file: PathBuf },
+}
+
+/// Runs the CLI; returns the process exit code.
+pub fn run(cli: Cli) -> anyhow::Result<i32> {
+    let mut config = Config::from_env()?;
+    match cli.command {
+        Command::Serve { bind } => {
+            if let Some(b) = bind {
+                config.bind = b;
+            }
+            let rt = tokio::runtime::Builder::new_multi_thread()
+                .enable_all()
+                .build()?;
+            rt.block_on(async move {
+                let listener = tokio::net::TcpListener::bind(config.bind).await?;
+                api::serve(listener, config, api::shutdown_signal()).await
+            })?;
+            Ok(0)
+        }
+        Command::Spectrum { file } => one_shot(&file, |body| {
+            let req = api::extract::parse(body)?;
+            let deadline = Deadline::after(config.request_timeout);
+            to_json(&api::graph::spectrum_response(&config, req, &deadline)?)
+        }),
+        Command::Laplacian { file } => one_shot(&file, |body| {
+            let req = api::extract::parse(body)?;
+            to_json(&api::graph::laplacian_response(&config, req)?)
+        }),
+    }
+}
+
+fn to_json<T: serde::Serialize>(v: &T) -> Result<String, ApiError> {
+    serde_json::to_string_pretty(v).map_err(|e| ApiError::Internal(e.to_string()))
+}
+
+/// Reads FILE, prints the answer on stdout (exit 0) or the problem document
+/// on stderr (exit 2), as the endpoint would have.
+fn one_shot(
+    file: &PathBuf,
+    f: impl FnOnce(&[u8]) -> Result<String, ApiError>,
+) -> anyhow::Result<i32> {
+    let mut body = Vec::new();
+    if file.as_os_str() == "-" {
+        std::io::stdin().read_to_end(&mut body)?;
+    } else {
+        body = std::fs::read(file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    }
+    match f(&body) {
+        Ok(out) => {
+            println!("{out}");
+            Ok(0)
+        }
+        Err(e) => {
+            eprintln!("{}", serde_json::to_string_pretty(&e.problem())?);
+            Ok(2)
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! Service configuration: limits and budgets, each with a documented default.
+//!
+//! Every field can be set from the environment (`CONNCTL_*`, see
+//! [`Config::from_env`]); `GET /version` reports the values in force.
+
+use std::net::SocketAddr;
+use std::time::Duration;
+
+use crate::graph::GraphLimits;
+
+/// Limits and budgets of one server instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Listen address. Default `127.0.0.1:8080` (`CONNCTL_BIND`).
+    pub bind: SocketAddr,
+    /// Node and edge limits of every graph. Defaults 100 000 / 2 000 000.
+    pub graph: GraphLimits,
+    /// Largest graph answered by the dense eigensolver (and chosen by `auto`). Default 2000.
+    pub dense_max_nodes: usize,
+    /// Largest graph `POST /v1/graph/laplacian` returns as dense matrices. Default 1000.
+    pub matrix_max_nodes: usize,
+    /// Largest accepted request body. Default 32 MiB (`CONNCTL_MAX_BODY_BYTES`).
+    pub max_body_bytes: usize,
+    /// Concurrent CPU-bound solves. Default: the number of cores.
+    pub solve_workers: usize,
+    /// Requests waiting for or holding a solve slot before new ones get 503.
+    /// Default 64 per worker (`CONNCTL_MAX_PENDING`).
+    pub max_pending: usize,
+    /// Time budget of one request, passed into the solvers. Default 10 s
+    /// (`CONNCTL_REQUEST_TIMEOUT_MS`).
+    pub request_timeout: Duration,
+    /// Longest time to receive a request body (slow clients). Default 10 s.
+    pub body_timeout: Duration,
+    /// After SIGTERM, how long `/readyz` reports 503 before the listener
+    /// closes, so load balancers stop routing first. Default 0 (`CONNCTL_DRAIN_MS`).
+    pub drain_delay: Duration,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        Self {
+            bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
+            graph: GraphLimits::default(),
+            dense_max_nodes: 2000,
+            matrix_max_nodes: 1000,
+            max_body_bytes: 32 << 20,
+            solve_workers: cores,
+            max_pending: 64 * cores,
+            request_timeout: Duration::from_secs(10),
+            body_timeout: Duration::from_secs(10),
+            drain_delay: Duration::ZERO,
+        }
+    }
+}
+
+impl Config {
+    /// Defaults overridden by `CONNCTL_*` environment variables; a variable
+    /// that does not parse is an error naming it.
+    pub fn from_env() -> anyhow::Result<Self> {
+        let mut c = Self::default();
+        fn var<T: std::str::FromStr>(name: &str) -> anyhow::Result<Option<T>> {
+            match std::env::var(name) {
+                Ok(s) => s
+                    .parse()
+                    .map(Some)
+                    .map_err(|_| anyhow::anyhow!("{name}={s:?} does not parse")),
+                Err(_) => Ok(None),
+            }
+        }
+        if let Some(v) = var("CONNCTL_BIND")? {
+            c.bind = v;
+        }
+        if let Some(v) = var("CONNCTL_MAX_NODES")? {
+            c.graph.max_nodes = v;
+        }
+        if let Some(v) = var("CONNCTL_MAX_EDGES")? {
+            c.graph.max_edges = v;
+        }
+        if let Some(v) = var("CONNCTL_MAX_BODY_BYTES")? {
+            c.max_body_bytes = v;
+        }
+        if let Some(v) = var("CONNCTL_SOLVE_WORKERS")? {
+            c.solve_workers = v;
+        }
+        if let Some(v) = var("CONNCTL_MAX_PENDING")? {
+            c.max_pending = v;
+        }
+        if let Some(v) = var::<u64>("CONNCTL_REQUEST_TIMEOUT_MS")? {
+            c.request_timeout = Duration::from_millis(v);
+        }
+        if let Some(v) = var::<u64>("CONNCTL_DRAIN_MS")? {
+            c.drain_delay = Duration::from_millis(v);
+        }
+        anyhow::ensure!(
+            c.solve_workers > 0,
+            "CONNCTL_SOLVE_WORKERS must be positive"
+        );
+        Ok(c)
+    }
+}

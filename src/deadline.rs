@@ -1,0 +1,30 @@
+//! Cooperative time budgets for long computations.
+//!
+//! Iterative numerics poll a [`Deadline`] between iterations and stop with a
+//! structured "out of time" result, so a request that timed out does not
+//! leave work running on a blocking thread.
+
+use std::time::{Duration, Instant};
+
+/// A point in time after which work should stop; `None` never expires.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Deadline(Option<Instant>);
+
+impl Deadline {
+    pub fn never() -> Self {
+        Self(None)
+    }
+
+    pub fn after(budget: Duration) -> Self {
+        Self(Instant::now().checked_add(budget))
+    }
+
+    pub fn expired(&self) -> bool {
+        self.0.is_some_and(|t| Instant::now() >= t)
+    }
+
+    /// Time left (None: unbounded), for solvers that take a time limit.
+    pub fn remaining(&self) -> Option<Duration> {
+        self.0.map(|t| t.saturating_duration_since(Instant::now()))
+    }
+}

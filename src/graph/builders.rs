@@ -1,0 +1,266 @@
+//! Standard graph families and proximity (disk) graphs from positions.
+
+use super::Graph;
+use crate::validate::Invalids;
+
+/// Complete graph K_n.
+pub fn complete(n: usize) -> Graph {
+    let edges: Vec<_> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+        .collect();
+    unit(n, edges, false)
+}
+
+/// Path 0 - 1 - ... - (n-1).
+pub fn path(n: usize) -> Graph {
+    unit(n, (1..n).map(|i| [i - 1, i]).collect(), false)
+}
+
+/// Cycle 0 - 1 - ... - (n-1) - 0 (needs n >= 3 to be a simple graph).
+pub fn cycle(n: usize) -> Graph {
+    assert!(n >= 3, "a simple cycle needs at least 3 nodes");
+    let mut edges: Vec<_> = (1..n).map(|i| [i - 1, i]).collect();
+    edges.push([n - 1, 0]);
+    unit(n, edges, false)
+}
+
+/// Star with centre 0 and `n - 1` leaves.
+pub fn star(n: usize) -> Graph {
+    unit(n, (1..n).map(|i| [0, i]).collect(), false)
+}
+
+/// Cyclic pursuit: agent i pursues agent i + 1 (mod n), edges `[i, i+1]`.
+pub fn directed_cycle(n: usize) -> Graph {
+    assert!(n >= 2, "cyclic pursuit needs at least 2 agents");
+    unit(n, (0..n).map(|i| [i, (i + 1) % n]).collect(), true)
+}
+
+fn unit(n: usize, edges: Vec<[usize; 2]>, directed: bool) -> Graph {
+    assert!(n > 0, "a graph needs at least one node");
+    let m = edges.len();
+    Graph::from_parts_unchecked(n, edges, vec![1.0; m], directed)
+}
+
+/// How a proximity graph weighs a link of length d within range R.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProximityWeight {
+    /// a(d) = 1 for d <= R.
+    #[default]
+    Constant,
+    /// a(d) = exp((R^2 - d^2)^2 / sigma) - 1 with sigma = R^4 / ln 2: a(0) = 1,
+    /// a(R) = 0, and a is C^1 at R, so lambda_2 is differentiable in positions
+    /// when links enter or leave the range.
+    Smooth,
+}
+
+impl ProximityWeight {
+    /// Weight of a link with squared length `d2` in range `r` (0 outside).
+    pub fn weight(self, d2: f64, r: f64) -> f64 {
+        let r2 = r * r;
+        if d2 > r2 {
+            return 0.0;
+        }
+        match self {
+            Self::Constant => 1.0,
+            Self::Smooth => {
+                let sigma = r2 * r2 / std::f64::consts::LN_2;
+                ((r2 - d2).powi(2) / sigma).exp_m1()
+            }
+        }
+    }
+
+    /// d a / d (d^2): the chain rule then gives d a / d x_i = 2 (x_i - x_j) times this.
+    pub fn dweight_dd2(self, d2: f64, r: f64) -> f64 {
+        let r2 = r * r;
+        if d2 > r2 {
+            return 0.0;
+        }
+        match self {
+            Self::Constant => 0.0,
+            Self::Smooth => {
+                let sigma = r2 * r2 / std::f64::consts::LN_2;
+                let e = ((r2 - d2).powi(2) / sigma).exp();
+                -2.0 * (r2 - d2) / sigma * e
+            }
+        }
+    }
+}
+
+/// Disk graph: nodes i < j are linked when ||p_i - p_j|| <= radius and the
+/// weight is positive (the smooth weight vanishes at exactly R, so such a
+/// pair is not a link). Positions may have any dimension d >= 1, all equal.
+///
+/// Pairs are found with a uniform grid of cell size R, so the cost is
+/// O(n + number of links) for spread-out points, not O(n^2).
+/// Fails (pointer `/positions`) when the graph would exceed `max_edges`.
+pub fn proximity(
+    positions: &[Vec<f64>],
+    radius: f64,
+    weight: ProximityWeight,
+    max_edges: usize,
+) -> Result<Graph, Invalids> {
+    let n = positions.len();
+    if n == 0 {
+        return Err(Invalids::one("/positions", "needs at least one position"));
+    }
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(Invalids::one(
+            "/radius",
+            format!("must be positive and finite, got {radius}"),
+        ));
+    }
+    let pairs = grid_pairs(positions, radius, max_edges)?;
+    let mut edges = Vec::with_capacity(pairs.len());
+    let mut weights = Vec::with_capacity(pairs.len());
+    for (i, j, d2) in pairs {
+        let w = weight.weight(d2, radius);
+        if w > 0.0 {
+            edges.push([i, j]);
+            weights.push(w);
+        }
+    }
+    Ok(Graph::from_parts_unchecked(n, edges, weights, false))
+}
+
+/// The largest connected component of a random geometric graph: `n` points
+/// uniform in the unit square (seeded ChaCha8, reproducible), linked within
+/// the radius that gives about `avg_degree` neighbours, relabelled 0.. in
+/// order. The benchmark and test workload for spectra.
+pub fn random_geometric(n: usize, avg_degree: f64, seed: u64) -> (Vec<Vec<f64>>, Graph) {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let pts: Vec<Vec<f64>> = (0..n)
+        .map(|_| vec![rng.random::<f64>(), rng.random::<f64>()])
+        .collect();
+    let r = (avg_degree / (std::f64::consts::PI * n as f64)).sqrt();
+    let g = proximity(&pts, r, ProximityWeight::Constant, usize::MAX)
+        .expect("positions are finite and the radius positive");
+    let (labels, c) = super::components::components(&g);
+    let mut size = vec![0usize; c];
+    labels.iter().for_each(|&l| size[l] += 1);
+    let big = (0..c)
+        .max_by_key(|&l| (size[l], usize::MAX - l))
+        .unwrap_or(0);
+    let mut new = vec![usize::MAX; n];
+    let mut kept = Vec::new();
+    for v in 0..n {
+        if labels[v] == big {
+            new[v] = kept.len();
+            kept.push(pts[v].clone());
+        }
+    }
+    let edges: Vec<_> = g
+        .edges()
+        .iter()
+        .filter(|&&[i, _]| labels[i] == big)
+        .map(|&[i, j]| [new[i], new[j]])
+        .collect();
+    let m = edges.len();
+    let sub = Graph::from_parts_unchecked(kept.len(), edges, vec![1.0; m], false);
+    (kept, sub)
+}
+
+/// All pairs i < j with squared distance <= radius^2, sorted by (i, j), with
+/// their squared distances. Uses the first two coordinates for bucketing.
+pub fn grid_pairs(
+    positions: &[Vec<f64>],
+    radius: f64,
+    max_pairs: usize,
+) -> Result<Vec<(usize, usize, f64)>, Invalids> {
+    use std::collections::HashMap;
+    let r2 = radius * radius;
+    let key = |p: &[f64]| -> (i64, i64) {
+        let cx = (p[0] / radius).floor() as i64;
+        let cy = p.get(1).map_or(0, |y| (y / radius).floor() as i64);
+        (cx, cy)
+    };
+    let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, p) in positions.iter().enumerate() {
+        cells.entry(key(p)).or_default().push(i);
+    }
+    let mut out = Vec::new();
+    for (i, p) in positions.iter().enumerate() {
+        let (cx, cy) = key(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                let Some(bucket) = cells.get(&(cx + dx, cy + dy)) else {
+                    continue;
+                };
+                for &j in bucket {
+                    if j <= i {
+                        continue;
+                    }
+                    let d2: f64 = p
+                        .iter()
+                        .zip(&positions[j])
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum();
+                    if d2 <= r2 {
+                        if out.len() >= max_pairs {
+                            return Err(Invalids::one(
+                                "/positions",
+                                format!("the proximity graph has more than {max_pairs} links (the edge limit): reduce the radius"),
+                            ));
+                        }
+                        out.push((i, j, d2));
+                    }
+                }
+            }
+        }
+    }
+    out.sort_unstable_by_key(|&(i, j, _)| (i, j));
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn family_edge_counts() {
+        assert_eq!(complete(5).m(), 10);
+        assert_eq!(path(5).m(), 4);
+        assert_eq!(cycle(6).m(), 6);
+        assert_eq!(star(6).m(), 5);
+        assert_eq!(directed_cycle(4).edges(), &[[0, 1], [1, 2], [2, 3], [3, 0]]);
+    }
+
+    #[test]
+    fn smooth_weight_has_its_defining_values() {
+        let w = ProximityWeight::Smooth;
+        assert!((w.weight(0.0, 2.0) - 1.0).abs() < 1e-15);
+        assert_eq!(w.weight(4.0, 2.0), 0.0);
+        // C^1 at R: the derivative vanishes there.
+        assert_eq!(w.dweight_dd2(4.0, 2.0), 0.0);
+        let (d2, h) = (1.3, 1e-6);
+        let fd = (w.weight(d2 + h, 2.0) - w.weight(d2 - h, 2.0)) / (2.0 * h);
+        assert!((fd - w.dweight_dd2(d2, 2.0)).abs() < 1e-8);
+    }
+
+    #[test]
+    fn grid_matches_all_pairs() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let pts: Vec<Vec<f64>> = (0..300)
+            .map(|_| vec![rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0)])
+            .collect();
+        let g = proximity(&pts, 0.8, ProximityWeight::Constant, usize::MAX).unwrap();
+        let mut brute = Vec::new();
+        for i in 0..pts.len() {
+            for j in i + 1..pts.len() {
+                let d2 = (pts[i][0] - pts[j][0]).powi(2) + (pts[i][1] - pts[j][1]).powi(2);
+                if d2 <= 0.64 {
+                    brute.push([i, j]);
+                }
+            }
+        }
+        assert_eq!(g.edges(), brute.as_slice());
+    }
+
+    #[test]
+    fn proximity_respects_edge_limit() {
+        let pts = vec![vec![0.0, 0.0]; 10];
+        let err = proximity(&pts, 1.0, ProximityWeight::Constant, 20).unwrap_err();
+        assert_eq!(err.0[0].pointer, "/positions");
+    }
+}

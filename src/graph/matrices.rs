@@ -1,0 +1,186 @@
+//! Incidence, adjacency, degree and Laplacian matrices.
+//!
+//! Conventions (the problem set's): the oriented incidence matrix B is m x n,
+//! row-edge column-vertex, +1 at the edge's tail (its first node) and -1 at
+//! its head. Undirected: L = B^T W B = D - A. Directed: L = D_out - A with
+//! A[i][j] = w for the edge `[i, j]` (i pursues j), so L 1 = 0 always and
+//! 1^T L = 0 exactly when the digraph is balanced.
+
+use faer::sparse::{SparseColMat, Triplet};
+use faer::Mat;
+
+use super::Graph;
+
+/// Oriented incidence matrix (m x n).
+pub fn incidence(g: &Graph) -> Mat<f64> {
+    let mut b = Mat::zeros(g.m(), g.n());
+    for (k, &[i, j]) in g.edges().iter().enumerate() {
+        b[(k, i)] = 1.0;
+        b[(k, j)] = -1.0;
+    }
+    b
+}
+
+/// Weighted adjacency (symmetric when undirected; A[i][j] = w for `[i, j]` when directed).
+pub fn adjacency(g: &Graph) -> Mat<f64> {
+    let mut a = Mat::zeros(g.n(), g.n());
+    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
+        a[(i, j)] += w;
+        if !g.is_directed() {
+            a[(j, i)] += w;
+        }
+    }
+    a
+}
+
+/// Weighted degrees (out-degrees when directed).
+pub fn degrees(g: &Graph) -> Vec<f64> {
+    let mut d = vec![0.0; g.n()];
+    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
+        d[i] += w;
+        if !g.is_directed() {
+            d[j] += w;
+        }
+    }
+    d
+}
+
+/// Weighted in-degrees (equal to [`degrees`] when undirected).
+pub fn in_degrees(g: &Graph) -> Vec<f64> {
+    if !g.is_directed() {
+        return degrees(g);
+    }
+    let mut d = vec![0.0; g.n()];
+    for (&[_, j], &w) in g.edges().iter().zip(g.weights()) {
+        d[j] += w;
+    }
+    d
+}
+
+/// Dense Laplacian, built entry by entry (not as a product) so its entries are exact.
+pub fn laplacian(g: &Graph) -> Mat<f64> {
+    let mut l = Mat::zeros(g.n(), g.n());
+    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
+        l[(i, i)] += w;
+        l[(i, j)] -= w;
+        if !g.is_directed() {
+            l[(j, j)] += w;
+            l[(j, i)] -= w;
+        }
+    }
+    l
+}
+
+/// Sparse Laplacian in compressed-column form, plus `shift` on the diagonal.
+/// Duplicate triplets are summed by faer, which builds the diagonal for us.
+pub fn laplacian_sparse(g: &Graph, shift: f64) -> SparseColMat<usize, f64> {
+    let mut t = Vec::with_capacity(4 * g.m() + g.n());
+    for i in 0..g.n() {
+        t.push(Triplet::new(i, i, shift));
+    }
+    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
+        t.push(Triplet::new(i, i, w));
+        t.push(Triplet::new(i, j, -w));
+        if !g.is_directed() {
+            t.push(Triplet::new(j, j, w));
+            t.push(Triplet::new(j, i, -w));
+        }
+    }
+    SparseColMat::try_new_from_triplets(g.n(), g.n(), &t)
+        .expect("indices are validated by Graph, so the triplets are in range")
+}
+
+/// y = L x without forming L; O(n + m).
+pub fn laplacian_apply(g: &Graph, x: &[f64], y: &mut [f64]) {
+    y.iter_mut().for_each(|v| *v = 0.0);
+    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
+        let d = w * (x[i] - x[j]);
+        y[i] += d;
+        if !g.is_directed() {
+            y[j] -= d;
+        }
+    }
+}
+
+/// Converts a faer matrix to row-major nested vectors (the wire format).
+pub fn to_rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::GraphLimits;
+
+    /// The problem set's Fig. 1 graph: edges 12, 23, 34, 24, 45, 15 (1-based).
+    fn fig1() -> Graph {
+        let edges = vec![[0, 1], [1, 2], [2, 3], [1, 3], [3, 4], [0, 4]];
+        Graph::new(5, edges, None, false, &GraphLimits::default()).unwrap()
+    }
+
+    #[test]
+    fn fig1_incidence_and_laplacian_match_the_problem_set() {
+        let h = [
+            [1., -1., 0., 0., 0.],
+            [0., 1., -1., 0., 0.],
+            [0., 0., 1., -1., 0.],
+            [0., 1., 0., -1., 0.],
+            [0., 0., 0., 1., -1.],
+            [1., 0., 0., 0., -1.],
+        ];
+        let l = [
+            [2., -1., 0., 0., -1.],
+            [-1., 3., -1., -1., 0.],
+            [0., -1., 2., -1., 0.],
+            [0., -1., -1., 3., -1.],
+            [-1., 0., 0., -1., 2.],
+        ];
+        let g = fig1();
+        assert_eq!(to_rows(&incidence(&g)), h.map(|r| r.to_vec()).to_vec());
+        assert_eq!(to_rows(&laplacian(&g)), l.map(|r| r.to_vec()).to_vec());
+        // L = H^T H and L = D - A, as the problem set notes.
+        let b = incidence(&g);
+        assert_eq!(
+            to_rows(&(b.transpose() * &b)),
+            l.map(|r| r.to_vec()).to_vec()
+        );
+        let d = degrees(&g);
+        let a = adjacency(&g);
+        let lap = laplacian(&g);
+        for i in 0..5 {
+            for j in 0..5 {
+                let dij = if i == j { d[i] } else { 0.0 };
+                assert_eq!(lap[(i, j)], dij - a[(i, j)]);
+            }
+        }
+    }
+
+    #[test]
+    fn cyclic_pursuit_laplacian_is_eq5() {
+        let g = crate::graph::builders::directed_cycle(4);
+        let l = [
+            [1., -1., 0., 0.],
+            [0., 1., -1., 0.],
+            [0., 0., 1., -1.],
+            [-1., 0., 0., 1.],
+        ];
+        assert_eq!(to_rows(&laplacian(&g)), l.map(|r| r.to_vec()).to_vec());
+    }
+
+    #[test]
+    fn sparse_and_matrix_free_agree_with_dense() {
+        let g = fig1();
+        let dense = laplacian(&g);
+        let sparse = laplacian_sparse(&g, 0.0).to_dense();
+        assert_eq!(to_rows(&dense), to_rows(&sparse));
+        let x = [0.3, -1.0, 2.0, 0.5, 4.0];
+        let mut y = [0.0; 5];
+        laplacian_apply(&g, &x, &mut y);
+        for i in 0..5 {
+            let yi: f64 = (0..5).map(|j| dense[(i, j)] * x[j]).sum();
+            assert!((yi - y[i]).abs() < 1e-14);
+        }
+    }
+}

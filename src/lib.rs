@@ -1,0 +1,28 @@
+//! connctl: multi-robot connectivity control as a service.
+//!
+//! # Module map
+//! Numerics (no HTTP types anywhere in them):
+//! - [`validate`]: the validation error every numerics input returns, with JSON pointers;
+//! - [`deadline`]: cooperative time budgets polled by iterative solvers;
+//! - [`graph`]: the validated [`graph::Graph`], its builders and matrices, and
+//!   combinatorial connectivity;
+//! - [`spectral`]: dense and sparse Laplacian spectra, Fiedler vectors,
+//!   lambda_2 gradients.
+//!
+//! Service:
+//! - [`config`]: limits and budgets with documented defaults;
+//! - [`api`]: the axum application: wire types, handlers, errors as RFC 9457
+//!   problems, middleware, and [`api::serve`];
+//! - [`cli`]: the `connctl` command line (serve, and one-shot JSON commands).
+//!
+//! Data flow: JSON body -> `api` wire type (serde, unknown fields rejected)
+//! -> validated numerics input (`graph::Graph`) -> numerics on a blocking
+//! thread under the solve budget -> wire response (finite numbers only).
+
+pub mod api;
+pub mod cli;
+pub mod config;
+pub mod deadline;
+pub mod graph;
+pub mod spectral;
+pub mod validate;

@@ -1,0 +1,74 @@
+//! The sparse (shift-invert Lanczos) path against the dense one and closed forms.
+
+use connctl::deadline::Deadline;
+use connctl::graph::builders;
+use connctl::graph::{Graph, GraphLimits};
+use connctl::spectral::{dense, sparse, SpectralError};
+
+fn rgg(n: usize, avg_degree: f64, seed: u64) -> Graph {
+    builders::random_geometric(n, avg_degree, seed).1
+}
+
+#[test]
+fn sparse_matches_dense_on_random_geometric_graphs() {
+    for seed in 0..4 {
+        let g = rgg(400, 10.0, seed);
+        let d = dense::spectrum(&g, false).unwrap().fiedler.unwrap();
+        let s = sparse::lanczos_fiedler(&g, &Deadline::never()).unwrap();
+        assert!(
+            (d.lambda2 - s.lambda2).abs() <= 1e-10 * d.lambda2.max(1e-3),
+            "seed {seed}: {} vs {}",
+            d.lambda2,
+            s.lambda2
+        );
+        if d.multiplicity == Some(1) {
+            let diff: f64 = d
+                .vector
+                .iter()
+                .zip(&s.vector)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(diff < 1e-6, "seed {seed}: vectors differ by {diff}");
+        }
+    }
+}
+
+#[test]
+fn sparse_path_graph_matches_closed_form() {
+    let n = 3000;
+    let s = sparse::lanczos_fiedler(&builders::path(n), &Deadline::never()).unwrap();
+    let want = 2.0 - 2.0 * (std::f64::consts::PI / n as f64).cos();
+    assert!(
+        (s.lambda2 - want).abs() <= 1e-9 * want,
+        "{} vs {want}",
+        s.lambda2
+    );
+}
+
+#[test]
+fn sparse_spectrum_of_disconnected_graph_is_combinatorial() {
+    let g = Graph::new(
+        6,
+        vec![[0, 1], [1, 2], [3, 4]],
+        None,
+        false,
+        &GraphLimits::default(),
+    )
+    .unwrap();
+    let s = sparse::spectrum(&g, &Deadline::never()).unwrap();
+    assert_eq!(s.components, 3);
+    assert_eq!(s.eigenvalues, vec![0.0, 0.0]);
+    assert!(!s.complete);
+    let d = dense::spectrum(&g, false).unwrap();
+    assert_eq!(s.fiedler.unwrap().vector, d.fiedler.unwrap().vector);
+}
+
+#[test]
+fn expired_deadline_stops_lanczos() {
+    let g = rgg(2000, 10.0, 9);
+    let past = Deadline::after(std::time::Duration::ZERO);
+    assert_eq!(
+        sparse::lanczos_fiedler(&g, &past),
+        Err(SpectralError::TimedOut)
+    );
+}
