@@ -24,7 +24,10 @@ fn dense_eigen(c: &mut Criterion) {
     for n in [100, 500, 1000, 2000] {
         let (_, g) = builders::random_geometric(n, 10.0, 1);
         group.bench_with_input(BenchmarkId::new("faer", n), &g, |b, g| {
-            b.iter(|| dense::spectrum(black_box(g), true).unwrap())
+            b.iter(|| dense::spectrum(black_box(g), true, &Deadline::never()).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("faer_values_plus_fiedler", n), &g, |b, g| {
+            b.iter(|| dense::spectrum(black_box(g), false, &Deadline::never()).unwrap())
         });
         if n <= 1000 {
             let l = matrices::laplacian(&g);
@@ -49,7 +52,7 @@ fn sparse_lambda2(c: &mut Criterion) {
         });
         if n <= 1_000 {
             group.bench_with_input(BenchmarkId::new("dense_baseline", n), &g, |b, g| {
-                b.iter(|| dense::spectrum(black_box(g), false).unwrap())
+                b.iter(|| dense::spectrum(black_box(g), true, &Deadline::never()).unwrap())
             });
         }
     }

@@ -24,5 +24,6 @@ pub mod cli;
 pub mod config;
 pub mod deadline;
 pub mod graph;
+pub mod rigidity;
 pub mod spectral;
 pub mod validate;

@@ -13,7 +13,7 @@ fn rgg(n: usize, avg_degree: f64, seed: u64) -> Graph {
 fn sparse_matches_dense_on_random_geometric_graphs() {
     for seed in 0..4 {
         let g = rgg(400, 10.0, seed);
-        let d = dense::spectrum(&g, false).unwrap().fiedler.unwrap();
+        let d = dense::spectrum(&g, true, &Deadline::never()).unwrap().fiedler.unwrap();
         let s = sparse::lanczos_fiedler(&g, &Deadline::never()).unwrap();
         assert!(
             (d.lambda2 - s.lambda2).abs() <= 1e-10 * d.lambda2.max(1e-3),
@@ -59,7 +59,7 @@ fn sparse_spectrum_of_disconnected_graph_is_combinatorial() {
     assert_eq!(s.components, 3);
     assert_eq!(s.eigenvalues, vec![0.0, 0.0]);
     assert!(!s.complete);
-    let d = dense::spectrum(&g, false).unwrap();
+    let d = dense::spectrum(&g, false, &Deadline::never()).unwrap();
     assert_eq!(s.fiedler.unwrap().vector, d.fiedler.unwrap().vector);
 }
 

@@ -6,11 +6,16 @@ use super::{
     combinatorial, disconnected_fiedler, normalize_with_sign, residual, zero_tolerance,
     Eigenvectors, Fiedler, Method, SpectralError, Spectrum,
 };
+use crate::deadline::Deadline;
 use crate::graph::{matrices, Graph};
 
 /// Full spectrum; eigenvectors returned when `want_vectors` (undirected graphs
 /// compute them anyway, for the Fiedler vector).
-pub fn spectrum(g: &Graph, want_vectors: bool) -> Result<Spectrum, SpectralError> {
+pub fn spectrum(
+    g: &Graph,
+    want_vectors: bool,
+    deadline: &Deadline,
+) -> Result<Spectrum, SpectralError> {
     let l = matrices::laplacian(g);
     let tol = zero_tolerance(g);
     let comb = combinatorial(g);
@@ -18,36 +23,35 @@ pub fn spectrum(g: &Graph, want_vectors: bool) -> Result<Spectrum, SpectralError
         let (re, im, vecs) = general(&l, want_vectors)?;
         (re, im, vecs, None)
     } else {
-        let evd = l
-            .self_adjoint_eigen(Side::Lower)
-            .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
-        let (s, u) = (evd.S().column_vector(), evd.U());
-        let values: Vec<f64> = s.iter().copied().collect();
-        let fiedler = (g.n() >= 2).then(|| {
+        let (values, u) = if want_vectors {
+            let evd = l
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+            let values: Vec<f64> = evd.S().column_vector().iter().copied().collect();
+            (values, Some(evd.U().to_owned()))
+        } else {
+            let values = l
+                .self_adjoint_eigenvalues(Side::Lower)
+                .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+            (values, None)
+        };
+        let fiedler = if g.n() < 2 {
+            None
+        } else {
             let mut f = if comb.components > 1 {
                 disconnected_fiedler(&comb.labels)
             } else {
-                let mut v: Vec<f64> = u.col(1).iter().copied().collect();
-                normalize_with_sign(&mut v);
-                Fiedler {
-                    lambda2: values[1],
-                    residual: residual(g, &v, values[1]),
-                    vector: v,
-                    multiplicity: None,
-                    iterations: 0,
-                }
+                connected_fiedler(g, &l, &values, u.as_ref(), deadline)?
             };
             let count = values[1..]
                 .iter()
                 .filter(|&&x| (x - f.lambda2).abs() <= tol)
                 .count();
             f.multiplicity = Some(count);
-            f
-        });
-        let vectors = want_vectors.then(|| Eigenvectors {
-            re: (0..g.n())
-                .map(|i| (0..g.n()).map(|j| u[(i, j)]).collect())
-                .collect(),
+            Some(f)
+        };
+        let vectors = u.map(|u| Eigenvectors {
+            re: matrices::to_rows(&u),
             im: None,
         });
         let zeros = vec![0.0; values.len()];
@@ -79,6 +83,42 @@ pub fn spectrum(g: &Graph, want_vectors: bool) -> Result<Spectrum, SpectralError
         convergence_rate,
         balanced: comb.balanced,
         roots: comb.roots,
+    })
+}
+
+/// The Fiedler pair of a connected graph. With all eigenvectors at hand it
+/// is column 1; otherwise (eigenvalues only, about half the cost of a full
+/// decomposition) the vector comes from the sparse shift-invert Lanczos,
+/// whose own Rayleigh quotient agrees with `values[1]` to rounding.
+/// Should Lanczos not converge, the full decomposition answers instead.
+fn connected_fiedler(
+    g: &Graph,
+    l: &faer::Mat<f64>,
+    values: &[f64],
+    u: Option<&faer::Mat<f64>>,
+    deadline: &Deadline,
+) -> Result<Fiedler, SpectralError> {
+    let column1 = |u: &faer::Mat<f64>| u.col(1).iter().copied().collect::<Vec<f64>>();
+    let mut v: Vec<f64> = match u {
+        Some(u) => column1(u),
+        None => match super::sparse::lanczos_fiedler(g, deadline) {
+            Ok(f) => f.vector,
+            Err(SpectralError::NoConvergence(_)) => {
+                let evd = l
+                    .self_adjoint_eigen(Side::Lower)
+                    .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+                column1(&evd.U().to_owned())
+            }
+            Err(e) => return Err(e),
+        },
+    };
+    normalize_with_sign(&mut v);
+    Ok(Fiedler {
+        lambda2: values[1],
+        residual: residual(g, &v, values[1]),
+        vector: v,
+        multiplicity: None,
+        iterations: 0,
     })
 }
 

@@ -171,7 +171,7 @@ pub fn spectrum(
             "the sparse method computes lambda_2 of undirected graphs only".into(),
         )),
         Method::Sparse => sparse::spectrum(g, deadline),
-        _ => dense::spectrum(g, opts.eigenvectors),
+        _ => dense::spectrum(g, opts.eigenvectors, deadline),
     }
 }
 

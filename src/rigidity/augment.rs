@@ -1,0 +1,152 @@
+//! Rigidity augmentation: the fewest edges to add so a graph becomes rigid.
+//!
+//! The independent edge sets of the rigidity matroid form a matroid, so the
+//! greedy algorithm over candidates sorted by cost (add an edge when it is
+//! independent of what is there) reaches a basis with the fewest added edges
+//! (max_rank - rank) and the least total cost among such completions.
+
+use std::cmp::Ordering;
+
+use super::{matrix, max_rank, pebble::PebbleGame};
+
+/// Which non-edges may be added, and how they are ranked.
+#[derive(Debug, Clone, Default)]
+pub struct Candidates<'a> {
+    /// Only these pairs (default: every non-edge).
+    pub edges: Option<&'a [[usize; 2]]>,
+    /// Rank by length (shortest first) at these positions; lexicographic otherwise.
+    pub positions: Option<&'a [Vec<f64>]>,
+    /// Only pairs at most this far apart (needs positions).
+    pub max_length: Option<f64>,
+}
+
+/// The augmentation found, and whether it completes rigidity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Augmentation {
+    pub added: Vec<[usize; 2]>,
+    /// True when graph plus `added` is rigid; false when the candidates
+    /// cannot make it rigid (then `added` raises the rank as far as possible).
+    pub complete: bool,
+    /// Generic rank after adding.
+    pub rank_after: usize,
+    /// max_rank - rank_after.
+    pub deficit: usize,
+    /// Candidate pairs considered.
+    pub candidates: usize,
+}
+
+/// Greedy augmentation of the graph (n nodes, `edges`) in dimension d.
+pub fn augment(n: usize, d: usize, edges: &[[usize; 2]], cand: &Candidates) -> Augmentation {
+    let present: std::collections::HashSet<[usize; 2]> = edges.iter().map(|&[i, j]| [i.min(j), i.max(j)]).collect();
+    let length = |[i, j]: [usize; 2]| -> Option<f64> {
+        cand.positions.map(|p| p[i].iter().zip(&p[j]).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+    };
+    let mut pool: Vec<[usize; 2]> = match cand.edges {
+        Some(list) => list.iter().map(|&[i, j]| [i.min(j), i.max(j)]).collect(),
+        None => (0..n).flat_map(|i| (i + 1..n).map(move |j| [i, j])).collect(),
+    };
+    pool.retain(|e| !present.contains(e));
+    pool.sort_unstable();
+    pool.dedup();
+    if let Some(r) = cand.max_length {
+        pool.retain(|&e| length(e).is_none_or(|l| l <= r));
+    }
+    let mut keyed: Vec<(f64, [usize; 2])> = pool.into_iter().map(|e| (length(e).unwrap_or(0.0), e)).collect();
+    keyed.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal).then(a.1.cmp(&b.1)));
+    let target = max_rank(n, d);
+    let candidates = keyed.len();
+    let mut added = Vec::new();
+    let rank_after = if d == 2 {
+        let mut game = PebbleGame::new(n);
+        for &[u, v] in edges {
+            game.add(u, v);
+        }
+        for &(_, [u, v]) in &keyed {
+            if game.rank() == target {
+                break;
+            }
+            if game.add(u, v) {
+                added.push([u, v]);
+            }
+        }
+        game.rank()
+    } else {
+        let p = matrix::generic_positions(n, d, 0x7219);
+        let mut basis = RowBasis::new(d * n);
+        for &e in edges {
+            basis.try_add(&rigidity_row(&p, e));
+        }
+        for &(_, e) in &keyed {
+            if basis.rank() == target {
+                break;
+            }
+            if basis.try_add(&rigidity_row(&p, e)) {
+                added.push(e);
+            }
+        }
+        basis.rank()
+    };
+    Augmentation {
+        added,
+        complete: rank_after == target,
+        rank_after,
+        deficit: target - rank_after,
+        candidates,
+    }
+}
+
+/// The rigidity-matrix row of edge (i, j) at positions p.
+pub fn rigidity_row(p: &[Vec<f64>], [i, j]: [usize; 2]) -> Vec<f64> {
+    let d = p[0].len();
+    let mut row = vec![0.0; d * p.len()];
+    for c in 0..d {
+        row[d * i + c] = p[i][c] - p[j][c];
+        row[d * j + c] = p[j][c] - p[i][c];
+    }
+    row
+}
+
+/// An orthonormal basis of the rows accepted so far (Gram-Schmidt, applied
+/// twice for stability). A row is independent when its residual exceeds
+/// `INDEPENDENCE_TOL` of its norm; generic positions in the unit cube keep
+/// true residuals far above that and rounding far below.
+#[derive(Debug, Clone)]
+pub struct RowBasis {
+    dim: usize,
+    rows: Vec<Vec<f64>>,
+}
+
+/// Relative residual above which a row counts as independent.
+pub const INDEPENDENCE_TOL: f64 = 1e-9;
+
+impl RowBasis {
+    pub fn new(dim: usize) -> Self {
+        Self { dim, rows: Vec::new() }
+    }
+
+    pub fn rank(&self) -> usize {
+        self.rows.len()
+    }
+
+    pub fn try_add(&mut self, row: &[f64]) -> bool {
+        debug_assert_eq!(row.len(), self.dim);
+        let norm0 = row.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm0 == 0.0 {
+            return false;
+        }
+        let mut r = row.to_vec();
+        for _ in 0..2 {
+            for q in &self.rows {
+                let c: f64 = r.iter().zip(q).map(|(a, b)| a * b).sum();
+                r.iter_mut().zip(q).for_each(|(a, b)| *a -= c * b);
+            }
+        }
+        let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm <= INDEPENDENCE_TOL * norm0 {
+            return false;
+        }
+        r.iter_mut().for_each(|x| *x /= norm);
+        self.rows.push(r);
+        true
+    }
+}

@@ -1,0 +1,152 @@
+//! Rigidity of frameworks in the plane and in space.
+//!
+//! - [`matrix`]: the rigidity matrix R(p), numeric rank (SVD, tolerance
+//!   `max(m, dn) eps sigma_max`), the rigidity eigenvalue, generic rank at
+//!   seeded random positions;
+//! - [`pebble`]: the (2,3) pebble game, exact generic rigidity in 2-D,
+//!   redundant edges and rigid components;
+//! - [`augment`]: the fewest (and cheapest) edges that make a graph rigid.
+//!
+//! In 2-D every combinatorial answer comes from the pebble game (exact, by
+//! Laman's theorem). In 3-D no combinatorial characterisation is known
+//! (the double banana satisfies every count and is flexible), so the
+//! generic answers come from the numeric rank at generic positions, with
+//! redundancy decided by incremental orthogonalisation of the rows.
+
+pub mod augment;
+pub mod matrix;
+pub mod pebble;
+
+use crate::validate::Invalids;
+
+/// Maximum rank of a rigidity matrix on n nodes in dimension d: the rank of
+/// the complete graph, n(n-1)/2 when n <= d + 1 and dn - d(d+1)/2 above.
+pub fn max_rank(n: usize, d: usize) -> usize {
+    if n <= d + 1 {
+        n * n.saturating_sub(1) / 2
+    } else {
+        d * n - d * (d + 1) / 2
+    }
+}
+
+/// Which algorithm decided the generic answers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    PebbleGame,
+    GenericNumericRank,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PebbleGame => "pebble_game",
+            Self::GenericNumericRank => "generic_numeric_rank",
+        }
+    }
+}
+
+/// Everything the rigidity endpoint reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    pub dim: usize,
+    /// Generic rank of the rigidity matrix.
+    pub rank: usize,
+    pub max_rank: usize,
+    /// Generically rigid.
+    pub rigid: bool,
+    /// Rigid with no redundant edge (exactly max_rank edges).
+    pub minimally_rigid: bool,
+    /// No edge is redundant.
+    pub independent: bool,
+    /// Edges dependent on the ones before them, in input order.
+    pub redundant_edges: Vec<[usize; 2]>,
+    /// 2-D only: maximal rigid vertex sets covering every edge.
+    pub rigid_components: Option<Vec<Vec<usize>>>,
+    /// At the given positions, if any.
+    pub at_positions: Option<AtPositions>,
+    pub method: Method,
+}
+
+/// Rigidity of the framework at the caller's positions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtPositions {
+    pub rank: usize,
+    pub infinitesimally_rigid: bool,
+    pub rigidity_eigenvalue: f64,
+}
+
+/// Checks edges (in range, no self loops or duplicates) and positions
+/// (n x d, distinct endpoints on every edge).
+pub fn validate(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec<f64>]>) -> Result<(), Invalids> {
+    let mut errs = Invalids::default();
+    if !(2..=3).contains(&d) {
+        errs.push("/dim", format!("must be 2 or 3, got {d}"));
+        return Err(errs);
+    }
+    let unlimited = crate::graph::GraphLimits {
+        max_nodes: usize::MAX,
+        max_edges: usize::MAX,
+    };
+    crate::graph::Graph::new(n, edges.to_vec(), None, false, &unlimited)?;
+    if let Some(p) = positions {
+        if p.len() != n {
+            errs.push("/positions", format!("has {} rows, expected n = {n}", p.len()));
+        }
+        for (i, row) in p.iter().enumerate() {
+            if row.len() != d {
+                errs.push(format!("/positions/{i}"), format!("has {} coordinates, expected dim = {d}", row.len()));
+            }
+        }
+        if !errs.is_empty() {
+            return Err(errs);
+        }
+        for (k, &[i, j]) in edges.iter().enumerate() {
+            if p[i] == p[j] {
+                errs.push(format!("/edges/{k}"), format!("nodes {i} and {j} are at the same position: the edge has no direction"));
+            }
+        }
+    }
+    errs.into_result()
+}
+
+/// Analyses a validated framework (see [`validate`]).
+pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec<f64>]>) -> Report {
+    let max = max_rank(n, d);
+    let (rank, redundant, components, method) = if d == 2 {
+        let mut game = pebble::PebbleGame::new(n);
+        let redundant: Vec<[usize; 2]> = edges.iter().copied().filter(|&[u, v]| !game.add(u, v)).collect();
+        let comps = game.rigid_components(edges);
+        (game.rank(), redundant, Some(comps), Method::PebbleGame)
+    } else {
+        let p = matrix::generic_positions(n, d, 0x7219);
+        let mut basis = augment::RowBasis::new(d * n);
+        let redundant = edges
+            .iter()
+            .copied()
+            .filter(|&e| !basis.try_add(&augment::rigidity_row(&p, e)))
+            .collect();
+        (basis.rank(), redundant, None, Method::GenericNumericRank)
+    };
+    let at_positions = positions.map(|p| {
+        let r = matrix::rigidity_matrix(p, edges);
+        let rank = matrix::numeric_rank(&r);
+        AtPositions {
+            rank,
+            infinitesimally_rigid: rank == max,
+            rigidity_eigenvalue: matrix::rigidity_eigenvalue(&r, max),
+        }
+    });
+    let rigid = rank == max;
+    Report {
+        dim: d,
+        rank,
+        max_rank: max,
+        rigid,
+        minimally_rigid: rigid && edges.len() == max,
+        independent: redundant.is_empty(),
+        redundant_edges: redundant,
+        rigid_components: components,
+        at_positions,
+        method,
+    }
+}

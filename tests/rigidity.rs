@@ -1,0 +1,279 @@
+//! Rigidity: the problem set, classical examples, and properties.
+
+use connctl::rigidity::augment::{augment, Candidates};
+use connctl::rigidity::matrix::{generic_positions, generic_rank, numeric_rank, rigidity_matrix};
+use connctl::rigidity::{analyze, max_rank, pebble::PebbleGame, Method};
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+
+/// Edges 12, 23, 34, 24, 45, 15 of the problem set, 0-based.
+const FIG1: [[usize; 2]; 6] = [[0, 1], [1, 2], [2, 3], [1, 3], [3, 4], [0, 4]];
+
+fn complete(n: usize) -> Vec<[usize; 2]> {
+    (0..n).flat_map(|i| (i + 1..n).map(move |j| [i, j])).collect()
+}
+
+#[test]
+fn problem_set_graph_has_rank_6_and_14_or_25_make_it_rigid() {
+    let r = analyze(5, 2, &FIG1, None);
+    assert_eq!((r.rank, r.max_rank, r.rigid), (6, 7, false));
+    assert_eq!(r.method, Method::PebbleGame);
+    assert!(r.independent);
+    for extra in [[0, 3], [1, 4]] {
+        let mut e = FIG1.to_vec();
+        e.push(extra);
+        let r = analyze(5, 2, &e, None);
+        assert_eq!((r.rank, r.rigid, r.minimally_rigid), (7, true, true), "adding {extra:?}");
+        // The numeric answer agrees.
+        assert_eq!(generic_rank(5, 2, &e), 7);
+    }
+    assert_eq!(generic_rank(5, 2, &FIG1), 6);
+    let a = augment(5, 2, &FIG1, &Candidates::default());
+    assert_eq!(a.added.len(), 1);
+    assert!(a.complete);
+    let mut e = FIG1.to_vec();
+    e.extend(&a.added);
+    assert!(analyze(5, 2, &e, None).rigid);
+}
+
+#[test]
+fn k4_plus_pendant_has_2n_minus_3_edges_but_is_not_rigid() {
+    let mut e = complete(4);
+    e.push([3, 4]);
+    assert_eq!(e.len(), 2 * 5 - 3);
+    let r = analyze(5, 2, &e, None);
+    assert_eq!((r.rank, r.rigid, r.independent), (6, false, false));
+    assert_eq!(r.redundant_edges.len(), 1);
+    assert_eq!(r.rigid_components, Some(vec![vec![0, 1, 2, 3], vec![3, 4]]));
+}
+
+#[test]
+fn k33_is_minimally_rigid_in_the_plane() {
+    let e: Vec<[usize; 2]> = (0..3).flat_map(|i| (3..6).map(move |j| [i, j])).collect();
+    let r = analyze(6, 2, &e, None);
+    assert!(r.rigid && r.minimally_rigid && r.independent);
+    assert_eq!(r.rigid_components, Some(vec![(0..6).collect()]));
+}
+
+#[test]
+fn double_banana_counts_right_but_is_flexible_in_3d() {
+    // Poles 0 and 1 (not joined); each banana is K5 minus the pole edge.
+    let mut e = Vec::new();
+    for group in [[2, 3, 4], [5, 6, 7]] {
+        let verts = [0, 1, group[0], group[1], group[2]];
+        for a in 0..5 {
+            for b in a + 1..5 {
+                if (verts[a], verts[b]) != (0, 1) {
+                    e.push([verts[a], verts[b]]);
+                }
+            }
+        }
+    }
+    assert_eq!(e.len(), 3 * 8 - 6);
+    let r = analyze(8, 3, &e, None);
+    assert_eq!(r.method, Method::GenericNumericRank);
+    assert_eq!((r.rank, r.max_rank, r.rigid), (17, 18, false));
+    assert_eq!(generic_rank(8, 3, &e), 17);
+    // The pole edge is implied by either banana, so it cannot help; one
+    // edge across the bananas does.
+    let mut with_pole = e.clone();
+    with_pole.push([0, 1]);
+    assert_eq!(analyze(8, 3, &with_pole, None).rank, 17);
+    let a = augment(8, 3, &e, &Candidates::default());
+    assert!(a.complete);
+    assert_eq!(a.added.len(), 1);
+    assert!(a.added[0][0] >= 2 && a.added[0][1] >= 2, "{:?} joins the bananas", a.added);
+}
+
+/// Random Henneberg sequence in the plane: type I adds a vertex on two
+/// old ones; type II splits an edge (u, v) through a new vertex joined to
+/// u, v and a third vertex.
+fn henneberg_2d(n: usize, seed: u64) -> Vec<[usize; 2]> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut e = vec![[0, 1], [1, 2], [0, 2]];
+    for w in 3..n {
+        if rng.random_bool(0.5) {
+            let a = rng.random_range(0..w);
+            let mut b = rng.random_range(0..w - 1);
+            if b >= a {
+                b += 1;
+            }
+            e.push([a, w]);
+            e.push([b, w]);
+        } else {
+            let k = rng.random_range(0..e.len());
+            let [u, v] = e.swap_remove(k);
+            let mut x = rng.random_range(0..w);
+            while x == u || x == v {
+                x = rng.random_range(0..w);
+            }
+            e.extend([[u, w], [v, w], [x, w]]);
+        }
+    }
+    e
+}
+
+#[test]
+fn henneberg_constructions_are_minimally_rigid() {
+    for seed in 0..20 {
+        let n = 4 + (seed as usize % 30);
+        let e = henneberg_2d(n, seed);
+        let r = analyze(n, 2, &e, None);
+        assert!(r.minimally_rigid, "seed {seed}");
+        assert_eq!(numeric_rank(&rigidity_matrix(&generic_positions(n, 2, seed), &e)), 2 * n - 3);
+    }
+    // Type I in 3-D: each new vertex on three old ones.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut e = complete(4);
+    for w in 4..20 {
+        let mut picks: Vec<usize> = (0..w).collect();
+        for k in 0..3 {
+            let j = rng.random_range(k..w);
+            picks.swap(k, j);
+            e.push([picks[k], w]);
+        }
+    }
+    let r = analyze(20, 3, &e, None);
+    assert!(r.minimally_rigid);
+}
+
+#[test]
+fn small_frameworks_use_the_complete_graph_rank() {
+    assert_eq!(max_rank(1, 2), 0);
+    assert_eq!(max_rank(2, 2), 1);
+    assert_eq!(max_rank(3, 2), 3);
+    assert_eq!(max_rank(2, 3), 1);
+    assert_eq!(max_rank(3, 3), 3);
+    assert_eq!(max_rank(4, 3), 6);
+    assert_eq!(max_rank(5, 3), 9);
+    assert!(analyze(1, 2, &[], None).rigid);
+    assert!(analyze(2, 3, &[[0, 1]], None).rigid);
+    assert!(analyze(3, 3, &complete(3), None).minimally_rigid);
+    assert!(!analyze(3, 3, &[[0, 1], [1, 2]], None).rigid);
+}
+
+#[test]
+fn collinear_triangle_is_generically_but_not_infinitesimally_rigid() {
+    let tri = complete(3);
+    let line = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![2.0, 0.0]];
+    let r = analyze(3, 2, &tri, Some(&line));
+    assert!(r.rigid);
+    let at = r.at_positions.unwrap();
+    assert!(!at.infinitesimally_rigid);
+    assert_eq!(at.rank, 2);
+    assert!(at.rigidity_eigenvalue < 1e-20);
+    let general = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.3, 0.8]];
+    let at = analyze(3, 2, &tri, Some(&general)).at_positions.unwrap();
+    assert!(at.infinitesimally_rigid && at.rigidity_eigenvalue > 1e-3);
+}
+
+#[test]
+fn rigid_components_of_a_bowtie_and_the_fig1_graph() {
+    let bowtie = [[0, 1], [1, 2], [0, 2], [2, 3], [3, 4], [2, 4]];
+    let r = analyze(5, 2, &bowtie, None);
+    assert!(!r.rigid);
+    assert_eq!(r.rigid_components, Some(vec![vec![0, 1, 2], vec![2, 3, 4]]));
+    let r = analyze(5, 2, &FIG1, None);
+    assert_eq!(r.rigid_components, Some(vec![vec![0, 1], vec![0, 4], vec![1, 2, 3], vec![3, 4]]));
+}
+
+#[test]
+fn augmentation_respects_candidates_and_reports_unreachable() {
+    // Only [0, 2] offered: that alone completes the problem-set graph.
+    let only = [[0, 2]];
+    let a = augment(5, 2, &FIG1, &Candidates { edges: Some(&only), ..Default::default() });
+    assert!(a.complete);
+    // A candidate already present, or none useful: rigidity is unreachable, deficit 1.
+    let useless = [[0, 1]];
+    let a = augment(5, 2, &FIG1, &Candidates { edges: Some(&useless), ..Default::default() });
+    assert!(!a.complete && a.added.is_empty());
+    assert_eq!((a.rank_after, a.deficit), (6, 1));
+    // With positions and a range, the shortest independent pair wins.
+    let p = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![2.0, 0.5], vec![1.0, 1.0], vec![0.0, 1.2]];
+    let a = augment(5, 2, &FIG1, &Candidates { positions: Some(&p), max_length: Some(1.5), ..Default::default() });
+    assert_eq!(a.added, vec![[0, 3]]);
+    let a = augment(5, 2, &FIG1, &Candidates { positions: Some(&p), max_length: Some(1.0), ..Default::default() });
+    assert!(!a.complete);
+}
+
+#[test]
+fn rigidity_matrix_is_half_the_jacobian_of_squared_lengths_and_kills_trivial_motions() {
+    let p = generic_positions(6, 2, 3);
+    let e = complete(6);
+    let r = rigidity_matrix(&p, &e);
+    let h = 1e-6;
+    for (k, &[i, j]) in e.iter().enumerate() {
+        for c in 0..12 {
+            let len2 = |q: &[Vec<f64>]| q[i].iter().zip(&q[j]).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 2.0;
+            let (mut up, mut dn) = (p.clone(), p.clone());
+            up[c / 2][c % 2] += h;
+            dn[c / 2][c % 2] -= h;
+            let fd = (len2(&up) - len2(&dn)) / (2.0 * h);
+            assert!((fd - r[(k, c)]).abs() < 1e-8);
+        }
+    }
+    // Translations in x and y and the rotation (-y, x) are in the kernel.
+    let motions: [Vec<f64>; 3] = [
+        (0..12).map(|c| f64::from(u8::from(c % 2 == 0))).collect(),
+        (0..12).map(|c| f64::from(u8::from(c % 2 == 1))).collect(),
+        (0..12).map(|c| if c % 2 == 0 { -p[c / 2][1] } else { p[c / 2][0] }).collect(),
+    ];
+    for m in motions {
+        for k in 0..e.len() {
+            let rv: f64 = (0..12).map(|c| r[(k, c)] * m[c]).sum();
+            assert!(rv.abs() < 1e-14);
+        }
+    }
+}
+
+fn arb_graph(max_n: usize) -> impl Strategy<Value = (usize, Vec<[usize; 2]>)> {
+    (2usize..=max_n).prop_flat_map(|n| {
+        let pairs = complete(n);
+        let k = pairs.len();
+        (Just(n), proptest::sample::subsequence(pairs, 0..=k))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn pebble_game_rank_equals_generic_numeric_rank((n, e) in arb_graph(9)) {
+        let r = analyze(n, 2, &e, None);
+        prop_assert_eq!(r.rank, generic_rank(n, 2, &e));
+        prop_assert!(r.rank <= r.max_rank);
+        prop_assert_eq!(r.rank + r.redundant_edges.len(), e.len());
+    }
+
+    #[test]
+    fn generic_rank_3d_never_exceeds_max_rank((n, e) in arb_graph(8)) {
+        let r = analyze(n, 3, &e, None);
+        prop_assert!(r.rank <= r.max_rank);
+        prop_assert_eq!(r.rank, generic_rank(n, 3, &e));
+    }
+
+    #[test]
+    fn augmentation_is_rigid_and_minimum((n, e) in arb_graph(6)) {
+        let a = augment(n, 2, &e, &Candidates::default());
+        prop_assert!(a.complete, "every graph completes with all non-edges available");
+        let mut full = e.clone();
+        full.extend(&a.added);
+        prop_assert!(analyze(n, 2, &full, None).rigid);
+        // No smaller set works: brute force over subsets of non-edges of size |added| - 1.
+        let k = a.added.len();
+        if k > 0 {
+            let non: Vec<[usize; 2]> = complete(n).into_iter().filter(|x| !e.contains(x)).collect();
+            let mut any = false;
+            for mask in 0u32..(1 << non.len()) {
+                if mask.count_ones() as usize != k - 1 { continue; }
+                let mut g = PebbleGame::new(n);
+                let mut rank = 0;
+                for &[u, v] in e.iter().chain(non.iter().enumerate().filter(|(b, _)| mask >> b & 1 == 1).map(|(_, x)| x)) {
+                    rank += usize::from(g.add(u, v));
+                }
+                any |= rank == max_rank(n, 2);
+            }
+            prop_assert!(!any, "a set of {} edges suffices", k - 1);
+        }
+    }
+}
