@@ -104,6 +104,52 @@ paths:
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
+  /v1/graph/rigidity:
+    post:
+      operationId: graphRigidity
+      summary: Generic and infinitesimal rigidity, rigid components, and the fewest edges that make the graph rigid.
+      description: |
+        2-D (`dim: 2`): exact generic answers by the (2,3) pebble game
+        (`method: pebble_game`), with redundant edges (each dependent on the
+        edges before it, in input order) and rigid components. 3-D: rank of
+        the rigidity matrix at seeded generic positions (`method:
+        generic_numeric_rank`); no rigid components.
+
+        With `positions` (n x dim): the numeric rank there (singular values
+        above max(m, dn) eps sigma_max), infinitesimal rigidity, and the
+        rigidity eigenvalue (the (dn - max_rank + 1)-th smallest eigenvalue
+        of R^T R; d(d+1)/2 + 1-th when n > d).
+
+        `suggested_edges`: a minimum set of non-edges that makes the graph
+        rigid, chosen greedily by length when positions are given (shortest
+        first, optionally only within `max_length`), among `candidate_edges`
+        when given. Matroid greedy: minimum in count and in total length.
+        When the candidates cannot make it rigid, `augmentation.complete` is
+        false and `deficit` says how far the rank stays short.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/RigidityRequest'}
+            examples:
+              problem_set:
+                summary: The problem set's graph (not rigid; add 14 or 25)
+                externalValue: api/examples/rigidity_fig1.request.json
+      responses:
+        '200':
+          description: The analysis.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/RigidityResponse'}
+              examples:
+                problem_set:
+                  externalValue: api/examples/rigidity_fig1.response.json
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '504': {$ref: '#/components/responses/Timeout'}
   /healthz:
     get:
       operationId: healthz
@@ -224,13 +270,14 @@ components:
         version: {type: string}
         limits:
           type: object
-          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, max_body_bytes,
+          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_body_bytes,
                      solve_workers, max_pending, request_timeout_ms, body_timeout_ms]
           properties:
             max_nodes: {type: integer, minimum: 1}
             max_edges: {type: integer, minimum: 0}
             dense_max_nodes: {type: integer, minimum: 1}
             matrix_max_nodes: {type: integer, minimum: 1}
+            rigidity_dense_max_nodes: {type: integer, minimum: 1}
             max_body_bytes: {type: integer, minimum: 1}
             solve_workers: {type: integer, minimum: 1}
             max_pending: {type: integer, minimum: 1}
@@ -407,4 +454,62 @@ components:
           type: array
           items: {type: number}
         gradient: {$ref: '#/components/schemas/Lambda2Gradient'}
+      additionalProperties: false
+    RigidityRequest:
+      type: object
+      required: [n]
+      properties:
+        n: {type: integer, minimum: 1}
+        edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+          default: []
+        dim: {type: integer, enum: [2, 3], default: 2}
+        positions:
+          type: array
+          items: {$ref: '#/components/schemas/Point'}
+          description: n x dim; endpoints of an edge must not coincide. At most 1000 nodes.
+        candidate_edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+          description: Only these pairs may be suggested (default every non-edge; required above 2000 nodes unless positions and max_length are given).
+        max_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, description: 'Only pairs at most this far apart (needs positions).'}
+      additionalProperties: false
+    RigidityResponse:
+      type: object
+      required: [n, dim, rank, max_rank, rigid, infinitesimally_rigid, positions_rank, minimally_rigid, independent,
+                 redundant_edges, rigid_components, rigidity_eigenvalue, suggested_edges, augmentation, method]
+      properties:
+        n: {type: integer, minimum: 1}
+        dim: {type: integer, enum: [2, 3]}
+        rank: {type: integer, minimum: 0, description: Generic rank of the rigidity matrix.}
+        max_rank: {type: integer, minimum: 0, description: 'dn - d(d+1)/2, or n(n-1)/2 when n <= d + 1.'}
+        rigid: {type: boolean, description: Generically rigid.}
+        infinitesimally_rigid: {type: ['boolean', 'null'], description: At the given positions; null without.}
+        positions_rank: {type: ['integer', 'null'], minimum: 0}
+        minimally_rigid: {type: boolean}
+        independent: {type: boolean}
+        redundant_edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+        rigid_components:
+          type: ['array', 'null']
+          items:
+            type: array
+            items: {type: integer, minimum: 0}
+          description: 2-D only. Maximal rigid vertex sets, each edge in exactly one.
+        rigidity_eigenvalue: {type: ['number', 'null'], minimum: 0}
+        suggested_edges:
+          type: array
+          items: {$ref: '#/components/schemas/Edge'}
+        augmentation:
+          type: object
+          required: [complete, rank_after, deficit, candidates_considered]
+          properties:
+            complete: {type: boolean}
+            rank_after: {type: integer, minimum: 0}
+            deficit: {type: integer, minimum: 0}
+            candidates_considered: {type: integer, minimum: 0}
+          additionalProperties: false
+        method: {type: string, enum: [pebble_game, generic_numeric_rank]}
       additionalProperties: false

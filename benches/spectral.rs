@@ -26,9 +26,11 @@ fn dense_eigen(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("faer", n), &g, |b, g| {
             b.iter(|| dense::spectrum(black_box(g), true, &Deadline::never()).unwrap())
         });
-        group.bench_with_input(BenchmarkId::new("faer_values_plus_fiedler", n), &g, |b, g| {
-            b.iter(|| dense::spectrum(black_box(g), false, &Deadline::never()).unwrap())
-        });
+        group.bench_with_input(
+            BenchmarkId::new("faer_values_plus_fiedler", n),
+            &g,
+            |b, g| b.iter(|| dense::spectrum(black_box(g), false, &Deadline::never()).unwrap()),
+        );
         if n <= 1000 {
             let l = matrices::laplacian(&g);
             let m = nalgebra::DMatrix::from_fn(l.nrows(), l.ncols(), |i, j| l[(i, j)]);

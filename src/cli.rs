@@ -31,6 +31,8 @@ pub enum Command {
     },
     /// Print the spectrum of the graph in FILE (`-` for stdin), as POST /v1/graph/spectrum.
     Spectrum { file: PathBuf },
+    /// Print the rigidity analysis of the framework in FILE, as POST /v1/graph/rigidity.
+    Rigidity { file: PathBuf },
     /// Print the matrices of the graph in FILE (`-` for stdin), as POST /v1/graph/laplacian.
     Laplacian { file: PathBuf },
 }
@@ -56,6 +58,11 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             let req = api::extract::parse(body)?;
             let deadline = Deadline::after(config.request_timeout);
             to_json(&api::graph::spectrum_response(&config, req, &deadline)?)
+        }),
+        Command::Rigidity { file } => one_shot(&file, |body| {
+            let req = api::extract::parse(body)?;
+            let deadline = Deadline::after(config.request_timeout);
+            to_json(&api::rigidity::rigidity_response(&config, req, &deadline)?)
         }),
         Command::Laplacian { file } => one_shot(&file, |body| {
             let req = api::extract::parse(body)?;

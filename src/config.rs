@@ -19,6 +19,9 @@ pub struct Config {
     pub dense_max_nodes: usize,
     /// Largest graph `POST /v1/graph/laplacian` returns as dense matrices. Default 1000.
     pub matrix_max_nodes: usize,
+    /// Largest framework whose rigidity matrix is factored densely (rank at
+    /// given positions, and every 3-D question). Default 1000.
+    pub rigidity_dense_max_nodes: usize,
     /// Largest accepted request body. Default 32 MiB (`CONNCTL_MAX_BODY_BYTES`).
     pub max_body_bytes: usize,
     /// Concurrent CPU-bound solves. Default: the number of cores.
@@ -44,6 +47,7 @@ impl Default for Config {
             graph: GraphLimits::default(),
             dense_max_nodes: 2000,
             matrix_max_nodes: 1000,
+            rigidity_dense_max_nodes: 1000,
             max_body_bytes: 32 << 20,
             solve_workers: cores,
             max_pending: 64 * cores,

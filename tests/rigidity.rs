@@ -10,7 +10,9 @@ use rand::{Rng, SeedableRng};
 const FIG1: [[usize; 2]; 6] = [[0, 1], [1, 2], [2, 3], [1, 3], [3, 4], [0, 4]];
 
 fn complete(n: usize) -> Vec<[usize; 2]> {
-    (0..n).flat_map(|i| (i + 1..n).map(move |j| [i, j])).collect()
+    (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+        .collect()
 }
 
 #[test]
@@ -23,7 +25,11 @@ fn problem_set_graph_has_rank_6_and_14_or_25_make_it_rigid() {
         let mut e = FIG1.to_vec();
         e.push(extra);
         let r = analyze(5, 2, &e, None);
-        assert_eq!((r.rank, r.rigid, r.minimally_rigid), (7, true, true), "adding {extra:?}");
+        assert_eq!(
+            (r.rank, r.rigid, r.minimally_rigid),
+            (7, true, true),
+            "adding {extra:?}"
+        );
         // The numeric answer agrees.
         assert_eq!(generic_rank(5, 2, &e), 7);
     }
@@ -82,7 +88,11 @@ fn double_banana_counts_right_but_is_flexible_in_3d() {
     let a = augment(8, 3, &e, &Candidates::default());
     assert!(a.complete);
     assert_eq!(a.added.len(), 1);
-    assert!(a.added[0][0] >= 2 && a.added[0][1] >= 2, "{:?} joins the bananas", a.added);
+    assert!(
+        a.added[0][0] >= 2 && a.added[0][1] >= 2,
+        "{:?} joins the bananas",
+        a.added
+    );
 }
 
 /// Random Henneberg sequence in the plane: type I adds a vertex on two
@@ -120,7 +130,10 @@ fn henneberg_constructions_are_minimally_rigid() {
         let e = henneberg_2d(n, seed);
         let r = analyze(n, 2, &e, None);
         assert!(r.minimally_rigid, "seed {seed}");
-        assert_eq!(numeric_rank(&rigidity_matrix(&generic_positions(n, 2, seed), &e)), 2 * n - 3);
+        assert_eq!(
+            numeric_rank(&rigidity_matrix(&generic_positions(n, 2, seed), &e)),
+            2 * n - 3
+        );
     }
     // Type I in 3-D: each new vertex on three old ones.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
@@ -174,25 +187,68 @@ fn rigid_components_of_a_bowtie_and_the_fig1_graph() {
     assert!(!r.rigid);
     assert_eq!(r.rigid_components, Some(vec![vec![0, 1, 2], vec![2, 3, 4]]));
     let r = analyze(5, 2, &FIG1, None);
-    assert_eq!(r.rigid_components, Some(vec![vec![0, 1], vec![0, 4], vec![1, 2, 3], vec![3, 4]]));
+    assert_eq!(
+        r.rigid_components,
+        Some(vec![vec![0, 1], vec![0, 4], vec![1, 2, 3], vec![3, 4]])
+    );
 }
 
 #[test]
 fn augmentation_respects_candidates_and_reports_unreachable() {
     // Only [0, 2] offered: that alone completes the problem-set graph.
     let only = [[0, 2]];
-    let a = augment(5, 2, &FIG1, &Candidates { edges: Some(&only), ..Default::default() });
+    let a = augment(
+        5,
+        2,
+        &FIG1,
+        &Candidates {
+            edges: Some(&only),
+            ..Default::default()
+        },
+    );
     assert!(a.complete);
     // A candidate already present, or none useful: rigidity is unreachable, deficit 1.
     let useless = [[0, 1]];
-    let a = augment(5, 2, &FIG1, &Candidates { edges: Some(&useless), ..Default::default() });
+    let a = augment(
+        5,
+        2,
+        &FIG1,
+        &Candidates {
+            edges: Some(&useless),
+            ..Default::default()
+        },
+    );
     assert!(!a.complete && a.added.is_empty());
     assert_eq!((a.rank_after, a.deficit), (6, 1));
     // With positions and a range, the shortest independent pair wins.
-    let p = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![2.0, 0.5], vec![1.0, 1.0], vec![0.0, 1.2]];
-    let a = augment(5, 2, &FIG1, &Candidates { positions: Some(&p), max_length: Some(1.5), ..Default::default() });
+    let p = vec![
+        vec![0.0, 0.0],
+        vec![1.0, 0.0],
+        vec![2.0, 0.5],
+        vec![1.0, 1.0],
+        vec![0.0, 1.2],
+    ];
+    let a = augment(
+        5,
+        2,
+        &FIG1,
+        &Candidates {
+            positions: Some(&p),
+            max_length: Some(1.5),
+            ..Default::default()
+        },
+    );
     assert_eq!(a.added, vec![[0, 3]]);
-    let a = augment(5, 2, &FIG1, &Candidates { positions: Some(&p), max_length: Some(1.0), ..Default::default() });
+    let a = augment(
+        5,
+        2,
+        &FIG1,
+        &Candidates {
+            positions: Some(&p),
+            max_length: Some(1.0),
+            ..Default::default()
+        },
+    );
     assert!(!a.complete);
 }
 
@@ -204,7 +260,13 @@ fn rigidity_matrix_is_half_the_jacobian_of_squared_lengths_and_kills_trivial_mot
     let h = 1e-6;
     for (k, &[i, j]) in e.iter().enumerate() {
         for c in 0..12 {
-            let len2 = |q: &[Vec<f64>]| q[i].iter().zip(&q[j]).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 2.0;
+            let len2 = |q: &[Vec<f64>]| {
+                q[i].iter()
+                    .zip(&q[j])
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    / 2.0
+            };
             let (mut up, mut dn) = (p.clone(), p.clone());
             up[c / 2][c % 2] += h;
             dn[c / 2][c % 2] -= h;
@@ -216,7 +278,15 @@ fn rigidity_matrix_is_half_the_jacobian_of_squared_lengths_and_kills_trivial_mot
     let motions: [Vec<f64>; 3] = [
         (0..12).map(|c| f64::from(u8::from(c % 2 == 0))).collect(),
         (0..12).map(|c| f64::from(u8::from(c % 2 == 1))).collect(),
-        (0..12).map(|c| if c % 2 == 0 { -p[c / 2][1] } else { p[c / 2][0] }).collect(),
+        (0..12)
+            .map(|c| {
+                if c % 2 == 0 {
+                    -p[c / 2][1]
+                } else {
+                    p[c / 2][0]
+                }
+            })
+            .collect(),
     ];
     for m in motions {
         for k in 0..e.len() {

@@ -13,7 +13,10 @@ fn rgg(n: usize, avg_degree: f64, seed: u64) -> Graph {
 fn sparse_matches_dense_on_random_geometric_graphs() {
     for seed in 0..4 {
         let g = rgg(400, 10.0, seed);
-        let d = dense::spectrum(&g, true, &Deadline::never()).unwrap().fiedler.unwrap();
+        let d = dense::spectrum(&g, true, &Deadline::never())
+            .unwrap()
+            .fiedler
+            .unwrap();
         let s = sparse::lanczos_fiedler(&g, &Deadline::never()).unwrap();
         assert!(
             (d.lambda2 - s.lambda2).abs() <= 1e-10 * d.lambda2.max(1e-3),
@@ -71,4 +74,30 @@ fn expired_deadline_stops_lanczos() {
         sparse::lanczos_fiedler(&g, &past),
         Err(SpectralError::TimedOut)
     );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+
+    /// Lanczos on random connected weighted graphs: the same lambda_2 as the
+    /// dense solver and a residual within its documented tolerance.
+    #[test]
+    fn lanczos_matches_dense_on_random_weighted_graphs(seed in 0u64..1000, n in 2usize..60) {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        // A random spanning tree keeps it connected; extra edges at random.
+        let mut edges: Vec<[usize; 2]> = (1..n).map(|v| [rng.random_range(0..v), v]).collect();
+        for _ in 0..n {
+            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+            if a != b && !edges.contains(&[a.min(b), a.max(b)]) {
+                edges.push([a.min(b), a.max(b)]);
+            }
+        }
+        let w: Vec<f64> = edges.iter().map(|_| rng.random_range(0.1..5.0)).collect();
+        let g = Graph::new(n, edges, Some(w), false, &GraphLimits::default()).unwrap();
+        let d = dense::spectrum(&g, true, &Deadline::never()).unwrap().fiedler.unwrap();
+        let s = sparse::lanczos_fiedler(&g, &Deadline::never()).unwrap();
+        proptest::prop_assert!((d.lambda2 - s.lambda2).abs() <= 1e-9 * (1.0 + d.lambda2));
+        proptest::prop_assert!(s.residual <= sparse::RESIDUAL_TOL * 2.0 * g.max_degree());
+    }
 }

@@ -64,6 +64,16 @@ pub fn parse<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
             let out_of_range = inner.to_string().starts_with("number out of range");
             if inner.classify() == serde_json::error::Category::Data || out_of_range {
                 let detail = strip_position(&inner.to_string());
+                // serde reports a missing field at its parent; point at the field.
+                let missing = detail
+                    .strip_prefix("missing field `")
+                    .and_then(|rest| rest.split('`').next());
+                let pointer = match missing {
+                    Some(name) => {
+                        format!("{pointer}/{}", name.replace('~', "~0").replace('/', "~1"))
+                    }
+                    None => pointer,
+                };
                 Err(ApiError::invalid(pointer, detail))
             } else {
                 Err(ApiError::MalformedJson(format!(

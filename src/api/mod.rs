@@ -5,6 +5,7 @@
 //! - [`budget`]: the global solve budget (503 + Retry-After) and time budget (504);
 //! - [`graph_input`]: a graph as requests spell it, validated into [`crate::graph::Graph`];
 //! - [`graph`]: the laplacian and spectrum resources;
+//! - [`rigidity`]: the rigidity resource;
 //! - [`ops`]: health, readiness, version, metrics, the OpenAPI document;
 //! - [`metrics`]: Prometheus instrumentation.
 //!
@@ -18,6 +19,7 @@ pub mod graph;
 pub mod graph_input;
 pub mod metrics;
 pub mod ops;
+pub mod rigidity;
 
 use std::future::Future;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -67,6 +69,7 @@ pub fn router(state: AppState) -> Router {
     Router::new()
         .route("/v1/graph/laplacian", post(graph::laplacian))
         .route("/v1/graph/spectrum", post(graph::spectrum))
+        .route("/v1/graph/rigidity", post(rigidity::rigidity))
         .route("/healthz", get(ops::healthz))
         .route("/readyz", get(ops::readyz))
         .route("/version", get(ops::version))

@@ -35,6 +35,7 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
             "max_edges": c.graph.max_edges,
             "dense_max_nodes": c.dense_max_nodes,
             "matrix_max_nodes": c.matrix_max_nodes,
+            "rigidity_dense_max_nodes": c.rigidity_dense_max_nodes,
             "max_body_bytes": c.max_body_bytes,
             "solve_workers": c.solve_workers,
             "max_pending": c.max_pending,

@@ -8,6 +8,7 @@
 use std::cmp::Ordering;
 
 use super::{matrix, max_rank, pebble::PebbleGame};
+use crate::deadline::Deadline;
 
 /// Which non-edges may be added, and how they are ranked.
 #[derive(Debug, Clone, Default)]
@@ -37,13 +38,33 @@ pub struct Augmentation {
 
 /// Greedy augmentation of the graph (n nodes, `edges`) in dimension d.
 pub fn augment(n: usize, d: usize, edges: &[[usize; 2]], cand: &Candidates) -> Augmentation {
-    let present: std::collections::HashSet<[usize; 2]> = edges.iter().map(|&[i, j]| [i.min(j), i.max(j)]).collect();
+    augment_until(n, d, edges, cand, &Deadline::never()).expect("no deadline")
+}
+
+/// [`augment`] that gives up (None) when `deadline` passes.
+pub fn augment_until(
+    n: usize,
+    d: usize,
+    edges: &[[usize; 2]],
+    cand: &Candidates,
+    deadline: &Deadline,
+) -> Option<Augmentation> {
+    let present: std::collections::HashSet<[usize; 2]> =
+        edges.iter().map(|&[i, j]| [i.min(j), i.max(j)]).collect();
     let length = |[i, j]: [usize; 2]| -> Option<f64> {
-        cand.positions.map(|p| p[i].iter().zip(&p[j]).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+        cand.positions.map(|p| {
+            p[i].iter()
+                .zip(&p[j])
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
     };
     let mut pool: Vec<[usize; 2]> = match cand.edges {
         Some(list) => list.iter().map(|&[i, j]| [i.min(j), i.max(j)]).collect(),
-        None => (0..n).flat_map(|i| (i + 1..n).map(move |j| [i, j])).collect(),
+        None => (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+            .collect(),
     };
     pool.retain(|e| !present.contains(e));
     pool.sort_unstable();
@@ -51,8 +72,15 @@ pub fn augment(n: usize, d: usize, edges: &[[usize; 2]], cand: &Candidates) -> A
     if let Some(r) = cand.max_length {
         pool.retain(|&e| length(e).is_none_or(|l| l <= r));
     }
-    let mut keyed: Vec<(f64, [usize; 2])> = pool.into_iter().map(|e| (length(e).unwrap_or(0.0), e)).collect();
-    keyed.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal).then(a.1.cmp(&b.1)));
+    let mut keyed: Vec<(f64, [usize; 2])> = pool
+        .into_iter()
+        .map(|e| (length(e).unwrap_or(0.0), e))
+        .collect();
+    keyed.sort_by(|a, b| {
+        a.0.partial_cmp(&b.0)
+            .unwrap_or(Ordering::Equal)
+            .then(a.1.cmp(&b.1))
+    });
     let target = max_rank(n, d);
     let candidates = keyed.len();
     let mut added = Vec::new();
@@ -61,9 +89,12 @@ pub fn augment(n: usize, d: usize, edges: &[[usize; 2]], cand: &Candidates) -> A
         for &[u, v] in edges {
             game.add(u, v);
         }
-        for &(_, [u, v]) in &keyed {
+        for (k, &(_, [u, v])) in keyed.iter().enumerate() {
             if game.rank() == target {
                 break;
+            }
+            if k % 1024 == 1023 && deadline.expired() {
+                return None;
             }
             if game.add(u, v) {
                 added.push([u, v]);
@@ -76,9 +107,12 @@ pub fn augment(n: usize, d: usize, edges: &[[usize; 2]], cand: &Candidates) -> A
         for &e in edges {
             basis.try_add(&rigidity_row(&p, e));
         }
-        for &(_, e) in &keyed {
+        for (k, &(_, e)) in keyed.iter().enumerate() {
             if basis.rank() == target {
                 break;
+            }
+            if k % 64 == 63 && deadline.expired() {
+                return None;
             }
             if basis.try_add(&rigidity_row(&p, e)) {
                 added.push(e);
@@ -86,13 +120,13 @@ pub fn augment(n: usize, d: usize, edges: &[[usize; 2]], cand: &Candidates) -> A
         }
         basis.rank()
     };
-    Augmentation {
+    Some(Augmentation {
         added,
         complete: rank_after == target,
         rank_after,
         deficit: target - rank_after,
         candidates,
-    }
+    })
 }
 
 /// The rigidity-matrix row of edge (i, j) at positions p.
@@ -121,7 +155,10 @@ pub const INDEPENDENCE_TOL: f64 = 1e-9;
 
 impl RowBasis {
     pub fn new(dim: usize) -> Self {
-        Self { dim, rows: Vec::new() }
+        Self {
+            dim,
+            rows: Vec::new(),
+        }
     }
 
     pub fn rank(&self) -> usize {

@@ -83,7 +83,12 @@ pub const GENERIC_DRAWS: u64 = 2;
 /// Generic rank of the rigidity matrix of `edges` on n nodes in dimension d.
 pub fn generic_rank(n: usize, d: usize, edges: &[[usize; 2]]) -> usize {
     (0..GENERIC_DRAWS)
-        .map(|seed| numeric_rank(&rigidity_matrix(&generic_positions(n, d, 0x7219 + seed), edges)))
+        .map(|seed| {
+            numeric_rank(&rigidity_matrix(
+                &generic_positions(n, d, 0x7219 + seed),
+                edges,
+            ))
+        })
         .max()
         .unwrap_or(0)
 }

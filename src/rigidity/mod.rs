@@ -77,7 +77,12 @@ pub struct AtPositions {
 
 /// Checks edges (in range, no self loops or duplicates) and positions
 /// (n x d, distinct endpoints on every edge).
-pub fn validate(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec<f64>]>) -> Result<(), Invalids> {
+pub fn validate(
+    n: usize,
+    d: usize,
+    edges: &[[usize; 2]],
+    positions: Option<&[Vec<f64>]>,
+) -> Result<(), Invalids> {
     let mut errs = Invalids::default();
     if !(2..=3).contains(&d) {
         errs.push("/dim", format!("must be 2 or 3, got {d}"));
@@ -90,11 +95,17 @@ pub fn validate(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Ve
     crate::graph::Graph::new(n, edges.to_vec(), None, false, &unlimited)?;
     if let Some(p) = positions {
         if p.len() != n {
-            errs.push("/positions", format!("has {} rows, expected n = {n}", p.len()));
+            errs.push(
+                "/positions",
+                format!("has {} rows, expected n = {n}", p.len()),
+            );
         }
         for (i, row) in p.iter().enumerate() {
             if row.len() != d {
-                errs.push(format!("/positions/{i}"), format!("has {} coordinates, expected dim = {d}", row.len()));
+                errs.push(
+                    format!("/positions/{i}"),
+                    format!("has {} coordinates, expected dim = {d}", row.len()),
+                );
             }
         }
         if !errs.is_empty() {
@@ -102,7 +113,12 @@ pub fn validate(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Ve
         }
         for (k, &[i, j]) in edges.iter().enumerate() {
             if p[i] == p[j] {
-                errs.push(format!("/edges/{k}"), format!("nodes {i} and {j} are at the same position: the edge has no direction"));
+                errs.push(
+                    format!("/edges/{k}"),
+                    format!(
+                        "nodes {i} and {j} are at the same position: the edge has no direction"
+                    ),
+                );
             }
         }
     }
@@ -114,7 +130,11 @@ pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec
     let max = max_rank(n, d);
     let (rank, redundant, components, method) = if d == 2 {
         let mut game = pebble::PebbleGame::new(n);
-        let redundant: Vec<[usize; 2]> = edges.iter().copied().filter(|&[u, v]| !game.add(u, v)).collect();
+        let redundant: Vec<[usize; 2]> = edges
+            .iter()
+            .copied()
+            .filter(|&[u, v]| !game.add(u, v))
+            .collect();
         let comps = game.rigid_components(edges);
         (game.rank(), redundant, Some(comps), Method::PebbleGame)
     } else {

@@ -151,7 +151,13 @@ impl PebbleGame {
         let n = self.pebbles.len();
         let mut comp_of_pair = std::collections::HashSet::new();
         let mut out = Vec::new();
-        let mut scratch = Scratch { tmp: vec![0; n], par: vec![usize::MAX; n], floppy: vec![0; n], tick: 0, mark: 0 };
+        let mut scratch = Scratch {
+            tmp: vec![0; n],
+            par: vec![usize::MAX; n],
+            floppy: vec![0; n],
+            tick: 0,
+            mark: 0,
+        };
         let mut in_comp = vec![usize::MAX; n];
         for (idx, &[u, v]) in edges.iter().enumerate() {
             let key = (u.min(v), u.max(v));

@@ -23,7 +23,7 @@ pub fn spectrum(
         let (re, im, vecs) = general(&l, want_vectors)?;
         (re, im, vecs, None)
     } else {
-        let (values, u) = if want_vectors {
+        let (values, u) = if want_vectors || g.n() <= FULL_BELOW {
             let evd = l
                 .self_adjoint_eigen(Side::Lower)
                 .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
@@ -50,7 +50,7 @@ pub fn spectrum(
             f.multiplicity = Some(count);
             Some(f)
         };
-        let vectors = u.map(|u| Eigenvectors {
+        let vectors = u.filter(|_| want_vectors).map(|u| Eigenvectors {
             re: matrices::to_rows(&u),
             im: None,
         });
@@ -85,6 +85,11 @@ pub fn spectrum(
         roots: comb.roots,
     })
 }
+
+/// Below this size the full decomposition costs under a few milliseconds
+/// and gives a Fiedler vector with a residual at rounding level, so the
+/// eigenvalues-only shortcut is not worth its 1e-10 Lanczos tolerance.
+const FULL_BELOW: usize = 256;
 
 /// The Fiedler pair of a connected graph. With all eigenvectors at hand it
 /// is column 1; otherwise (eigenvalues only, about half the cost of a full

@@ -1,0 +1,214 @@
+//! `POST /v1/graph/rigidity`: generic and infinitesimal rigidity, and which edges to add.
+
+use axum::extract::State;
+use axum::Json;
+use serde::{Deserialize, Serialize};
+
+use super::error::ApiError;
+use super::extract::JsonBody;
+use super::graph_input::{check_positions, edges_of, EdgeWire, MAX_COORD};
+use super::AppState;
+use crate::config::Config;
+use crate::deadline::Deadline;
+use crate::graph::builders::grid_pairs;
+use crate::rigidity::{self, augment};
+use crate::validate::{check_finite, Invalids};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidityRequest {
+    pub n: usize,
+    #[serde(default)]
+    pub edges: Vec<EdgeWire>,
+    #[serde(default = "two")]
+    pub dim: usize,
+    pub positions: Option<Vec<Vec<f64>>>,
+    pub candidate_edges: Option<Vec<EdgeWire>>,
+    pub max_length: Option<f64>,
+}
+
+fn two() -> usize {
+    2
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct AugmentationWire {
+    /// True when the graph plus `suggested_edges` is rigid.
+    pub complete: bool,
+    pub rank_after: usize,
+    /// How far the rank stays short of `max_rank` after adding.
+    pub deficit: usize,
+    pub candidates_considered: usize,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RigidityResponse {
+    pub n: usize,
+    pub dim: usize,
+    pub rank: usize,
+    pub max_rank: usize,
+    pub rigid: bool,
+    pub infinitesimally_rigid: Option<bool>,
+    pub positions_rank: Option<usize>,
+    pub minimally_rigid: bool,
+    pub independent: bool,
+    pub redundant_edges: Vec<[usize; 2]>,
+    pub rigid_components: Option<Vec<Vec<usize>>>,
+    pub rigidity_eigenvalue: Option<f64>,
+    pub suggested_edges: Vec<[usize; 2]>,
+    pub augmentation: AugmentationWire,
+    pub method: &'static str,
+}
+
+pub async fn rigidity(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<RigidityRequest>,
+) -> Result<Json<RigidityResponse>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    let res = state
+        .budget
+        .run(budget, move |deadline| {
+            rigidity_response(&config, req, &deadline)
+        })
+        .await?;
+    Ok(Json(res))
+}
+
+/// Above this many nodes, all non-edges are too many to rank as candidates.
+pub const MAX_ALL_PAIRS_NODES: usize = 2000;
+
+/// The rigidity endpoint without HTTP (also the CLI's `rigidity`).
+pub fn rigidity_response(
+    config: &Config,
+    req: RigidityRequest,
+    deadline: &Deadline,
+) -> Result<RigidityResponse, ApiError> {
+    let (n, d) = (req.n, req.dim);
+    let edges = edges_of(Some(req.edges)).unwrap_or_default();
+    check_limits(config, n, d, edges.len(), req.positions.is_some())?;
+    if let Some(p) = &req.positions {
+        check_positions("/positions", p, Some(d))?;
+    }
+    rigidity::validate(n, d, &edges, req.positions.as_deref())?;
+    let candidates = edges_of(req.candidate_edges);
+    if let Some(c) = &candidates {
+        let mut errs = Invalids::default();
+        for (k, &[i, j]) in c.iter().enumerate() {
+            if i >= n || j >= n || i == j {
+                errs.push(
+                    format!("/candidate_edges/{k}"),
+                    format!("[{i}, {j}] is not a pair of distinct nodes in 0..{n}"),
+                );
+            }
+        }
+        errs.into_result()?;
+    }
+    if let Some(r) = req.max_length {
+        let mut errs = Invalids::default();
+        check_finite(&mut errs, || "/max_length".into(), r, MAX_COORD);
+        if r <= 0.0 {
+            errs.push("/max_length", format!("must be positive, got {r}"));
+        }
+        if req.positions.is_none() {
+            errs.push("/max_length", "needs `positions` to measure lengths");
+        }
+        errs.into_result()?;
+    }
+    let report = rigidity::analyze(n, d, &edges, req.positions.as_deref());
+    let aug = if report.rigid {
+        augment::Augmentation {
+            added: Vec::new(),
+            complete: true,
+            rank_after: report.rank,
+            deficit: 0,
+            candidates: 0,
+        }
+    } else {
+        // Within range, candidates come from the spatial grid instead of all pairs.
+        let ranged: Option<Vec<[usize; 2]>> = match (&candidates, &req.positions, req.max_length) {
+            (None, Some(p), Some(r)) => Some(
+                grid_pairs(p, r, config.graph.max_edges)?
+                    .into_iter()
+                    .map(|(i, j, _)| [i, j])
+                    .collect(),
+            ),
+            _ => None,
+        };
+        if candidates.is_none() && ranged.is_none() && n > MAX_ALL_PAIRS_NODES {
+            return Err(ApiError::invalid(
+                "/candidate_edges",
+                format!("a graph above {MAX_ALL_PAIRS_NODES} nodes has too many non-edges to search: give `candidate_edges`, or `positions` with `max_length`"),
+            ));
+        }
+        let cand = augment::Candidates {
+            edges: candidates.as_deref().or(ranged.as_deref()),
+            positions: req.positions.as_deref(),
+            max_length: req.max_length,
+        };
+        augment::augment_until(n, d, &edges, &cand, deadline)
+            .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?
+    };
+    let at = report.at_positions.as_ref();
+    Ok(RigidityResponse {
+        n,
+        dim: d,
+        rank: report.rank,
+        max_rank: report.max_rank,
+        rigid: report.rigid,
+        infinitesimally_rigid: at.map(|a| a.infinitesimally_rigid),
+        positions_rank: at.map(|a| a.rank),
+        minimally_rigid: report.minimally_rigid,
+        independent: report.independent,
+        redundant_edges: report.redundant_edges,
+        rigid_components: report.rigid_components,
+        rigidity_eigenvalue: at.map(|a| a.rigidity_eigenvalue).filter(|x| x.is_finite()),
+        suggested_edges: aug.added,
+        augmentation: AugmentationWire {
+            complete: aug.complete,
+            rank_after: aug.rank_after,
+            deficit: aug.deficit,
+            candidates_considered: aug.candidates,
+        },
+        method: report.method.name(),
+    })
+}
+
+/// Size limits: dense SVDs at positions, and the 3-D row basis, are cubic.
+fn check_limits(
+    config: &Config,
+    n: usize,
+    d: usize,
+    m: usize,
+    positions: bool,
+) -> Result<(), ApiError> {
+    let mut errs = Invalids::default();
+    if !(2..=3).contains(&d) {
+        errs.push("/dim", format!("must be 2 or 3, got {d}"));
+    }
+    if n == 0 {
+        errs.push("/n", "a graph needs at least one node");
+    }
+    if n > config.graph.max_nodes {
+        errs.push(
+            "/n",
+            format!("{n} nodes exceed the limit of {}", config.graph.max_nodes),
+        );
+    }
+    if m > config.graph.max_edges {
+        errs.push(
+            "/edges",
+            format!("{m} edges exceed the limit of {}", config.graph.max_edges),
+        );
+    }
+    if (positions || d == 3) && n > config.rigidity_dense_max_nodes {
+        errs.push(
+            "/n",
+            format!(
+                "rank at positions and 3-D rigidity are computed densely for at most {} nodes",
+                config.rigidity_dense_max_nodes
+            ),
+        );
+    }
+    errs.into_result().map_err(Into::into)
+}
