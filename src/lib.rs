@@ -24,6 +24,7 @@ pub mod cli;
 pub mod config;
 pub mod deadline;
 pub mod graph;
+pub mod optimize;
 pub mod rigidity;
 pub mod spectral;
 pub mod validate;

@@ -13,6 +13,7 @@
 pub mod builders;
 pub mod components;
 pub mod matrices;
+pub mod ordering;
 
 use std::collections::HashSet;
 

@@ -19,6 +19,10 @@ pub struct PebbleGame {
     epoch: u32,
     parent: Vec<usize>,
     accepted: usize,
+    /// Label of a rigid (Laman-tight) region each vertex was last found in;
+    /// an edge with both ends in one region is redundant without a search.
+    region: Vec<u32>,
+    regions: u32,
 }
 
 impl PebbleGame {
@@ -31,6 +35,8 @@ impl PebbleGame {
             epoch: 0,
             parent: vec![usize::MAX; n],
             accepted: 0,
+            region: vec![0; n],
+            regions: 0,
         }
     }
 
@@ -56,9 +62,40 @@ impl PebbleGame {
     /// Whether {u, v} would be independent, gathering 4 pebbles on u and v.
     /// Rearranges pebbles (a valid state either way) but adds nothing.
     pub fn independent(&mut self, u: usize, v: usize) -> bool {
+        if self.region[u] != 0 && self.region[u] == self.region[v] {
+            return false;
+        }
         while self.pebbles[u] < 2 && self.fetch(u, &[v]) {}
         while self.pebbles[v] < 2 && self.fetch(v, &[u]) {}
-        self.pebbles[u] + self.pebbles[v] == 4
+        if self.pebbles[u] + self.pebbles[v] == 4 {
+            return true;
+        }
+        self.label_closure(u, v);
+        false
+    }
+
+    /// After a failed gathering, the directed closure of {u, v} holds exactly
+    /// 3 free pebbles, so it spans 2k - 3 independent edges: it is rigid, and
+    /// stays rigid as edges are added. Label it (overwriting older labels
+    /// keeps this sound: every label ever given names a rigid set).
+    fn label_closure(&mut self, u: usize, v: usize) {
+        self.regions += 1;
+        let id = self.regions;
+        self.next_epoch();
+        let e = self.epoch;
+        let mut stack = vec![u, v];
+        self.stamp[u] = e;
+        self.stamp[v] = e;
+        while let Some(x) = stack.pop() {
+            self.region[x] = id;
+            for k in 0..self.out[x].len() {
+                let y = self.out[x][k];
+                if self.stamp[y] != e {
+                    self.stamp[y] = e;
+                    stack.push(y);
+                }
+            }
+        }
     }
 
     /// Moves one free pebble to `root` along a directed path avoiding `pinned`;

@@ -1,0 +1,76 @@
+//! Reverse Cuthill-McKee: a node order with small bandwidth, so matrices
+//! indexed by nodes (the edge-weight SDP's PSD block) are banded and their
+//! chordal decomposition has small cliques.
+
+use super::Graph;
+
+/// `pos[i]` is node i's place in the order; components follow each other.
+pub fn reverse_cuthill_mckee(g: &Graph) -> Vec<usize> {
+    let n = g.n();
+    let mut adj = vec![Vec::new(); n];
+    for &[i, j] in g.edges() {
+        adj[i].push(j);
+        adj[j].push(i);
+    }
+    let deg: Vec<usize> = adj.iter().map(Vec::len).collect();
+    for a in &mut adj {
+        a.sort_by_key(|&v| (deg[v], v));
+    }
+    let mut order = Vec::with_capacity(n);
+    let mut seen = vec![false; n];
+    let mut starts: Vec<usize> = (0..n).collect();
+    starts.sort_by_key(|&v| (deg[v], v));
+    for s in starts {
+        if seen[s] {
+            continue;
+        }
+        seen[s] = true;
+        let first = order.len();
+        order.push(s);
+        let mut head = first;
+        while head < order.len() {
+            let x = order[head];
+            head += 1;
+            for &y in &adj[x] {
+                if !seen[y] {
+                    seen[y] = true;
+                    order.push(y);
+                }
+            }
+        }
+    }
+    order.reverse();
+    let mut pos = vec![0; n];
+    for (k, &v) in order.iter().enumerate() {
+        pos[v] = k;
+    }
+    pos
+}
+
+/// max |pos[i] - pos[j]| over edges.
+pub fn bandwidth(g: &Graph, pos: &[usize]) -> usize {
+    g.edges()
+        .iter()
+        .map(|&[i, j]| pos[i].abs_diff(pos[j]))
+        .max()
+        .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::builders;
+
+    #[test]
+    fn rcm_is_a_permutation_that_shrinks_a_scrambled_path() {
+        let n = 50;
+        let perm: Vec<usize> = (0..n).map(|i| (i * 17) % n).collect();
+        let g = builders::path(n).permuted(&perm);
+        let pos = reverse_cuthill_mckee(&g);
+        let mut sorted = pos.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..n).collect::<Vec<_>>());
+        assert!(bandwidth(&g, &(0..n).collect::<Vec<_>>()) > 10);
+        assert_eq!(bandwidth(&g, &pos), 1);
+    }
+}

@@ -1,0 +1,119 @@
+//! Convex programs solved with clarabel.
+//!
+//! - [`safe_velocity`]: the barrier-certificate QP (collision, obstacle,
+//!   workspace and connectivity constraints, second-order-cone speed limit),
+//!   with a slack-relaxed fallback when the hard problem is infeasible;
+//! - [`edge_weights`]: lambda_2-maximising edge weights (Boyd 2006) as an SDP
+//!   on a banded basis of the complement of 1;
+//! - [`csc`]: a small column-major builder for clarabel's sparse matrices.
+//!
+//! How a solve ended is data ([`SolveStatus`]), never an error: callers get
+//! the status, iterations and times of every solve they asked for.
+
+pub mod csc;
+pub mod edge_weights;
+pub mod safe_velocity;
+
+use std::time::Duration;
+
+use clarabel::solver::SolverStatus;
+
+/// Solver settings shared by every program; defaults suit control loops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Absolute duality-gap tolerance (clarabel's `tol_gap_abs`). Default 1e-8.
+    pub eps_abs: f64,
+    /// Relative gap and feasibility tolerance (`tol_gap_rel`, `tol_feas`). Default 1e-8.
+    pub eps_rel: f64,
+    /// Interior-point iteration limit. Default 200.
+    pub max_iter: u32,
+    /// Wall-clock limit passed to clarabel; `None` is unbounded.
+    pub time_limit: Option<Duration>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            eps_abs: 1e-8,
+            eps_rel: 1e-8,
+            max_iter: 200,
+            time_limit: None,
+        }
+    }
+}
+
+impl Settings {
+    pub(crate) fn clarabel(&self) -> clarabel::solver::DefaultSettings<f64> {
+        let mut s = clarabel::solver::DefaultSettings::<f64> {
+            verbose: false,
+            tol_gap_abs: self.eps_abs,
+            tol_gap_rel: self.eps_rel,
+            tol_feas: self.eps_rel,
+            max_iter: self.max_iter,
+            ..Default::default()
+        };
+        if let Some(t) = self.time_limit {
+            s.time_limit = t.as_secs_f64().max(1e-6);
+        }
+        s
+    }
+}
+
+/// How a solve ended (the API's `status` strings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveStatus {
+    Solved,
+    SolvedInaccurate,
+    /// The hard problem is infeasible; the answer solves the slack relaxation.
+    InfeasibleRelaxed,
+    Infeasible,
+    MaxIterations,
+    MaxTime,
+    NumericalError,
+}
+
+impl SolveStatus {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Solved => "solved",
+            Self::SolvedInaccurate => "solved_inaccurate",
+            Self::InfeasibleRelaxed => "infeasible_relaxed",
+            Self::Infeasible => "infeasible",
+            Self::MaxIterations => "max_iterations",
+            Self::MaxTime => "max_time",
+            Self::NumericalError => "numerical_error",
+        }
+    }
+
+    /// Whether the primal solution is usable as an answer.
+    pub fn has_solution(self) -> bool {
+        matches!(
+            self,
+            Self::Solved | Self::SolvedInaccurate | Self::InfeasibleRelaxed
+        )
+    }
+
+    pub(crate) fn from_clarabel(s: SolverStatus) -> Self {
+        match s {
+            SolverStatus::Solved => Self::Solved,
+            SolverStatus::AlmostSolved => Self::SolvedInaccurate,
+            SolverStatus::PrimalInfeasible
+            | SolverStatus::AlmostPrimalInfeasible
+            | SolverStatus::DualInfeasible
+            | SolverStatus::AlmostDualInfeasible => Self::Infeasible,
+            SolverStatus::MaxIterations => Self::MaxIterations,
+            SolverStatus::MaxTime => Self::MaxTime,
+            _ => Self::NumericalError,
+        }
+    }
+}
+
+/// Facts about one clarabel run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunInfo {
+    pub status: SolveStatus,
+    pub iterations: u32,
+    pub solve_time: Duration,
+    pub objective: f64,
+    pub objective_dual: f64,
+}
