@@ -150,6 +150,81 @@ paths:
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
+  /v1/control/safe-velocity:
+    post:
+      operationId: safeVelocity
+      summary: Minimally invasive safe velocities (barrier-certificate QP on clarabel).
+      description: |
+        minimise ||u - nominal||^2 subject to control-barrier rows
+        `a^T u <= gamma alpha(h)`, alpha(h) = h (`linear`) or h^3 (`cubic`):
+        pairs (h = ||x_ij||^2 - D_s^2), circular obstacles (h = ||x_i - c||^2 -
+        (r + D_s/2)^2: agents are discs of radius D_s/2, the Robotarium's rule
+        for walls; its point obstacles use a margin of D_s), workspace walls,
+        kept edges (h = R^2 - ||x_ij||^2) and the global lambda_2 barrier on
+        smooth proximity weights with range R; speeds ||u_i|| <= u_max as a
+        second-order cone (`euclidean`) or |u_ik| <= u_max (`box`).
+        Rows the speed limit already implies are dropped (pairs found with a
+        spatial grid); the optimum is unchanged.
+
+        When the hard problem is infeasible, the response solves a relaxation
+        with a penalised slack on every barrier row (`status:
+        infeasible_relaxed`) and lists each relaxed row with its slack; the
+        speed limit is never relaxed. `controls` is null only when no usable
+        solution exists (see `status`). Defaults are the Robotarium's: cubic
+        barrier, gamma = 100, D_s = 0.15 m.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/SafeVelocityRequest'}
+            examples:
+              head_on:
+                summary: Two robots driving at each other, with an obstacle
+                externalValue: api/examples/safe_velocity_head_on.request.json
+      responses:
+        '200':
+          description: The solve (its `status` says how it ended).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/SafeVelocityResponse'}
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '504': {$ref: '#/components/responses/Timeout'}
+  /v1/optimize/edge-weights:
+    post:
+      operationId: edgeWeights
+      summary: Edge weights maximising lambda_2 under a budget (SDP on clarabel).
+      description: |
+        maximise t subject to Q^T (L(w) - t I) Q PSD, 1^T w = budget (or
+        c^T w <= budget with `costs`), 0 <= w <= max_weight. Q is a banded basis
+        of the complement of 1 along a reverse Cuthill-McKee order, so the PSD
+        block is banded (`bandwidth`) and clarabel's chordal decomposition
+        applies. `lambda2_check` is lambda_2 of L(w) from the spectral module;
+        it agrees with `lambda2` to the solver tolerance. At most 300 nodes.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/EdgeWeightsRequest'}
+            examples:
+              k5:
+                summary: K5 with unit budget (optimum 0.5, all weights 0.1)
+                externalValue: api/examples/edge_weights_k5.request.json
+      responses:
+        '200':
+          description: The solve.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/EdgeWeightsResponse'}
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '504': {$ref: '#/components/responses/Timeout'}
   /healthz:
     get:
       operationId: healthz
@@ -270,7 +345,7 @@ components:
         version: {type: string}
         limits:
           type: object
-          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_body_bytes,
+          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_agents, sdp_max_nodes, max_body_bytes,
                      solve_workers, max_pending, request_timeout_ms, body_timeout_ms]
           properties:
             max_nodes: {type: integer, minimum: 1}
@@ -278,6 +353,8 @@ components:
             dense_max_nodes: {type: integer, minimum: 1}
             matrix_max_nodes: {type: integer, minimum: 1}
             rigidity_dense_max_nodes: {type: integer, minimum: 1}
+            max_agents: {type: integer, minimum: 1}
+            sdp_max_nodes: {type: integer, minimum: 1}
             max_body_bytes: {type: integer, minimum: 1}
             solve_workers: {type: integer, minimum: 1}
             max_pending: {type: integer, minimum: 1}
@@ -512,4 +589,115 @@ components:
             candidates_considered: {type: integer, minimum: 0}
           additionalProperties: false
         method: {type: string, enum: [pebble_game, generic_numeric_rank]}
+      additionalProperties: false
+    SolverSettings:
+      type: object
+      description: clarabel settings; absent fields keep the defaults.
+      properties:
+        eps_abs: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-8, description: Absolute duality-gap tolerance.}
+        eps_rel: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-8, description: Relative gap and feasibility tolerance.}
+        max_iter: {type: integer, minimum: 1, default: 200}
+        time_limit_ms: {type: integer, minimum: 0, description: Also capped by the request's time budget.}
+      additionalProperties: false
+    Vec2:
+      type: array
+      items: {type: number, minimum: -1.0e9, maximum: 1.0e9}
+      minItems: 2
+      maxItems: 2
+    SolveStatus:
+      type: string
+      enum: [solved, solved_inaccurate, infeasible_relaxed, infeasible, max_iterations, max_time, numerical_error]
+    SafeVelocityRequest:
+      type: object
+      required: [positions, nominal]
+      properties:
+        positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
+        nominal: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 desired velocities (m/s).}
+        safety_distance: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 0.15, description: Centre-to-centre D_s (m).}
+        gamma: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 100}
+        barrier: {type: string, enum: [linear, cubic], default: cubic}
+        obstacles:
+          type: array
+          items:
+            type: object
+            required: [center, radius]
+            properties:
+              center: {$ref: '#/components/schemas/Vec2'}
+              radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+            additionalProperties: false
+        u_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, description: Speed limit (m/s); absent leaves speeds free.}
+        speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
+        workspace:
+          type: object
+          required: [min, max]
+          properties:
+            min: {$ref: '#/components/schemas/Vec2'}
+            max: {$ref: '#/components/schemas/Vec2'}
+          additionalProperties: false
+        keep_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Links that must stay within `range`.}
+        range: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, description: Communication range R (m).}
+        min_lambda2: {type: number, minimum: 0, maximum: 1.0e9, description: Keep lambda_2 of the smooth proximity graph above this.}
+        settings: {$ref: '#/components/schemas/SolverSettings'}
+      additionalProperties: false
+    Constraint:
+      type: object
+      required: [kind, agents]
+      properties:
+        kind: {type: string, enum: [pair, obstacle, workspace, keep_edge, lambda2, speed]}
+        agents: {type: array, items: {type: integer, minimum: 0}}
+        obstacle: {type: integer, minimum: 0}
+        wall: {type: string, enum: [x_min, x_max, y_min, y_max]}
+      additionalProperties: false
+    SafeVelocityResponse:
+      type: object
+      required: [status, controls, objective, iterations, solve_time_us, active_constraints, slacks, pairs_considered, lambda2]
+      properties:
+        status: {$ref: '#/components/schemas/SolveStatus'}
+        controls:
+          type: ['array', 'null']
+          items: {$ref: '#/components/schemas/Vec2'}
+        objective: {type: ['number', 'null'], minimum: 0, description: '||u - nominal||^2.'}
+        iterations: {type: integer, minimum: 0}
+        solve_time_us: {type: integer, minimum: 0}
+        active_constraints: {type: array, items: {$ref: '#/components/schemas/Constraint'}}
+        slacks:
+          type: array
+          description: Relaxed rows (status infeasible_relaxed) and by how much.
+          items:
+            type: object
+            required: [kind, agents, slack]
+            properties:
+              kind: {type: string, enum: [pair, obstacle, workspace, keep_edge, lambda2]}
+              agents: {type: array, items: {type: integer, minimum: 0}}
+              obstacle: {type: integer, minimum: 0}
+              wall: {type: string, enum: [x_min, x_max, y_min, y_max]}
+              slack: {type: number, minimum: 0}
+            additionalProperties: false
+        pairs_considered: {type: integer, minimum: 0, description: Pair rows after pruning.}
+        lambda2: {type: ['number', 'null'], description: lambda_2 of the smooth proximity graph (with min_lambda2).}
+      additionalProperties: false
+    EdgeWeightsRequest:
+      type: object
+      required: [n, edges]
+      properties:
+        n: {type: integer, minimum: 2}
+        edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Candidate edges; they must connect the graph.}
+        budget: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 1}
+        costs: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}}
+        max_weight: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+        settings: {$ref: '#/components/schemas/SolverSettings'}
+      additionalProperties: false
+    EdgeWeightsResponse:
+      type: object
+      required: [status, weights, lambda2, lambda2_check, duality_gap, iterations, solve_time_ms, bandwidth, method]
+      properties:
+        status: {$ref: '#/components/schemas/SolveStatus'}
+        weights: {type: ['array', 'null'], items: {type: number, minimum: 0}}
+        lambda2: {type: ['number', 'null'], description: The SDP value t.}
+        lambda2_check: {type: ['number', 'null'], description: lambda_2 of L(w) from the spectral module.}
+        duality_gap: {type: ['number', 'null'], minimum: 0}
+        iterations: {type: integer, minimum: 0}
+        solve_time_ms: {type: number, minimum: 0}
+        bandwidth: {type: integer, minimum: 0, description: Bandwidth of the PSD block after reordering.}
+        method: {type: string, enum: [interior_point]}
       additionalProperties: false

@@ -22,6 +22,10 @@ pub struct Config {
     /// Largest framework whose rigidity matrix is factored densely (rank at
     /// given positions, and every 3-D question). Default 1000.
     pub rigidity_dense_max_nodes: usize,
+    /// Most agents in one control request. Default 5000.
+    pub max_agents: usize,
+    /// Largest graph for the interior-point edge-weight SDP. Default 300.
+    pub sdp_max_nodes: usize,
     /// Largest accepted request body. Default 32 MiB (`CONNCTL_MAX_BODY_BYTES`).
     pub max_body_bytes: usize,
     /// Concurrent CPU-bound solves. Default: the number of cores.
@@ -48,6 +52,8 @@ impl Default for Config {
             dense_max_nodes: 2000,
             matrix_max_nodes: 1000,
             rigidity_dense_max_nodes: 1000,
+            max_agents: 5000,
+            sdp_max_nodes: 300,
             max_body_bytes: 32 << 20,
             solve_workers: cores,
             max_pending: 64 * cores,
@@ -80,6 +86,9 @@ impl Config {
         }
         if let Some(v) = var("CONNCTL_MAX_EDGES")? {
             c.graph.max_edges = v;
+        }
+        if let Some(v) = var("CONNCTL_MAX_AGENTS")? {
+            c.max_agents = v;
         }
         if let Some(v) = var("CONNCTL_MAX_BODY_BYTES")? {
             c.max_body_bytes = v;

@@ -61,9 +61,17 @@ pub fn parse<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
             let inner = e.into_inner();
             // JSON's grammar has no bound on exponents: 1e999 is well-formed
             // but not a finite double, so it is a value error, not a syntax one.
-            let out_of_range = inner.to_string().starts_with("number out of range");
-            if inner.classify() == serde_json::error::Category::Data || out_of_range {
-                let detail = strip_position(&inner.to_string());
+            let msg = inner.to_string();
+            let out_of_range = msg.starts_with("number out of range");
+            // A fixed-size array given too many entries ([x, y, z] for [x, y])
+            // surfaces as "trailing characters" inside the document.
+            let too_long = msg.starts_with("trailing characters") && !pointer.is_empty();
+            if inner.classify() == serde_json::error::Category::Data || out_of_range || too_long {
+                let detail = if too_long {
+                    "has more entries than expected".to_string()
+                } else {
+                    strip_position(&msg)
+                };
                 // serde reports a missing field at its parent; point at the field.
                 let missing = detail
                     .strip_prefix("missing field `")

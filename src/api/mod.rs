@@ -6,6 +6,7 @@
 //! - [`graph_input`]: a graph as requests spell it, validated into [`crate::graph::Graph`];
 //! - [`graph`]: the laplacian and spectrum resources;
 //! - [`rigidity`]: the rigidity resource;
+//! - [`optimize`]: the safe-velocity QP and edge-weight SDP resources;
 //! - [`ops`]: health, readiness, version, metrics, the OpenAPI document;
 //! - [`metrics`]: Prometheus instrumentation.
 //!
@@ -19,6 +20,7 @@ pub mod graph;
 pub mod graph_input;
 pub mod metrics;
 pub mod ops;
+pub mod optimize;
 pub mod rigidity;
 
 use std::future::Future;
@@ -70,6 +72,8 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/graph/laplacian", post(graph::laplacian))
         .route("/v1/graph/spectrum", post(graph::spectrum))
         .route("/v1/graph/rigidity", post(rigidity::rigidity))
+        .route("/v1/control/safe-velocity", post(optimize::safe_velocity))
+        .route("/v1/optimize/edge-weights", post(optimize::edge_weights))
         .route("/healthz", get(ops::healthz))
         .route("/readyz", get(ops::readyz))
         .route("/version", get(ops::version))

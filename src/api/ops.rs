@@ -36,6 +36,8 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
             "dense_max_nodes": c.dense_max_nodes,
             "matrix_max_nodes": c.matrix_max_nodes,
             "rigidity_dense_max_nodes": c.rigidity_dense_max_nodes,
+            "max_agents": c.max_agents,
+            "sdp_max_nodes": c.sdp_max_nodes,
             "max_body_bytes": c.max_body_bytes,
             "solve_workers": c.solve_workers,
             "max_pending": c.max_pending,

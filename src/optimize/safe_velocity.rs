@@ -210,7 +210,7 @@ fn v(p: [f64; 2]) -> Vector2<f64> {
 }
 
 /// Builds the barrier rows (everything but the speed limit).
-fn barrier_rows(p: &Problem, deadline: &Deadline) -> (Rows, usize, Option<f64>) {
+fn barrier_rows(p: &Problem, deadline: &Deadline, prune: bool) -> (Rows, usize, Option<f64>) {
     let n = p.positions.len();
     let mut rows = Rows {
         rows: Vec::new(),
@@ -219,7 +219,10 @@ fn barrier_rows(p: &Problem, deadline: &Deadline) -> (Rows, usize, Option<f64>) 
     };
     let alpha = |h: f64| p.gamma * p.barrier.alpha(h);
     let pts: Vec<Vec<f64>> = p.positions.iter().map(|x| x.to_vec()).collect();
-    let cutoff = p.u_max.map_or(f64::INFINITY, |u| pruning_radius(p, u));
+    let cutoff = match p.u_max {
+        Some(u) if prune => pruning_radius(p, u),
+        _ => f64::INFINITY,
+    };
     let pairs = if cutoff.is_finite() {
         grid_pairs(&pts, cutoff, usize::MAX).expect("finite positions and radius")
     } else {
@@ -246,7 +249,7 @@ fn barrier_rows(p: &Problem, deadline: &Deadline) -> (Rows, usize, Option<f64>) 
             alpha(dist2 - d2),
         );
     }
-    let vmax = p.u_max.map(|u| match p.speed_norm {
+    let vmax = p.u_max.filter(|_| prune).map(|u| match p.speed_norm {
         SpeedNorm::Euclidean => u,
         SpeedNorm::Box => std::f64::consts::SQRT_2 * u,
     });
@@ -330,8 +333,25 @@ fn barrier_rows(p: &Problem, deadline: &Deadline) -> (Rows, usize, Option<f64>) 
 /// Solves the safe-velocity QP; falls back to the slack relaxation when the
 /// hard problem is infeasible.
 pub fn solve(p: &Problem, settings: &Settings, deadline: &Deadline) -> Outcome {
-    let n = p.positions.len();
-    let (rows, considered, lambda2) = barrier_rows(p, deadline);
+    let (rows, considered, lambda2) = barrier_rows(p, deadline, true);
+    solve_rows(p, rows, considered, lambda2, settings, deadline)
+}
+
+/// The same QP with every pair, obstacle and wall row (no pruning): the
+/// baseline that [`solve`] must match, for tests and benchmarks.
+pub fn solve_all_pairs(p: &Problem, settings: &Settings) -> Outcome {
+    let (rows, considered, lambda2) = barrier_rows(p, &Deadline::never(), false);
+    solve_rows(p, rows, considered, lambda2, settings, &Deadline::never())
+}
+
+fn solve_rows(
+    p: &Problem,
+    rows: Rows,
+    considered: usize,
+    lambda2: Option<f64>,
+    settings: &Settings,
+    deadline: &Deadline,
+) -> Outcome {
     let budget = |s: &Settings| Settings {
         time_limit: match (s.time_limit, deadline.remaining()) {
             (Some(a), Some(b)) => Some(a.min(b)),
@@ -350,7 +370,6 @@ pub fn solve(p: &Problem, settings: &Settings, deadline: &Deadline) -> Outcome {
     } else {
         out.info.status = SolveStatus::Infeasible;
     }
-    let _ = n;
     out
 }
 
@@ -425,7 +444,8 @@ fn run(p: &Problem, rows: &Rows, relaxed: bool, settings: &Settings) -> Run {
             }
         }
     }
-    let (pm, am) = (upper(pm), a.into_csc());
+    // P is diagonal, so it is its own upper triangle, as clarabel wants.
+    let (pm, am) = (pm.into_csc(), a.into_csc());
     let mut solver = match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings.clarabel()) {
         Ok(s) => s,
         Err(_) => {
@@ -449,11 +469,6 @@ fn run(p: &Problem, rows: &Rows, relaxed: bool, settings: &Settings) -> Run {
         objective_dual: s.obj_val_dual,
     };
     (info, s.x.clone(), s.s.clone())
-}
-
-/// Keeps the upper triangle (P here is diagonal, so all of it).
-fn upper(t: Triplets) -> clarabel::algebra::CscMatrix<f64> {
-    t.into_csc()
 }
 
 fn finish(
@@ -523,9 +538,9 @@ fn finish(
     }
 }
 
-/// Largest violation of the barrier rows by `u` (<= 0 when all hold); for tests.
+/// Largest violation by `u` of every barrier row, unpruned (<= 0 when all hold).
 pub fn max_violation(p: &Problem, u: &[[f64; 2]]) -> f64 {
-    let (rows, _, _) = barrier_rows(p, &Deadline::never());
+    let (rows, _, _) = barrier_rows(p, &Deadline::never(), false);
     rows.a
         .iter()
         .zip(&rows.b)

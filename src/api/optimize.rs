@@ -1,0 +1,445 @@
+//! `POST /v1/control/safe-velocity` and `POST /v1/optimize/edge-weights`.
+
+use std::time::Duration;
+
+use axum::extract::State;
+use axum::Json;
+use serde::{Deserialize, Serialize};
+
+use super::error::ApiError;
+use super::extract::JsonBody;
+use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
+use super::AppState;
+use crate::config::Config;
+use crate::deadline::Deadline;
+use crate::graph::Graph;
+use crate::optimize::safe_velocity::{self as sv, Barrier, Obstacle, Row, SpeedNorm, Workspace};
+use crate::optimize::{edge_weights as ew, RunInfo, Settings};
+use crate::validate::{check_finite, Invalids};
+
+/// Solver settings as requests spell them; absent fields keep [`Settings`]' defaults.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettingsWire {
+    pub eps_abs: Option<f64>,
+    pub eps_rel: Option<f64>,
+    pub max_iter: Option<u32>,
+    pub time_limit_ms: Option<u64>,
+}
+
+impl SettingsWire {
+    fn build(self, errs: &mut Invalids) -> Settings {
+        let d = Settings::default();
+        for (name, v) in [("eps_abs", self.eps_abs), ("eps_rel", self.eps_rel)] {
+            if let Some(x) = v {
+                if !(x.is_finite() && x > 0.0 && x < 1.0) {
+                    errs.push(
+                        format!("/settings/{name}"),
+                        format!("must be in (0, 1), got {x}"),
+                    );
+                }
+            }
+        }
+        if self.max_iter == Some(0) {
+            errs.push("/settings/max_iter", "must be at least 1");
+        }
+        Settings {
+            eps_abs: self.eps_abs.unwrap_or(d.eps_abs),
+            eps_rel: self.eps_rel.unwrap_or(d.eps_rel),
+            max_iter: self.max_iter.unwrap_or(d.max_iter),
+            time_limit: self.time_limit_ms.map(Duration::from_millis),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BarrierWire {
+    Linear,
+    #[default]
+    Cubic,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SpeedNormWire {
+    #[default]
+    Euclidean,
+    Box,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleWire {
+    pub center: [f64; 2],
+    pub radius: f64,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceWire {
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SafeVelocityRequest {
+    pub positions: Vec<[f64; 2]>,
+    pub nominal: Vec<[f64; 2]>,
+    #[serde(default = "default_ds")]
+    pub safety_distance: f64,
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    #[serde(default)]
+    pub barrier: BarrierWire,
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleWire>,
+    pub u_max: Option<f64>,
+    #[serde(default)]
+    pub speed_norm: SpeedNormWire,
+    pub workspace: Option<WorkspaceWire>,
+    #[serde(default)]
+    pub keep_edges: Vec<EdgeWire>,
+    pub range: Option<f64>,
+    pub min_lambda2: Option<f64>,
+    #[serde(default)]
+    pub settings: SettingsWire,
+}
+
+fn default_ds() -> f64 {
+    0.15
+}
+
+fn default_gamma() -> f64 {
+    100.0
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ActiveWire {
+    pub kind: &'static str,
+    pub agents: Vec<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacle: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<&'static str>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SlackWire {
+    #[serde(flatten)]
+    pub row: ActiveWire,
+    pub slack: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SafeVelocityResponse {
+    pub status: &'static str,
+    pub controls: Option<Vec<[f64; 2]>>,
+    pub objective: Option<f64>,
+    pub iterations: u32,
+    pub solve_time_us: u64,
+    pub active_constraints: Vec<ActiveWire>,
+    pub slacks: Vec<SlackWire>,
+    pub pairs_considered: usize,
+    pub lambda2: Option<f64>,
+}
+
+fn row_wire(r: Row) -> ActiveWire {
+    const WALLS: [&str; 4] = ["x_min", "x_max", "y_min", "y_max"];
+    let (kind, agents, obstacle, wall) = match r {
+        Row::Pair(i, j) => ("pair", vec![i, j], None, None),
+        Row::Obstacle { agent, obstacle } => ("obstacle", vec![agent], Some(obstacle), None),
+        Row::Workspace { agent, wall } => ("workspace", vec![agent], None, Some(WALLS[wall])),
+        Row::KeepEdge(i, j) => ("keep_edge", vec![i, j], None, None),
+        Row::Lambda2 => ("lambda2", Vec::new(), None, None),
+        Row::Speed(i) => ("speed", vec![i], None, None),
+    };
+    ActiveWire {
+        kind,
+        agents,
+        obstacle,
+        wall,
+    }
+}
+
+pub async fn safe_velocity(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<SafeVelocityRequest>,
+) -> Result<Json<SafeVelocityResponse>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    Ok(Json(
+        state
+            .budget
+            .run(budget, move |d| safe_velocity_response(&config, req, &d))
+            .await?,
+    ))
+}
+
+fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
+    check_finite(errs, || pointer.to_string(), x, MAX_COORD);
+    if x <= 0.0 {
+        errs.push(pointer, format!("must be positive, got {x}"));
+    }
+}
+
+fn points(errs: &mut Invalids, pointer: &str, pts: &[[f64; 2]]) {
+    for (i, p) in pts.iter().enumerate() {
+        for (k, &x) in p.iter().enumerate() {
+            check_finite(errs, || format!("{pointer}/{i}/{k}"), x, MAX_COORD);
+        }
+    }
+}
+
+/// Validates a safe-velocity request into the numerics problem.
+pub fn safe_velocity_problem(
+    config: &Config,
+    req: SafeVelocityRequest,
+) -> Result<(sv::Problem, Settings), ApiError> {
+    let mut errs = Invalids::default();
+    let n = req.positions.len();
+    if n == 0 {
+        errs.push("/positions", "needs at least one agent");
+    }
+    if n > config.max_agents {
+        errs.push(
+            "/positions",
+            format!("{n} agents exceed the limit of {}", config.max_agents),
+        );
+    }
+    if req.nominal.len() != n {
+        errs.push(
+            "/nominal",
+            format!(
+                "has {} rows, expected one per agent ({n})",
+                req.nominal.len()
+            ),
+        );
+    }
+    points(&mut errs, "/positions", &req.positions);
+    points(&mut errs, "/nominal", &req.nominal);
+    positive(&mut errs, "/safety_distance", req.safety_distance);
+    positive(&mut errs, "/gamma", req.gamma);
+    for (k, o) in req.obstacles.iter().enumerate() {
+        points(&mut errs, &format!("/obstacles/{k}/center"), &[o.center]);
+        positive(&mut errs, &format!("/obstacles/{k}/radius"), o.radius);
+    }
+    if let Some(u) = req.u_max {
+        positive(&mut errs, "/u_max", u);
+    }
+    if let Some(w) = req.workspace {
+        points(&mut errs, "/workspace/min", &[w.min]);
+        points(&mut errs, "/workspace/max", &[w.max]);
+        for k in 0..2 {
+            if w.max[k] - w.min[k] <= req.safety_distance {
+                errs.push(
+                    format!("/workspace/max/{k}"),
+                    "the workspace must be wider than the safety distance",
+                );
+            }
+        }
+    }
+    let keep = edges_of(Some(req.keep_edges)).unwrap_or_default();
+    for (k, &[i, j]) in keep.iter().enumerate() {
+        if i >= n || j >= n || i == j {
+            errs.push(
+                format!("/keep_edges/{k}"),
+                format!("[{i}, {j}] is not a pair of distinct agents in 0..{n}"),
+            );
+        }
+    }
+    if let Some(r) = req.range {
+        positive(&mut errs, "/range", r);
+    } else if !keep.is_empty() || req.min_lambda2.is_some() {
+        errs.push("/range", "needed by keep_edges and min_lambda2");
+    }
+    if let Some(e) = req.min_lambda2 {
+        check_finite(&mut errs, || "/min_lambda2".into(), e, MAX_COORD);
+        if e < 0.0 {
+            errs.push("/min_lambda2", format!("must be nonnegative, got {e}"));
+        }
+    }
+    let settings = req.settings.build(&mut errs);
+    errs.into_result()?;
+    let problem = sv::Problem {
+        positions: req.positions,
+        nominal: req.nominal,
+        safety_distance: req.safety_distance,
+        gamma: req.gamma,
+        barrier: match req.barrier {
+            BarrierWire::Linear => Barrier::Linear,
+            BarrierWire::Cubic => Barrier::Cubic,
+        },
+        obstacles: req
+            .obstacles
+            .iter()
+            .map(|o| Obstacle {
+                center: o.center,
+                radius: o.radius,
+            })
+            .collect(),
+        u_max: req.u_max,
+        speed_norm: match req.speed_norm {
+            SpeedNormWire::Euclidean => SpeedNorm::Euclidean,
+            SpeedNormWire::Box => SpeedNorm::Box,
+        },
+        workspace: req.workspace.map(|w| Workspace {
+            min: w.min,
+            max: w.max,
+        }),
+        keep_edges: keep,
+        range: req.range,
+        min_lambda2: req.min_lambda2,
+    };
+    Ok((problem, settings))
+}
+
+pub fn safe_velocity_response(
+    config: &Config,
+    req: SafeVelocityRequest,
+    deadline: &Deadline,
+) -> Result<SafeVelocityResponse, ApiError> {
+    let (problem, settings) = safe_velocity_problem(config, req)?;
+    let out = sv::solve(&problem, &settings, deadline);
+    let finite = out
+        .controls
+        .as_ref()
+        .is_none_or(|c| c.iter().flatten().all(|x| x.is_finite()));
+    Ok(SafeVelocityResponse {
+        status: if finite {
+            out.info.status.name()
+        } else {
+            "numerical_error"
+        },
+        controls: out.controls.filter(|_| finite),
+        objective: out.objective.filter(|x| x.is_finite()),
+        iterations: out.info.iterations,
+        solve_time_us: micros(&out.info),
+        active_constraints: out.active.into_iter().map(row_wire).collect(),
+        slacks: out
+            .slacks
+            .into_iter()
+            .map(|(r, s)| SlackWire {
+                row: row_wire(r),
+                slack: s,
+            })
+            .collect(),
+        pairs_considered: out.pairs_considered,
+        lambda2: out.lambda2.filter(|x| x.is_finite()),
+    })
+}
+
+fn micros(info: &RunInfo) -> u64 {
+    info.solve_time.as_micros().min(u128::from(u64::MAX)) as u64
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgeWeightsRequest {
+    pub n: usize,
+    pub edges: Vec<EdgeWire>,
+    #[serde(default = "one")]
+    pub budget: f64,
+    pub costs: Option<Vec<f64>>,
+    pub max_weight: Option<f64>,
+    #[serde(default)]
+    pub settings: SettingsWire,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct EdgeWeightsResponse {
+    pub status: &'static str,
+    pub weights: Option<Vec<f64>>,
+    pub lambda2: Option<f64>,
+    pub lambda2_check: Option<f64>,
+    pub duality_gap: Option<f64>,
+    pub iterations: u32,
+    pub solve_time_ms: f64,
+    pub bandwidth: usize,
+    pub method: &'static str,
+}
+
+pub async fn edge_weights(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<EdgeWeightsRequest>,
+) -> Result<Json<EdgeWeightsResponse>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    Ok(Json(
+        state
+            .budget
+            .run(budget, move |d| edge_weights_response(&config, req, &d))
+            .await?,
+    ))
+}
+
+pub fn edge_weights_response(
+    config: &Config,
+    req: EdgeWeightsRequest,
+    deadline: &Deadline,
+) -> Result<EdgeWeightsResponse, ApiError> {
+    let mut errs = Invalids::default();
+    if req.n > config.sdp_max_nodes {
+        errs.push(
+            "/n",
+            format!(
+                "the interior-point SDP accepts at most {} nodes",
+                config.sdp_max_nodes
+            ),
+        );
+    }
+    positive(&mut errs, "/budget", req.budget);
+    if let Some(w) = req.max_weight {
+        positive(&mut errs, "/max_weight", w);
+    }
+    if let Some(c) = &req.costs {
+        if c.len() != req.edges.len() {
+            errs.push(
+                "/costs",
+                format!(
+                    "has {} entries but there are {} edges",
+                    c.len(),
+                    req.edges.len()
+                ),
+            );
+        }
+        for (k, &x) in c.iter().enumerate() {
+            positive(&mut errs, &format!("/costs/{k}"), x);
+        }
+    }
+    let settings = req.settings.build(&mut errs);
+    errs.into_result()?;
+    let g = Graph::new(
+        req.n,
+        edges_of(Some(req.edges)).unwrap_or_default(),
+        None,
+        false,
+        &config.graph,
+    )?;
+    if g.n() < 2 || crate::graph::components::components(&g).1 > 1 {
+        return Err(ApiError::invalid("/edges", "the candidate edges must connect all n >= 2 nodes, or lambda_2 is 0 for every weighting"));
+    }
+    let p = ew::Problem {
+        graph: g,
+        budget: req.budget,
+        costs: req.costs,
+        max_weight: req.max_weight,
+    };
+    let out = ew::solve(&p, &settings, deadline);
+    Ok(EdgeWeightsResponse {
+        status: out.info.status.name(),
+        weights: out.weights,
+        lambda2: out.lambda2.filter(|x| x.is_finite()),
+        lambda2_check: out.lambda2_check.filter(|x| x.is_finite()),
+        duality_gap: out.duality_gap.filter(|x| x.is_finite()),
+        iterations: out.info.iterations,
+        solve_time_ms: out.info.solve_time.as_secs_f64() * 1e3,
+        bandwidth: out.bandwidth,
+        method: "interior_point",
+    })
+}
