@@ -225,6 +225,37 @@ paths:
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
+  /v1/optimize/add-edges:
+    post:
+      operationId: addEdges
+      summary: Choose k candidate edges to add so lambda_2 grows most (Ghosh & Boyd 2006).
+      description: |
+        Returns the better of two choices, the SDP relaxation's top-k rounding
+        and the Fiedler-vector greedy (each step adds the candidate with the
+        largest (v_i - v_j)^2), with both reported, and the relaxation value
+        `upper_bound`, which no choice of k candidates exceeds; `gap` is
+        `upper_bound - lambda2_after`. Added edges have weight 1. At most 300 nodes.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/AddEdgesRequest'}
+            examples:
+              path:
+                summary: Close a path of 6 robots with one of the chords
+                externalValue: api/examples/add_edges_path.request.json
+      responses:
+        '200':
+          description: The choice, its lambda_2, and the bound.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/AddEdgesResponse'}
+        '400': {$ref: '#/components/responses/MalformedJson'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '504': {$ref: '#/components/responses/Timeout'}
   /healthz:
     get:
       operationId: healthz
@@ -700,4 +731,42 @@ components:
         solve_time_ms: {type: number, minimum: 0}
         bandwidth: {type: integer, minimum: 0, description: Bandwidth of the PSD block after reordering.}
         method: {type: string, enum: [interior_point]}
+      additionalProperties: false
+    AddEdgesRequest:
+      type: object
+      required: [n, edges, candidate_edges, k]
+      properties:
+        n: {type: integer, minimum: 2}
+        edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
+        weights: {type: array, items: {$ref: '#/components/schemas/Weight'}}
+        candidate_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Distinct non-edges.}
+        k: {type: integer, minimum: 1}
+        settings: {$ref: '#/components/schemas/SolverSettings'}
+      additionalProperties: false
+    EdgeChoice:
+      type: object
+      required: [edges, lambda2]
+      properties:
+        edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
+        lambda2: {type: number}
+      additionalProperties: false
+    AddEdgesResponse:
+      type: object
+      required: [status, edges, chosen_by, lambda2_before, lambda2_after, upper_bound, gap, greedy, sdp_rounding, relaxation, iterations, solve_time_ms]
+      properties:
+        status: {$ref: '#/components/schemas/SolveStatus'}
+        edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
+        chosen_by: {type: string, enum: [sdp_rounding, greedy]}
+        lambda2_before: {type: number}
+        lambda2_after: {type: number}
+        upper_bound: {type: ['number', 'null']}
+        gap: {type: ['number', 'null'], minimum: 0}
+        greedy: {$ref: '#/components/schemas/EdgeChoice'}
+        sdp_rounding:
+          oneOf:
+            - {$ref: '#/components/schemas/EdgeChoice'}
+            - {type: 'null'}
+        relaxation: {type: ['array', 'null'], items: {type: number}}
+        iterations: {type: integer, minimum: 0}
+        solve_time_ms: {type: number, minimum: 0}
       additionalProperties: false

@@ -23,20 +23,38 @@ pub fn qp_instance(n: usize, seed: u64) -> Problem {
     let mut positions: Vec<[f64; 2]> = Vec::with_capacity(n);
     while positions.len() < n {
         let p = [rng.random_range(0.0..side), rng.random_range(0.0..side)];
-        if positions.iter().rev().take(64).all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) > 0.16) {
+        if positions
+            .iter()
+            .rev()
+            .take(64)
+            .all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) > 0.16)
+        {
             positions.push(p);
         }
     }
-    let nominal = (0..n).map(|_| [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)]).collect();
-    let obstacles = (0..5)
-        .map(|_| Obstacle { center: [rng.random_range(0.0..side), rng.random_range(0.0..side)], radius: 0.1 })
+    let nominal = (0..n)
+        .map(|_| [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)])
         .collect();
-    Problem { positions, nominal, obstacles, u_max: Some(0.2), ..Default::default() }
+    let obstacles = (0..5)
+        .map(|_| Obstacle {
+            center: [rng.random_range(0.0..side), rng.random_range(0.0..side)],
+            radius: 0.1,
+        })
+        .collect();
+    Problem {
+        positions,
+        nominal,
+        obstacles,
+        u_max: Some(0.2),
+        ..Default::default()
+    }
 }
 
 fn safe_velocity(c: &mut Criterion) {
     let mut group = c.benchmark_group("safe_velocity_qp");
-    group.sample_size(10).measurement_time(Duration::from_secs(3));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3));
     let settings = Settings::default();
     for n in [10, 50, 100, 200, 1000] {
         let p = qp_instance(n, n as u64);
@@ -54,10 +72,17 @@ fn safe_velocity(c: &mut Criterion) {
 
 fn edge_weight_sdp(c: &mut Criterion) {
     let mut group = c.benchmark_group("edge_weight_sdp");
-    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5));
     for n in [20, 60, 100] {
         let (_, g) = builders::random_geometric(n, 10.0, 5);
-        let p = edge_weights::Problem { graph: g, budget: 1.0, costs: None, max_weight: None };
+        let p = edge_weights::Problem {
+            graph: g,
+            budget: 1.0,
+            costs: None,
+            max_weight: None,
+        };
         group.bench_with_input(BenchmarkId::new("interior_point", n), &p, |b, p| {
             b.iter(|| edge_weights::solve(black_box(p), &Settings::default(), &Deadline::never()))
         });

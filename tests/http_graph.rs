@@ -143,6 +143,7 @@ async fn shipped_examples_are_valid_and_answered() {
             "rigidity" => ("/v1/graph/rigidity", "Rigidity"),
             "safe" => ("/v1/control/safe-velocity", "SafeVelocity"),
             "edge" => ("/v1/optimize/edge-weights", "EdgeWeights"),
+            "add" => ("/v1/optimize/add-edges", "AddEdges"),
             other => panic!("example {name} names no endpoint ({other})"),
         };
         let body: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
@@ -159,7 +160,7 @@ async fn shipped_examples_are_valid_and_answered() {
         }
         seen += 1;
     }
-    assert!(seen >= 7, "examples directory has {seen} requests");
+    assert!(seen >= 8, "examples directory has {seen} requests");
 }
 
 /// Equal up to 1e-9 in every number (eigensolvers may differ in the last bits).

@@ -74,6 +74,7 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/graph/rigidity", post(rigidity::rigidity))
         .route("/v1/control/safe-velocity", post(optimize::safe_velocity))
         .route("/v1/optimize/edge-weights", post(optimize::edge_weights))
+        .route("/v1/optimize/add-edges", post(optimize::add_edges))
         .route("/healthz", get(ops::healthz))
         .route("/readyz", get(ops::readyz))
         .route("/version", get(ops::version))

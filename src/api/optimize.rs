@@ -443,3 +443,143 @@ pub fn edge_weights_response(
         method: "interior_point",
     })
 }
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AddEdgesRequest {
+    pub n: usize,
+    pub edges: Vec<EdgeWire>,
+    pub weights: Option<Vec<f64>>,
+    pub candidate_edges: Vec<EdgeWire>,
+    pub k: usize,
+    #[serde(default)]
+    pub settings: SettingsWire,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ChoiceWire {
+    pub edges: Vec<[usize; 2]>,
+    pub lambda2: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct AddEdgesResponse {
+    pub status: &'static str,
+    pub edges: Vec<[usize; 2]>,
+    pub chosen_by: &'static str,
+    pub lambda2_before: f64,
+    pub lambda2_after: f64,
+    pub upper_bound: Option<f64>,
+    pub gap: Option<f64>,
+    pub greedy: ChoiceWire,
+    pub sdp_rounding: Option<ChoiceWire>,
+    pub relaxation: Option<Vec<f64>>,
+    pub iterations: u32,
+    pub solve_time_ms: f64,
+}
+
+pub async fn add_edges(
+    State(state): State<AppState>,
+    JsonBody(req): JsonBody<AddEdgesRequest>,
+) -> Result<Json<AddEdgesResponse>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    Ok(Json(
+        state
+            .budget
+            .run(budget, move |d| add_edges_response(&config, req, &d))
+            .await?,
+    ))
+}
+
+pub fn add_edges_response(
+    config: &Config,
+    req: AddEdgesRequest,
+    deadline: &Deadline,
+) -> Result<AddEdgesResponse, ApiError> {
+    let mut errs = Invalids::default();
+    if req.n > config.sdp_max_nodes {
+        errs.push(
+            "/n",
+            format!(
+                "the SDP relaxation accepts at most {} nodes",
+                config.sdp_max_nodes
+            ),
+        );
+    }
+    let settings = req.settings.build(&mut errs);
+    errs.into_result()?;
+    let mut errs = Invalids::default();
+    let base = Graph::new(
+        req.n,
+        edges_of(Some(req.edges)).unwrap_or_default(),
+        req.weights,
+        false,
+        &config.graph,
+    )?;
+    let present: std::collections::HashSet<[usize; 2]> = base
+        .edges()
+        .iter()
+        .map(|&[i, j]| [i.min(j), i.max(j)])
+        .collect();
+    let mut seen = std::collections::HashSet::new();
+    let candidates = edges_of(Some(req.candidate_edges)).unwrap_or_default();
+    for (k, &[i, j]) in candidates.iter().enumerate() {
+        let key = [i.min(j), i.max(j)];
+        if i >= req.n || j >= req.n || i == j {
+            errs.push(
+                format!("/candidate_edges/{k}"),
+                format!("[{i}, {j}] is not a pair of distinct nodes in 0..{}", req.n),
+            );
+        } else if present.contains(&key) {
+            errs.push(
+                format!("/candidate_edges/{k}"),
+                format!("[{i}, {j}] is already an edge"),
+            );
+        } else if !seen.insert(key) {
+            errs.push(
+                format!("/candidate_edges/{k}"),
+                format!("duplicate candidate [{i}, {j}]"),
+            );
+        }
+    }
+    if req.k == 0 || req.k > candidates.len() {
+        errs.push(
+            "/k",
+            format!("must be between 1 and the {} candidates", candidates.len()),
+        );
+    }
+    if base.n() < 2 {
+        errs.push("/n", "needs at least 2 nodes");
+    }
+    errs.into_result()?;
+    let p = crate::optimize::add_edges::Problem {
+        base,
+        candidates,
+        k: req.k,
+    };
+    let out = crate::optimize::add_edges::solve(&p, &settings, deadline).map_err(|e| match e {
+        crate::spectral::SpectralError::TimedOut => {
+            ApiError::Timeout(config.request_timeout.as_millis())
+        }
+        other => ApiError::Internal(other.to_string()),
+    })?;
+    let wire = |c: &crate::optimize::add_edges::Choice| ChoiceWire {
+        edges: c.edges.clone(),
+        lambda2: c.lambda2,
+    };
+    Ok(AddEdgesResponse {
+        status: out.info.status.name(),
+        edges: out.chosen.edges.clone(),
+        chosen_by: out.chosen_by,
+        lambda2_before: out.lambda2_before,
+        lambda2_after: out.chosen.lambda2,
+        gap: out.upper_bound.map(|u| (u - out.chosen.lambda2).max(0.0)),
+        upper_bound: out.upper_bound,
+        greedy: wire(&out.greedy),
+        sdp_rounding: out.rounded.as_ref().map(wire),
+        relaxation: out.relaxation,
+        iterations: out.info.iterations,
+        solve_time_ms: out.info.solve_time.as_secs_f64() * 1e3,
+    })
+}

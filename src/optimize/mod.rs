@@ -5,13 +5,18 @@
 //!   with a slack-relaxed fallback when the hard problem is infeasible;
 //! - [`edge_weights`]: lambda_2-maximising edge weights (Boyd 2006) as an SDP
 //!   on a banded basis of the complement of 1;
+//! - [`add_edges`]: choosing k edges to add (Ghosh & Boyd 2006): SDP
+//!   relaxation bound, its rounding, and the Fiedler-vector greedy;
+//! - [`laplacian_sdp`]: the banded PSD block both SDPs share;
 //! - [`csc`]: a small column-major builder for clarabel's sparse matrices.
 //!
 //! How a solve ended is data ([`SolveStatus`]), never an error: callers get
 //! the status, iterations and times of every solve they asked for.
 
+pub mod add_edges;
 pub mod csc;
 pub mod edge_weights;
+pub mod laplacian_sdp;
 pub mod safe_velocity;
 
 use std::time::Duration;

@@ -1,0 +1,135 @@
+//! The PSD block shared by lambda_2 programs: svec(Q^T (L(x) - t I) Q) >= 0.
+//!
+//! Q's columns q_l = e_{v_l} - e_{v_{l+1}}, along a reverse Cuthill-McKee
+//! order v, span the complement of 1, so Q^T (L - tI) Q PSD <=> lambda_2(L) >= t.
+//! Each edge (i, j) contributes u u^T with u = Q^T (e_i - e_j), which has at
+//! most four nonzeros (at pos(i) - 1, pos(i), pos(j) - 1, pos(j)), and Q^T Q
+//! is tridiagonal: the block is banded with the graph's RCM bandwidth, which
+//! clarabel's chordal decomposition exploits, and it has interior points
+//! (unlike `L(w) - t (I - 11^T/n) PSD`, on which interior-point solvers stall).
+
+use std::time::Duration;
+
+use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+
+use super::csc::Triplets;
+use super::{RunInfo, Settings, SolveStatus};
+use crate::deadline::Deadline;
+
+fn svec_index(r: usize, c: usize) -> usize {
+    let (r, c) = if r <= c { (r, c) } else { (c, r) };
+    c * (c + 1) / 2 + r
+}
+
+fn scale(r: usize, c: usize) -> f64 {
+    if r == c {
+        1.0
+    } else {
+        std::f64::consts::SQRT_2
+    }
+}
+
+/// u = Q^T (e_i - e_j) as (row, value) pairs.
+fn edge_vector(pos: &[usize], d: usize, [i, j]: [usize; 2]) -> Vec<(usize, f64)> {
+    let mut u: Vec<(usize, f64)> = Vec::with_capacity(4);
+    let mut add = |l: Option<usize>, x: f64| {
+        if let Some(l) = l.filter(|&l| l < d) {
+            match u.iter_mut().find(|(ll, _)| *ll == l) {
+                Some(e) => e.1 += x,
+                None => u.push((l, x)),
+            }
+        }
+    };
+    add(Some(pos[i]), 1.0);
+    add(pos[i].checked_sub(1), -1.0);
+    add(Some(pos[j]), -1.0);
+    add(pos[j].checked_sub(1), 1.0);
+    u
+}
+
+/// Appends the PSD block rows for
+/// M = sum_fixed w e e^T + sum_k x_{col_k} s_k e_k e_k^T - t Q^T Q
+/// (as s = b - A x with s in the PSD triangle cone) and its cone.
+pub fn push_block(
+    a: &mut Triplets,
+    b: &mut Vec<f64>,
+    cones: &mut Vec<SupportedConeT<f64>>,
+    pos: &[usize],
+    variable: &[(usize, [usize; 2], f64)],
+    fixed: &[([usize; 2], f64)],
+    tvar: usize,
+) {
+    let d = pos.len() - 1;
+    let base = a.rows();
+    let len = d * (d + 1) / 2;
+    a.set_rows(base + len);
+    let start = b.len();
+    b.extend(std::iter::repeat_n(0.0, len));
+    for &(e, w) in fixed {
+        let u = edge_vector(pos, d, e);
+        for &(r, x) in &u {
+            for &(c, y) in &u {
+                if r <= c {
+                    b[start + svec_index(r, c)] += w * x * y * scale(r, c);
+                }
+            }
+        }
+    }
+    for &(col, e, s) in variable {
+        let u = edge_vector(pos, d, e);
+        for &(r, x) in &u {
+            for &(c, y) in &u {
+                if r <= c {
+                    a.push(base + svec_index(r, c), col, -s * x * y * scale(r, c));
+                }
+            }
+        }
+    }
+    for l in 0..d {
+        a.push(base + svec_index(l, l), tvar, 2.0);
+        if l + 1 < d {
+            a.push(base + svec_index(l, l + 1), tvar, -std::f64::consts::SQRT_2);
+        }
+    }
+    cones.push(SupportedConeT::PSDTriangleConeT(d));
+}
+
+/// Maximises x[tvar] subject to the assembled rows; returns the run and x.
+pub fn maximize_t(
+    a: Triplets,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+    tvar: usize,
+    settings: &Settings,
+    deadline: &Deadline,
+) -> (RunInfo, Vec<f64>) {
+    let nvar = tvar + 1;
+    let mut q = vec![0.0; nvar];
+    q[tvar] = -1.0;
+    let pm = Triplets::new(nvar, nvar).into_csc();
+    let am = a.into_csc();
+    let mut s = settings.clarabel();
+    if let Some(r) = deadline.remaining() {
+        s.time_limit = s.time_limit.min(r.as_secs_f64().max(1e-6));
+    }
+    let failed = RunInfo {
+        status: SolveStatus::NumericalError,
+        iterations: 0,
+        solve_time: Duration::ZERO,
+        objective: f64::NAN,
+        objective_dual: f64::NAN,
+    };
+    let Ok(mut solver) = DefaultSolver::new(&pm, &q, &am, b, cones, s) else {
+        return (failed, Vec::new());
+    };
+    solver.solve();
+    let sol = &solver.solution;
+    let info = RunInfo {
+        status: SolveStatus::from_clarabel(sol.status),
+        iterations: sol.iterations,
+        solve_time: Duration::from_secs_f64(sol.solve_time.max(0.0)),
+        objective: -sol.obj_val,
+        objective_dual: -sol.obj_val_dual,
+    };
+    (info, sol.x.clone())
+}
