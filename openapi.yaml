@@ -203,7 +203,9 @@ paths:
         of the complement of 1 along a reverse Cuthill-McKee order, so the PSD
         block is banded (`bandwidth`) and clarabel's chordal decomposition
         applies. `lambda2_check` is lambda_2 of L(w) from the spectral module;
-        it agrees with `lambda2` to the solver tolerance. At most 300 nodes.
+        it agrees with `lambda2` to the solver tolerance. Interior point up to
+        300 nodes; `supergradient` (the default above) returns a certified
+        bracket `[lower_bound, upper_bound]` of the optimum.
       requestBody:
         required: true
         content:
@@ -716,11 +718,16 @@ components:
         budget: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 1}
         costs: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}}
         max_weight: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+        method:
+          type: string
+          enum: [interior_point, supergradient, auto]
+          default: auto
+          description: '`auto`: interior point up to 300 nodes, projected supergradient (sparse lambda_2 per step, certified bracket, stops at 1e-3 relative gap) above.'
         settings: {$ref: '#/components/schemas/SolverSettings'}
       additionalProperties: false
     EdgeWeightsResponse:
       type: object
-      required: [status, weights, lambda2, lambda2_check, duality_gap, iterations, solve_time_ms, bandwidth, method]
+      required: [status, weights, lambda2, lambda2_check, duality_gap, iterations, solve_time_ms, bandwidth, lower_bound, upper_bound, method]
       properties:
         status: {$ref: '#/components/schemas/SolveStatus'}
         weights: {type: ['array', 'null'], items: {type: number, minimum: 0}}
@@ -729,8 +736,10 @@ components:
         duality_gap: {type: ['number', 'null'], minimum: 0}
         iterations: {type: integer, minimum: 0}
         solve_time_ms: {type: number, minimum: 0}
-        bandwidth: {type: integer, minimum: 0, description: Bandwidth of the PSD block after reordering.}
-        method: {type: string, enum: [interior_point]}
+        bandwidth: {type: ['integer', 'null'], minimum: 0, description: Bandwidth of the PSD block after reordering (interior point).}
+        lower_bound: {type: ['number', 'null'], description: lambda_2 of the returned weights.}
+        upper_bound: {type: ['number', 'null'], description: No weighting within the budget exceeds this.}
+        method: {type: string, enum: [interior_point, supergradient]}
       additionalProperties: false
     AddEdgesRequest:
       type: object

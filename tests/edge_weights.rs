@@ -82,3 +82,40 @@ fn costs_and_weight_caps_are_respected() {
     assert!(w.iter().all(|&x| x <= 0.4 + 1e-7));
     assert!((out.lambda2.unwrap() - out.lambda2_check.unwrap()).abs() < 1e-6);
 }
+
+#[test]
+fn supergradient_brackets_the_interior_point_optimum() {
+    use connctl::optimize::supergradient;
+    for (seed, n) in [(3u64, 30usize), (4, 50)] {
+        let (_, g) = builders::random_geometric(n, 8.0, seed);
+        let p = Problem {
+            graph: g,
+            budget: 1.0,
+            costs: None,
+            max_weight: None,
+        };
+        let exact = solve(&p, &Settings::default(), &Deadline::never())
+            .lambda2
+            .unwrap();
+        let out = supergradient::solve(
+            &p,
+            &supergradient::Options {
+                rel_tol: 1e-2,
+                max_iter: 1500,
+            },
+            &Deadline::never(),
+        )
+        .unwrap();
+        assert!(
+            out.lower_bound <= exact + 1e-7 && exact <= out.upper_bound + 1e-7,
+            "n={n}: [{}, {}] does not bracket {exact}",
+            out.lower_bound,
+            out.upper_bound
+        );
+        let sum: f64 = out.weights.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-9);
+        if out.status == SolveStatus::Solved {
+            assert!(out.upper_bound - out.lower_bound <= 1e-2 * out.upper_bound + 1e-12);
+        }
+    }
+}

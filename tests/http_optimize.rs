@@ -119,3 +119,24 @@ async fn too_many_agents_is_422() {
     r.assert_problem(422);
     assert_eq!(r.pointers(), ["/positions"]);
 }
+
+#[tokio::test]
+async fn supergradient_method_brackets_the_optimum() {
+    let s = Server::start().await;
+    let edges: Vec<[usize; 2]> = (0..5)
+        .flat_map(|i| (i + 1..5).map(move |j| [i, j]))
+        .collect();
+    let r = s
+        .post(
+            "/v1/optimize/edge-weights",
+            &json!({"n": 5, "edges": edges, "method": "supergradient"}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("EdgeWeightsResponse", &r.json);
+    let (lo, hi) = (
+        r.json["lower_bound"].as_f64().unwrap(),
+        r.json["upper_bound"].as_f64().unwrap(),
+    );
+    assert!(lo <= 0.5 + 1e-9 && 0.5 <= hi + 1e-9, "[{lo}, {hi}]");
+}

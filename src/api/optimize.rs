@@ -344,7 +344,19 @@ pub struct EdgeWeightsRequest {
     pub costs: Option<Vec<f64>>,
     pub max_weight: Option<f64>,
     #[serde(default)]
+    pub method: EdgeWeightMethod,
+    #[serde(default)]
     pub settings: SettingsWire,
+}
+
+/// `auto`: the interior-point SDP up to `sdp_max_nodes`, supergradient above.
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum EdgeWeightMethod {
+    InteriorPoint,
+    Supergradient,
+    #[default]
+    Auto,
 }
 
 fn one() -> f64 {
@@ -360,7 +372,11 @@ pub struct EdgeWeightsResponse {
     pub duality_gap: Option<f64>,
     pub iterations: u32,
     pub solve_time_ms: f64,
-    pub bandwidth: usize,
+    pub bandwidth: Option<usize>,
+    /// Certified bracket of the optimum: lambda_2 of the returned weights,
+    /// and a bound no weighting exceeds (for interior point, the SDP value).
+    pub lower_bound: Option<f64>,
+    pub upper_bound: Option<f64>,
     pub method: &'static str,
 }
 
@@ -384,11 +400,16 @@ pub fn edge_weights_response(
     deadline: &Deadline,
 ) -> Result<EdgeWeightsResponse, ApiError> {
     let mut errs = Invalids::default();
-    if req.n > config.sdp_max_nodes {
+    let method = match req.method {
+        EdgeWeightMethod::Auto if req.n <= config.sdp_max_nodes => EdgeWeightMethod::InteriorPoint,
+        EdgeWeightMethod::Auto => EdgeWeightMethod::Supergradient,
+        m => m,
+    };
+    if method == EdgeWeightMethod::InteriorPoint && req.n > config.sdp_max_nodes {
         errs.push(
-            "/n",
+            "/method",
             format!(
-                "the interior-point SDP accepts at most {} nodes",
+                "the interior-point SDP accepts at most {} nodes; use \"supergradient\"",
                 config.sdp_max_nodes
             ),
         );
@@ -430,18 +451,51 @@ pub fn edge_weights_response(
         costs: req.costs,
         max_weight: req.max_weight,
     };
+    if method == EdgeWeightMethod::Supergradient {
+        let start = std::time::Instant::now();
+        let out = crate::optimize::supergradient::solve(&p, &Default::default(), deadline)
+            .map_err(|e| spectral_error(config, e))?;
+        return Ok(EdgeWeightsResponse {
+            status: out.status.name(),
+            weights: Some(out.weights),
+            lambda2: Some(out.lower_bound),
+            lambda2_check: Some(out.lower_bound),
+            duality_gap: Some((out.upper_bound - out.lower_bound).max(0.0))
+                .filter(|x| x.is_finite()),
+            iterations: out.iterations as u32,
+            solve_time_ms: start.elapsed().as_secs_f64() * 1e3,
+            bandwidth: None,
+            lower_bound: Some(out.lower_bound),
+            upper_bound: Some(out.upper_bound).filter(|x| x.is_finite()),
+            method: "supergradient",
+        });
+    }
     let out = ew::solve(&p, &settings, deadline);
+    let lambda2 = out.lambda2.filter(|x| x.is_finite());
     Ok(EdgeWeightsResponse {
         status: out.info.status.name(),
         weights: out.weights,
-        lambda2: out.lambda2.filter(|x| x.is_finite()),
+        lambda2,
         lambda2_check: out.lambda2_check.filter(|x| x.is_finite()),
         duality_gap: out.duality_gap.filter(|x| x.is_finite()),
         iterations: out.info.iterations,
         solve_time_ms: out.info.solve_time.as_secs_f64() * 1e3,
-        bandwidth: out.bandwidth,
+        bandwidth: Some(out.bandwidth),
+        lower_bound: out.lambda2_check.filter(|x| x.is_finite()),
+        upper_bound: lambda2,
         method: "interior_point",
     })
+}
+
+/// Spectral failures inside an optimisation: out of time is a 504; the
+/// rest cannot come from valid input and are reported as internal.
+fn spectral_error(config: &Config, e: crate::spectral::SpectralError) -> ApiError {
+    match e {
+        crate::spectral::SpectralError::TimedOut => {
+            ApiError::Timeout(config.request_timeout.as_millis())
+        }
+        other => ApiError::Internal(other.to_string()),
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -558,12 +612,8 @@ pub fn add_edges_response(
         candidates,
         k: req.k,
     };
-    let out = crate::optimize::add_edges::solve(&p, &settings, deadline).map_err(|e| match e {
-        crate::spectral::SpectralError::TimedOut => {
-            ApiError::Timeout(config.request_timeout.as_millis())
-        }
-        other => ApiError::Internal(other.to_string()),
-    })?;
+    let out = crate::optimize::add_edges::solve(&p, &settings, deadline)
+        .map_err(|e| spectral_error(config, e))?;
     let wire = |c: &crate::optimize::add_edges::Choice| ChoiceWire {
         edges: c.edges.clone(),
         lambda2: c.lambda2,

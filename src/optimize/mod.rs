@@ -18,6 +18,7 @@ pub mod csc;
 pub mod edge_weights;
 pub mod laplacian_sdp;
 pub mod safe_velocity;
+pub mod supergradient;
 
 use std::time::Duration;
 
