@@ -1,9 +1,9 @@
 //! The problem set's graph questions, answered by connctl's numerics:
 //! `cargo run --release --example problem_set`.
 //!
-//! 1. Incidence and Laplacian of Fig. 1; 2. its spectrum; 3. rigidity and
-//! the edge to add; cyclic pursuit's spectrum, with and without the added
-//! edge (1, 3).
+//! - incidence and Laplacian of Fig. 1, and its spectrum;
+//! - rigidity, and the edge to add;
+//! - cyclic pursuit's spectrum, with and without the added edge (1, 3).
 
 use connctl::deadline::Deadline;
 use connctl::graph::{builders, matrices, Graph, GraphLimits};
