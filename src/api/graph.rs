@@ -114,28 +114,14 @@ pub async fn laplacian(
     State(state): State<AppState>,
     JsonBody(req): JsonBody<LaplacianRequest>,
 ) -> Result<Json<LaplacianResponse>, ApiError> {
-    let config = state.config.clone();
-    let budget = config.request_timeout;
-    let res = state
-        .budget
-        .run(budget, move |_| laplacian_response(&config, req))
-        .await?;
-    Ok(Json(res))
+    state.solve(req, |c, r, _| laplacian_response(c, r)).await
 }
 
 pub async fn spectrum(
     State(state): State<AppState>,
     JsonBody(req): JsonBody<SpectrumRequest>,
 ) -> Result<Json<SpectrumResponse>, ApiError> {
-    let config = state.config.clone();
-    let budget = config.request_timeout;
-    let res = state
-        .budget
-        .run(budget, move |deadline| {
-            spectrum_response(&config, req, &deadline)
-        })
-        .await?;
-    Ok(Json(res))
+    state.solve(req, spectrum_response).await
 }
 
 /// The laplacian endpoint without HTTP (also the CLI's `laplacian`).

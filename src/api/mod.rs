@@ -63,6 +63,28 @@ impl AppState {
     }
 }
 
+impl AppState {
+    /// Runs a resource's pure response function on the solve budget, with
+    /// the request's time budget as its deadline.
+    pub async fn solve<Req, Res>(
+        &self,
+        req: Req,
+        f: fn(&Config, Req, &crate::deadline::Deadline) -> Result<Res, ApiError>,
+    ) -> Result<axum::Json<Res>, ApiError>
+    where
+        Req: Send + 'static,
+        Res: Send + 'static,
+    {
+        let config = self.config.clone();
+        let budget = config.request_timeout;
+        let res = self
+            .budget
+            .run(budget, move |d| f(&config, req, &d))
+            .await?;
+        Ok(axum::Json(res))
+    }
+}
+
 /// Routes plus the middleware stack (outermost first: tracing, metrics,
 /// problem normalisation, panic catching, body timeout, body size limit).
 pub fn router(state: AppState) -> Router {

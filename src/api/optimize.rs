@@ -167,14 +167,7 @@ pub async fn safe_velocity(
     State(state): State<AppState>,
     JsonBody(req): JsonBody<SafeVelocityRequest>,
 ) -> Result<Json<SafeVelocityResponse>, ApiError> {
-    let config = state.config.clone();
-    let budget = config.request_timeout;
-    Ok(Json(
-        state
-            .budget
-            .run(budget, move |d| safe_velocity_response(&config, req, &d))
-            .await?,
-    ))
+    state.solve(req, safe_velocity_response).await
 }
 
 fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
@@ -384,14 +377,7 @@ pub async fn edge_weights(
     State(state): State<AppState>,
     JsonBody(req): JsonBody<EdgeWeightsRequest>,
 ) -> Result<Json<EdgeWeightsResponse>, ApiError> {
-    let config = state.config.clone();
-    let budget = config.request_timeout;
-    Ok(Json(
-        state
-            .budget
-            .run(budget, move |d| edge_weights_response(&config, req, &d))
-            .await?,
-    ))
+    state.solve(req, edge_weights_response).await
 }
 
 pub fn edge_weights_response(
@@ -536,14 +522,7 @@ pub async fn add_edges(
     State(state): State<AppState>,
     JsonBody(req): JsonBody<AddEdgesRequest>,
 ) -> Result<Json<AddEdgesResponse>, ApiError> {
-    let config = state.config.clone();
-    let budget = config.request_timeout;
-    Ok(Json(
-        state
-            .budget
-            .run(budget, move |d| add_edges_response(&config, req, &d))
-            .await?,
-    ))
+    state.solve(req, add_edges_response).await
 }
 
 pub fn add_edges_response(

@@ -64,15 +64,7 @@ pub async fn rigidity(
     State(state): State<AppState>,
     JsonBody(req): JsonBody<RigidityRequest>,
 ) -> Result<Json<RigidityResponse>, ApiError> {
-    let config = state.config.clone();
-    let budget = config.request_timeout;
-    let res = state
-        .budget
-        .run(budget, move |deadline| {
-            rigidity_response(&config, req, &deadline)
-        })
-        .await?;
-    Ok(Json(res))
+    state.solve(req, rigidity_response).await
 }
 
 /// Above this many nodes, all non-edges are too many to rank as candidates.

@@ -8,12 +8,10 @@
 //! clarabel's chordal decomposition exploits, and it has interior points
 //! (unlike `L(w) - t (I - 11^T/n) PSD`, on which interior-point solvers stall).
 
-use std::time::Duration;
-
 use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
 
 use super::csc::Triplets;
-use super::{RunInfo, Settings, SolveStatus};
+use super::{RunInfo, Settings};
 use crate::deadline::Deadline;
 
 fn svec_index(r: usize, c: usize) -> usize {
@@ -112,24 +110,14 @@ pub fn maximize_t(
     if let Some(r) = deadline.remaining() {
         s.time_limit = s.time_limit.min(r.as_secs_f64().max(1e-6));
     }
-    let failed = RunInfo {
-        status: SolveStatus::NumericalError,
-        iterations: 0,
-        solve_time: Duration::ZERO,
-        objective: f64::NAN,
-        objective_dual: f64::NAN,
-    };
     let Ok(mut solver) = DefaultSolver::new(&pm, &q, &am, b, cones, s) else {
-        return (failed, Vec::new());
+        return (RunInfo::not_started(), Vec::new());
     };
     solver.solve();
     let sol = &solver.solution;
-    let info = RunInfo {
-        status: SolveStatus::from_clarabel(sol.status),
-        iterations: sol.iterations,
-        solve_time: Duration::from_secs_f64(sol.solve_time.max(0.0)),
-        objective: -sol.obj_val,
-        objective_dual: -sol.obj_val_dual,
-    };
+    // The program minimises -t: report the objectives of the maximisation.
+    let mut info = RunInfo::from_solution(sol);
+    info.objective = -info.objective;
+    info.objective_dual = -info.objective_dual;
     (info, sol.x.clone())
 }

@@ -123,3 +123,27 @@ pub struct RunInfo {
     pub objective: f64,
     pub objective_dual: f64,
 }
+
+impl RunInfo {
+    /// A run that never started (clarabel rejected the problem data).
+    pub(crate) fn not_started() -> Self {
+        Self {
+            status: SolveStatus::NumericalError,
+            iterations: 0,
+            solve_time: Duration::ZERO,
+            objective: f64::NAN,
+            objective_dual: f64::NAN,
+        }
+    }
+
+    /// What clarabel's solution says about how the run ended.
+    pub(crate) fn from_solution(s: &clarabel::solver::DefaultSolution<f64>) -> Self {
+        Self {
+            status: SolveStatus::from_clarabel(s.status),
+            iterations: s.iterations,
+            solve_time: Duration::from_secs_f64(s.solve_time.max(0.0)),
+            objective: s.obj_val,
+            objective_dual: s.obj_val_dual,
+        }
+    }
+}

@@ -27,8 +27,6 @@
 //! rows were relaxed and by how much. The speed limit is never relaxed
 //! (u = 0 always satisfies it).
 
-use std::time::Duration;
-
 use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
 use nalgebra::Vector2;
 
@@ -449,26 +447,12 @@ fn run(p: &Problem, rows: &Rows, relaxed: bool, settings: &Settings) -> Run {
     let mut solver = match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings.clarabel()) {
         Ok(s) => s,
         Err(_) => {
-            let info = RunInfo {
-                status: SolveStatus::NumericalError,
-                iterations: 0,
-                solve_time: Duration::ZERO,
-                objective: f64::NAN,
-                objective_dual: f64::NAN,
-            };
-            return (info, Vec::new(), Vec::new());
+            return (RunInfo::not_started(), Vec::new(), Vec::new());
         }
     };
     solver.solve();
     let s = &solver.solution;
-    let info = RunInfo {
-        status: SolveStatus::from_clarabel(s.status),
-        iterations: s.iterations,
-        solve_time: Duration::from_secs_f64(s.solve_time.max(0.0)),
-        objective: s.obj_val,
-        objective_dual: s.obj_val_dual,
-    };
-    (info, s.x.clone(), s.s.clone())
+    (RunInfo::from_solution(s), s.x.clone(), s.s.clone())
 }
 
 fn finish(
