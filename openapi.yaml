@@ -113,7 +113,7 @@ paths:
         (`method: pebble_game`), with redundant edges (each dependent on the
         edges before it, in input order) and rigid components. 3-D: rank of
         the rigidity matrix at seeded generic positions (`method:
-        generic_numeric_rank`); no rigid components.
+        generic_numeric_rank`, at most 300 nodes); no rigid components.
 
         With `positions` (n x dim): the numeric rank there (singular values
         above max(m, dn) eps sigma_max), infinitesimal rigidity, and the

@@ -90,4 +90,8 @@ async fn rigidity_rejections_name_the_field() {
         r.assert_problem(422);
         assert_eq!(r.pointers(), want, "body {body}");
     }
+    let big = json!({"n": connctl::api::rigidity::MAX_3D_NODES + 1, "dim": 3});
+    let r = s.post(PATH, &big).await;
+    r.assert_problem(422);
+    assert_eq!(r.pointers(), ["/n"]);
 }

@@ -67,6 +67,11 @@ pub async fn rigidity(
     state.solve(req, rigidity_response).await
 }
 
+/// Largest 3-D framework: its generic rank is an incremental Gram-Schmidt
+/// over dense rows, O(m r dn), about 0.3 s at 300 nodes and 20 s at 1000
+/// (`benches/rigidity.rs`), and it cannot be interrupted mid-way.
+pub const MAX_3D_NODES: usize = 300;
+
 /// Above this many nodes, all non-edges are too many to rank as candidates.
 pub const MAX_ALL_PAIRS_NODES: usize = 2000;
 
@@ -193,7 +198,12 @@ fn check_limits(
             format!("{m} edges exceed the limit of {}", config.graph.max_edges),
         );
     }
-    if (positions || d == 3) && n > config.rigidity_dense_max_nodes {
+    if d == 3 && n > MAX_3D_NODES {
+        errs.push(
+            "/n",
+            format!("3-D rigidity is computed for at most {MAX_3D_NODES} nodes"),
+        );
+    } else if positions && n > config.rigidity_dense_max_nodes {
         errs.push(
             "/n",
             format!(
