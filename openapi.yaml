@@ -116,9 +116,12 @@ paths:
       description: |
         2-D (`dim: 2`): exact generic answers by the (2,3) pebble game
         (`method: pebble_game`), with redundant edges (each dependent on the
-        edges before it, in input order) and rigid components. 3-D: rank of
-        the rigidity matrix at seeded generic positions (`method:
-        generic_numeric_rank`, at most 300 nodes); no rigid components.
+        edges before it, in input order) and rigid components. 3-D: exact rank of
+        the rigidity matrix over the prime field F_p, p = 2^61 - 1, at seeded
+        uniformly random positions (`method: generic_rank_mod_p`, at most 5000
+        nodes). An unlucky draw can only lower the rank, with probability at
+        most rank/p < 1e-14 by Schwartz-Zippel; the higher rank of two draws
+        is reported. No rigid components in 3-D.
 
         With `positions` (n x dim): the numeric rank there (singular values
         above max(m, dn) eps sigma_max), infinitesimal rigidity, and the
@@ -779,7 +782,7 @@ components:
             deficit: {type: integer, minimum: 0}
             candidates_considered: {type: integer, minimum: 0}
           additionalProperties: false
-        method: {type: string, enum: [pebble_game, generic_numeric_rank]}
+        method: {type: string, enum: [pebble_game, generic_rank_mod_p]}
       additionalProperties: false
     SolverSettings:
       type: object

@@ -1,15 +1,16 @@
 //! Rigidity benchmarks (issue targets, 2-core machine): the pebble game on
 //! Laman (Henneberg) graphs and random graphs with about 2n edges at
 //! n = 10^3..10^5 (targets: 10^3 in <= 20 ms, 10^5 in <= 10 s); generic
-//! numeric rank at n = 200 and 1000 (target 1000 in <= 0.3 s), SVD against
-//! incremental Gram-Schmidt, with the pebble game as the in-run baseline.
+//! rank at n = 200 and 1000 (target 1000 in <= 0.3 s): the dense SVD rank
+//! against exact sparse elimination over F_p (2-D and 3-D), with the pebble
+//! game as the in-run baseline.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use std::time::Duration;
 
-use connctl::rigidity::augment::{rigidity_row, RowBasis};
 use connctl::rigidity::matrix::{generic_positions, numeric_rank, rigidity_matrix};
+use connctl::rigidity::modular::generic_rank as rank_mod_p;
 use connctl::rigidity::pebble::PebbleGame;
 use connctl::workloads::{laman, random_2n as random};
 
@@ -47,14 +48,17 @@ fn generic_rank(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("svd", n), &e, |b, e| {
             b.iter(|| numeric_rank(&rigidity_matrix(&p, black_box(e))))
         });
-        group.bench_with_input(BenchmarkId::new("gram_schmidt", n), &e, |b, e| {
-            b.iter(|| {
-                let mut basis = RowBasis::new(2 * n);
-                for &edge in black_box(e) {
-                    basis.try_add(&rigidity_row(&p, edge));
-                }
-                basis.rank()
-            })
+        group.bench_with_input(BenchmarkId::new("mod_p_2d", n), &e, |b, e| {
+            b.iter(|| rank_mod_p(n, 2, black_box(e)))
+        });
+        // 3-D: a random graph with 3n edges (rank 3n - 6 generically when rigid).
+        let e3: Vec<[usize; 2]> = random(n, 5)
+            .into_iter()
+            .chain(random(n, 6))
+            .take(3 * n)
+            .collect();
+        group.bench_with_input(BenchmarkId::new("mod_p_3d", n), &e3, |b, e| {
+            b.iter(|| rank_mod_p(n, 3, black_box(e)))
         });
         group.bench_with_input(BenchmarkId::new("pebble_game_baseline", n), &e, |b, e| {
             b.iter(|| play(n, black_box(e)))

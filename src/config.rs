@@ -19,8 +19,8 @@ pub struct Config {
     pub dense_max_nodes: usize,
     /// Largest graph `POST /v1/graph/laplacian` returns as dense matrices. Default 1000.
     pub matrix_max_nodes: usize,
-    /// Largest framework whose rigidity matrix is factored densely (rank at
-    /// given positions, and every 3-D question). Default 1000.
+    /// Largest framework whose rigidity matrix is factored densely (the SVD
+    /// rank at given positions). Default 1000.
     pub rigidity_dense_max_nodes: usize,
     /// Most agents in one control request. Default 5000.
     pub max_agents: usize,

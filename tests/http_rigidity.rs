@@ -54,7 +54,7 @@ async fn positions_ranges_and_3d() {
     assert_valid("RigidityResponse", &r.json);
     assert_eq!(r.json["minimally_rigid"], true);
     assert_eq!(r.json["rigid_components"], serde_json::Value::Null);
-    assert_eq!(r.json["method"], "generic_numeric_rank");
+    assert_eq!(r.json["method"], "generic_rank_mod_p");
 }
 
 #[tokio::test]

@@ -1,7 +1,8 @@
 //! Rigidity: the problem set, classical examples, and properties.
 
 use connctl::rigidity::augment::{augment, Candidates};
-use connctl::rigidity::matrix::{generic_positions, generic_rank, numeric_rank, rigidity_matrix};
+use connctl::rigidity::matrix::{generic_positions, numeric_rank, rigidity_matrix};
+use connctl::rigidity::modular::generic_rank;
 use connctl::rigidity::{analyze, max_rank, pebble::PebbleGame, Method};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -77,7 +78,7 @@ fn double_banana_counts_right_but_is_flexible_in_3d() {
     }
     assert_eq!(e.len(), 3 * 8 - 6);
     let r = analyze(8, 3, &e, None);
-    assert_eq!(r.method, Method::GenericNumericRank);
+    assert_eq!(r.method, Method::GenericRankModP);
     assert_eq!((r.rank, r.max_rank, r.rigid), (17, 18, false));
     assert_eq!(generic_rank(8, 3, &e), 17);
     // The pole edge is implied by either banana, so it cannot help; one
@@ -308,7 +309,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
     #[test]
-    fn pebble_game_rank_equals_generic_numeric_rank((n, e) in arb_graph(9)) {
+    fn pebble_game_rank_equals_generic_rank_mod_p((n, e) in arb_graph(9)) {
         let r = analyze(n, 2, &e, None);
         prop_assert_eq!(r.rank, generic_rank(n, 2, &e));
         prop_assert!(r.rank <= r.max_rank);
@@ -320,6 +321,17 @@ proptest! {
         let r = analyze(n, 3, &e, None);
         prop_assert!(r.rank <= r.max_rank);
         prop_assert_eq!(r.rank, generic_rank(n, 3, &e));
+        prop_assert_eq!(r.rank + r.redundant_edges.len(), e.len());
+    }
+
+    /// Two independent routes to the generic rank: exact elimination over
+    /// F_p, and the SVD rank at random real positions.
+    #[test]
+    fn rank_mod_p_equals_svd_rank_at_random_real_positions(
+        (n, e) in arb_graph(8), d in 2usize..=3, seed in 0u64..1000,
+    ) {
+        let svd = numeric_rank(&rigidity_matrix(&generic_positions(n, d, seed), &e));
+        prop_assert_eq!(generic_rank(n, d, &e), svd);
     }
 
     #[test]

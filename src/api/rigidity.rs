@@ -67,10 +67,10 @@ pub async fn rigidity(
     state.solve(req, rigidity_response).await
 }
 
-/// Largest 3-D framework: its generic rank is an incremental Gram-Schmidt
-/// over dense rows, O(m r dn), about 0.3 s at 300 nodes and 20 s at 1000
-/// (`benches/rigidity.rs`), and it cannot be interrupted mid-way.
-pub const MAX_3D_NODES: usize = 300;
+/// Largest 3-D framework. Its generic rank is sparse elimination over F_p
+/// (80 ms for 1000 nodes and 3n edges, `benches/rigidity.rs`); fill can make
+/// it cubic on dense graphs, so the request deadline bounds it as well.
+pub const MAX_3D_NODES: usize = 5000;
 
 /// Above this many nodes, all non-edges are too many to rank as candidates.
 pub const MAX_ALL_PAIRS_NODES: usize = 2000;
@@ -112,7 +112,8 @@ pub fn rigidity_response(
         }
         errs.into_result()?;
     }
-    let report = rigidity::analyze(n, d, &edges, req.positions.as_deref());
+    let report = rigidity::analyze_until(n, d, &edges, req.positions.as_deref(), deadline)
+        .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?;
     let aug = if report.rigid {
         augment::Augmentation {
             added: Vec::new(),
@@ -207,7 +208,7 @@ fn check_limits(
         errs.push(
             "/n",
             format!(
-                "rank at positions and 3-D rigidity are computed densely for at most {} nodes",
+                "the rank at given positions is a dense SVD, computed for at most {} nodes",
                 config.rigidity_dense_max_nodes
             ),
         );

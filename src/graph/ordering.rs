@@ -6,9 +6,13 @@ use super::Graph;
 
 /// `pos[i]` is node i's place in the order; components follow each other.
 pub fn reverse_cuthill_mckee(g: &Graph) -> Vec<usize> {
-    let n = g.n();
+    rcm_of_edges(g.n(), g.edges())
+}
+
+/// [`reverse_cuthill_mckee`] of an edge list on n nodes (edges in range).
+pub fn rcm_of_edges(n: usize, edges: &[[usize; 2]]) -> Vec<usize> {
     let mut adj = vec![Vec::new(); n];
-    for &[i, j] in g.edges() {
+    for &[i, j] in edges {
         adj[i].push(j);
         adj[j].push(i);
     }

@@ -7,7 +7,7 @@
 
 use std::cmp::Ordering;
 
-use super::{matrix, max_rank, pebble::PebbleGame};
+use super::{max_rank, modular, pebble::PebbleGame};
 use crate::deadline::Deadline;
 
 /// Which non-edges may be added, and how they are ranked.
@@ -102,11 +102,7 @@ pub fn augment_until(
         }
         game.rank()
     } else {
-        let p = matrix::generic_positions(n, d, 0x7219);
-        let mut basis = RowBasis::new(d * n);
-        for &e in edges {
-            basis.try_add(&rigidity_row(&p, e));
-        }
+        let mut basis = modular::generic_basis(n, d, edges, deadline)?.0;
         for (k, &(_, e)) in keyed.iter().enumerate() {
             if basis.rank() == target {
                 break;
@@ -114,7 +110,7 @@ pub fn augment_until(
             if k % 64 == 63 && deadline.expired() {
                 return None;
             }
-            if basis.try_add(&rigidity_row(&p, e)) {
+            if basis.try_add(e) {
                 added.push(e);
             }
         }
@@ -127,63 +123,4 @@ pub fn augment_until(
         deficit: target - rank_after,
         candidates,
     })
-}
-
-/// The rigidity-matrix row of edge (i, j) at positions p.
-pub fn rigidity_row(p: &[Vec<f64>], [i, j]: [usize; 2]) -> Vec<f64> {
-    let d = p[0].len();
-    let mut row = vec![0.0; d * p.len()];
-    for c in 0..d {
-        row[d * i + c] = p[i][c] - p[j][c];
-        row[d * j + c] = p[j][c] - p[i][c];
-    }
-    row
-}
-
-/// An orthonormal basis of the rows accepted so far (Gram-Schmidt, applied
-/// twice for stability). A row is independent when its residual exceeds
-/// `INDEPENDENCE_TOL` of its norm; generic positions in the unit cube keep
-/// true residuals far above that and rounding far below.
-#[derive(Debug, Clone)]
-pub struct RowBasis {
-    dim: usize,
-    rows: Vec<Vec<f64>>,
-}
-
-/// Relative residual above which a row counts as independent.
-pub const INDEPENDENCE_TOL: f64 = 1e-9;
-
-impl RowBasis {
-    pub fn new(dim: usize) -> Self {
-        Self {
-            dim,
-            rows: Vec::new(),
-        }
-    }
-
-    pub fn rank(&self) -> usize {
-        self.rows.len()
-    }
-
-    pub fn try_add(&mut self, row: &[f64]) -> bool {
-        debug_assert_eq!(row.len(), self.dim);
-        let norm0 = row.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if norm0 == 0.0 {
-            return false;
-        }
-        let mut r = row.to_vec();
-        for _ in 0..2 {
-            for q in &self.rows {
-                let c: f64 = r.iter().zip(q).map(|(a, b)| a * b).sum();
-                r.iter_mut().zip(q).for_each(|(a, b)| *a -= c * b);
-            }
-        }
-        let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if norm <= INDEPENDENCE_TOL * norm0 {
-            return false;
-        }
-        r.iter_mut().for_each(|x| *x /= norm);
-        self.rows.push(r);
-        true
-    }
 }

@@ -72,23 +72,3 @@ pub fn generic_positions(n: usize, d: usize, seed: u64) -> Vec<Vec<f64>> {
         .map(|_| (0..d).map(|_| rng.random::<f64>()).collect())
         .collect()
 }
-
-/// Number of independent seeded draws for the generic rank. The rank at a
-/// random point equals the generic rank except on a measure-zero algebraic
-/// set, and a numeric rank can only fall short (an unlucky, ill-conditioned
-/// draw), never exceed it; so the maximum over two draws is the generic rank
-/// unless both draws are unlucky.
-pub const GENERIC_DRAWS: u64 = 2;
-
-/// Generic rank of the rigidity matrix of `edges` on n nodes in dimension d.
-pub fn generic_rank(n: usize, d: usize, edges: &[[usize; 2]]) -> usize {
-    (0..GENERIC_DRAWS)
-        .map(|seed| {
-            numeric_rank(&rigidity_matrix(
-                &generic_positions(n, d, 0x7219 + seed),
-                edges,
-            ))
-        })
-        .max()
-        .unwrap_or(0)
-}

@@ -1,8 +1,9 @@
 //! Rigidity of frameworks in the plane and in space.
 //!
 //! - [`matrix`]: the rigidity matrix R(p), numeric rank (SVD, tolerance
-//!   `max(m, dn) eps sigma_max`), the rigidity eigenvalue, generic rank at
-//!   seeded random positions;
+//!   `max(m, dn) eps sigma_max`), the rigidity eigenvalue;
+//! - [`modular`]: the exact generic rank, by sparse elimination over F_p at
+//!   seeded random positions, and which edges are redundant;
 //! - [`pebble`]: the (2,3) pebble game, exact generic rigidity in 2-D,
 //!   redundant edges and rigid components;
 //! - [`augment`]: the fewest (and cheapest) edges that make a graph rigid.
@@ -10,13 +11,15 @@
 //! In 2-D every combinatorial answer comes from the pebble game (exact, by
 //! Laman's theorem). In 3-D no combinatorial characterisation is known
 //! (the double banana satisfies every count and is flexible), so the
-//! generic answers come from the numeric rank at generic positions, with
-//! redundancy decided by incremental orthogonalisation of the rows.
+//! generic answers come from the rank over F_p at random positions, with
+//! redundancy decided by incremental elimination of the rows.
 
 pub mod augment;
 pub mod matrix;
+pub mod modular;
 pub mod pebble;
 
+use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
 /// Maximum rank of a rigidity matrix on n nodes in dimension d: the rank of
@@ -33,14 +36,14 @@ pub fn max_rank(n: usize, d: usize) -> usize {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
     PebbleGame,
-    GenericNumericRank,
+    GenericRankModP,
 }
 
 impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Self::PebbleGame => "pebble_game",
-            Self::GenericNumericRank => "generic_numeric_rank",
+            Self::GenericRankModP => "generic_rank_mod_p",
         }
     }
 }
@@ -127,6 +130,18 @@ pub fn validate(
 
 /// Analyses a validated framework (see [`validate`]).
 pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec<f64>]>) -> Report {
+    analyze_until(n, d, edges, positions, &Deadline::never()).expect("no deadline")
+}
+
+/// [`analyze`] that gives up (None) when `deadline` passes during the 3-D
+/// elimination (the 2-D pebble game is near-linear and runs to the end).
+pub fn analyze_until(
+    n: usize,
+    d: usize,
+    edges: &[[usize; 2]],
+    positions: Option<&[Vec<f64>]>,
+    deadline: &Deadline,
+) -> Option<Report> {
     let max = max_rank(n, d);
     let (rank, redundant, components, method) = if d == 2 {
         let mut game = pebble::PebbleGame::new(n);
@@ -138,14 +153,8 @@ pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec
         let comps = game.rigid_components(edges);
         (game.rank(), redundant, Some(comps), Method::PebbleGame)
     } else {
-        let p = matrix::generic_positions(n, d, 0x7219);
-        let mut basis = augment::RowBasis::new(d * n);
-        let redundant = edges
-            .iter()
-            .copied()
-            .filter(|&e| !basis.try_add(&augment::rigidity_row(&p, e)))
-            .collect();
-        (basis.rank(), redundant, None, Method::GenericNumericRank)
+        let (basis, redundant) = modular::generic_basis(n, d, edges, deadline)?;
+        (basis.rank(), redundant, None, Method::GenericRankModP)
     };
     let at_positions = positions.map(|p| {
         let r = matrix::rigidity_matrix(p, edges);
@@ -157,7 +166,7 @@ pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec
         }
     });
     let rigid = rank == max;
-    Report {
+    Some(Report {
         dim: d,
         rank,
         max_rank: max,
@@ -168,5 +177,5 @@ pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec
         rigid_components: components,
         at_positions,
         method,
-    }
+    })
 }
