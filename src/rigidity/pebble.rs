@@ -151,7 +151,12 @@ impl PebbleGame {
     /// epoch, which hold the pinned pebbles) for a free pebble. Found: the
     /// path's vertices are floppy (marked in `floppy`) and it returns None.
     /// Not found: every visited vertex is rigidly attached; returns them.
-    fn rigid_reach(&mut self, w: usize, s: &mut Scratch) -> Option<Vec<usize>> {
+    fn rigid_reach(
+        &mut self,
+        w: usize,
+        members: (&[usize], usize),
+        s: &mut Scratch,
+    ) -> Option<Vec<usize>> {
         s.tick += 1;
         let t = s.tick;
         s.tmp[w] = t;
@@ -169,7 +174,8 @@ impl PebbleGame {
                 return None;
             }
             for &y in &self.out[x] {
-                if s.tmp[y] == t || self.stamp[y] == self.epoch {
+                // Members already found reach no free pebble: nothing to search there.
+                if s.tmp[y] == t || self.stamp[y] == self.epoch || members.0[y] == members.1 {
                     continue;
                 }
                 s.tmp[y] = t;
@@ -216,10 +222,15 @@ impl PebbleGame {
             while let Some(x) = frontier.pop() {
                 for k in 0..self.adj[x].len() {
                     let w = self.adj[x][k];
-                    if in_comp[w] == idx || scratch.floppy[w] == scratch.mark {
+                    // An edge covered by an earlier component lies in no other,
+                    // so it cannot lead into this one.
+                    if in_comp[w] == idx
+                        || scratch.floppy[w] == scratch.mark
+                        || comp_of_pair.contains(&(x.min(w), x.max(w)))
+                    {
                         continue;
                     }
-                    if let Some(visited) = self.rigid_reach(w, &mut scratch) {
+                    if let Some(visited) = self.rigid_reach(w, (&in_comp, idx), &mut scratch) {
                         for &y in &visited {
                             if in_comp[y] != idx {
                                 in_comp[y] = idx;
