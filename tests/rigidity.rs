@@ -359,3 +359,29 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// The rigid component of edge uv is {u, v} and every x whose distances
+    /// to u and to v are both implied (adding ux or vx keeps the rank).
+    #[test]
+    fn rigid_components_match_the_span_definition((n, e) in arb_graph(8)) {
+        let comps = analyze(n, 2, &e, None).rigid_components.expect("2-D");
+        let rank = generic_rank(n, 2, &e);
+        let implied = |a: usize, b: usize| {
+            let mut f = e.clone();
+            f.push([a, b]);
+            generic_rank(n, 2, &f) == rank
+        };
+        for &[u, v] in &e {
+            let want: Vec<usize> = (0..n)
+                .filter(|&x| x == u || x == v || (implied(u, x) && implied(v, x)))
+                .collect();
+            let holding: Vec<&Vec<usize>> =
+                comps.iter().filter(|c| c.contains(&u) && c.contains(&v)).collect();
+            prop_assert_eq!(holding.len(), 1, "edge {:?} in one component", [u, v]);
+            prop_assert_eq!(holding[0], &want);
+        }
+    }
+}
