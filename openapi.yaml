@@ -357,8 +357,14 @@ paths:
         block is banded (`bandwidth`) and clarabel's chordal decomposition
         applies. `lambda2_check` is lambda_2 of L(w) from the spectral module;
         it agrees with `lambda2` to the solver tolerance. Interior point up to
-        300 nodes; `supergradient` (the default above) returns a certified
-        bracket `[lower_bound, upper_bound]` of the optimum.
+        300 nodes. Above, `dual_embedding` (the default) descends the smoothed
+        dual over low-rank embeddings Y (n x 24) and returns a certified
+        bracket `[lower_bound, upper_bound]` of the optimum: `lower_bound` is
+        lambda_2 of the returned weights, `upper_bound` is max over feasible w
+        of sum_e w_e ||y_i - y_j||^2 at a centred unit-norm Y, which no
+        weighting exceeds. It stops at a relative gap of 1e-3.
+        `supergradient` (projected supergradient ascent, the same bracket) is
+        kept as a baseline.
       requestBody:
         required: true
         content:
@@ -1321,9 +1327,9 @@ components:
         max_weight: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
         method:
           type: string
-          enum: [interior_point, supergradient, auto]
+          enum: [interior_point, dual_embedding, supergradient, auto]
           default: auto
-          description: '`auto`: interior point up to 300 nodes, projected supergradient (sparse lambda_2 per step, certified bracket, stops at 1e-3 relative gap) above.'
+          description: '`auto`: interior point up to 300 nodes, the dual embedding (certified bracket, stops at 1e-3 relative gap) above. `supergradient`: projected supergradient ascent with the same bracket, a baseline.'
         settings: {$ref: '#/components/schemas/SolverSettings'}
       additionalProperties: false
     EdgeWeightsResponse:
@@ -1340,7 +1346,7 @@ components:
         bandwidth: {type: ['integer', 'null'], minimum: 0, description: Bandwidth of the PSD block after reordering (interior point).}
         lower_bound: {type: ['number', 'null'], description: lambda_2 of the returned weights.}
         upper_bound: {type: ['number', 'null'], description: No weighting within the budget exceeds this.}
-        method: {type: string, enum: [interior_point, supergradient]}
+        method: {type: string, enum: [interior_point, dual_embedding, supergradient]}
       additionalProperties: false
     AddEdgesRequest:
       type: object

@@ -3,7 +3,9 @@
 //! n = 1000 in <= 50 ms), against the unpruned all-pairs QP (the
 //! Robotarium's formulation) solved by the same clarabel in the same run;
 //! the edge-weight SDP at n = 20, 60, 100 (targets: 60 in <= 0.3 s, 100 in
-//! <= 1 s).
+//! <= 1 s); the dual embedding at n = 100, 300, 1000 (target: 1000 within
+//! 1e-3 relative, certified, in <= 2 s), with the interior point at n = 100
+//! as the in-run baseline.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -55,5 +57,37 @@ fn edge_weight_sdp(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, safe_velocity, edge_weight_sdp);
+fn edge_weight_large(c: &mut Criterion) {
+    use connctl::optimize::embedding;
+    let mut group = c.benchmark_group("edge_weight_large");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
+    for n in [100, 300, 1000] {
+        let (_, g) = builders::random_geometric(n, 10.0, 5);
+        let p = edge_weights::Problem {
+            graph: g,
+            budget: 1.0,
+            costs: None,
+            max_weight: None,
+        };
+        group.bench_with_input(BenchmarkId::new("dual_embedding", n), &p, |b, p| {
+            b.iter(|| embedding::solve(black_box(p), &Default::default(), &Deadline::never()))
+        });
+        if n == 100 {
+            group.bench_with_input(
+                BenchmarkId::new("interior_point_baseline", n),
+                &p,
+                |b, p| {
+                    b.iter(|| {
+                        edge_weights::solve(black_box(p), &Settings::default(), &Deadline::never())
+                    })
+                },
+            );
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, safe_velocity, edge_weight_sdp, edge_weight_large);
 criterion_main!(benches);

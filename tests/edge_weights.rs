@@ -119,3 +119,89 @@ fn supergradient_brackets_the_interior_point_optimum() {
         }
     }
 }
+
+/// The dual embedding's bracket on instances with a known optimum.
+fn embedding_bracket(p: &Problem) -> connctl::optimize::supergradient::Outcome {
+    use connctl::optimize::embedding;
+    let out = embedding::solve(p, &embedding::Options::default(), &Deadline::never()).unwrap();
+    assert!(out.lower_bound <= out.upper_bound, "{out:?}");
+    let c = |k: usize| p.costs.as_ref().map_or(1.0, |c| c[k]);
+    let spent: f64 = out.weights.iter().enumerate().map(|(k, w)| w * c(k)).sum();
+    assert!(spent <= p.budget * (1.0 + 1e-9), "budget: {spent}");
+    if p.costs.is_none() {
+        assert!(
+            (spent - p.budget).abs() <= 1e-9 * p.budget,
+            "budget: {spent}"
+        );
+    }
+    let cap = p.max_weight.unwrap_or(f64::INFINITY);
+    assert!(out.weights.iter().all(|&w| (0.0..=cap).contains(&w)));
+    // Solved means the 1e-3 gap is certified; a stall (the primal weights
+    // are 1/mu-sensitive to the embedding) is reported, with its bracket.
+    let gap = out.upper_bound - out.lower_bound;
+    match out.status {
+        SolveStatus::Solved => assert!(gap <= 1e-3 * out.upper_bound, "{out:?}"),
+        SolveStatus::SolvedInaccurate => assert!(gap <= 5e-3 * out.upper_bound, "{out:?}"),
+        other => panic!("{other:?}"),
+    }
+    out
+}
+
+fn unit_budget(graph: Graph) -> Problem {
+    Problem {
+        graph,
+        budget: 1.0,
+        costs: None,
+        max_weight: None,
+    }
+}
+
+#[test]
+fn dual_embedding_brackets_the_closed_forms() {
+    for (g, opt) in [
+        (builders::complete(5), 0.5),
+        (builders::cycle(6), 1.0 / 6.0),
+        (builders::star(6), 0.2),
+    ] {
+        let out = embedding_bracket(&unit_budget(g));
+        assert_eq!(out.status, SolveStatus::Solved);
+        assert!(
+            out.lower_bound <= opt * (1.0 + 1e-12) && opt <= out.upper_bound * (1.0 + 1e-12),
+            "[{}, {}] misses {opt}",
+            out.lower_bound,
+            out.upper_bound
+        );
+    }
+}
+
+/// The interior point's weights are feasible, so their lambda_2 is at most
+/// the optimum and the embedding's upper bound; its t is the optimum to
+/// the solver's tolerance, so the embedding's lower bound cannot pass it.
+#[test]
+fn dual_embedding_brackets_the_interior_point_answer() {
+    for (seed, n, costs, cap) in [
+        (3u64, 30usize, false, None),
+        (4, 60, false, None),
+        (5, 40, true, None),
+        (6, 40, false, Some(0.05)),
+    ] {
+        let (_, g) = builders::random_geometric(n, 8.0, seed);
+        let m = g.m();
+        let p = Problem {
+            costs: costs.then(|| (0..m).map(|k| 1.0 + (k % 3) as f64).collect()),
+            max_weight: cap,
+            ..unit_budget(g)
+        };
+        let ipm = solve(&p, &Settings::default(), &Deadline::never());
+        let (t, check) = (ipm.lambda2.unwrap(), ipm.lambda2_check.unwrap());
+        let out = embedding_bracket(&p);
+        assert!(
+            check <= out.upper_bound * (1.0 + 1e-9),
+            "n={n}: {check} above {out:?}"
+        );
+        assert!(
+            out.lower_bound <= t * (1.0 + 1e-5),
+            "n={n}: {t} below {out:?}"
+        );
+    }
+}

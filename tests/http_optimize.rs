@@ -121,7 +121,13 @@ async fn too_many_agents_is_422() {
 }
 
 #[tokio::test]
-async fn supergradient_method_brackets_the_optimum() {
+async fn large_scale_methods_bracket_the_optimum() {
+    for method in ["supergradient", "dual_embedding"] {
+        large_scale_bracket(method).await;
+    }
+}
+
+async fn large_scale_bracket(method: &str) {
     let s = Server::start().await;
     let edges: Vec<[usize; 2]> = (0..5)
         .flat_map(|i| (i + 1..5).map(move |j| [i, j]))
@@ -129,9 +135,10 @@ async fn supergradient_method_brackets_the_optimum() {
     let r = s
         .post(
             "/v1/optimize/edge-weights",
-            &json!({"n": 5, "edges": edges, "method": "supergradient"}),
+            &json!({"n": 5, "edges": edges, "method": method}),
         )
         .await;
+    assert_eq!(r.json["method"], method);
     assert_eq!(r.status, 200, "{}", r.text);
     assert_valid("EdgeWeightsResponse", &r.json);
     let (lo, hi) = (

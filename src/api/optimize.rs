@@ -374,11 +374,13 @@ pub struct EdgeWeightsRequest {
     pub settings: SettingsWire,
 }
 
-/// `auto`: the interior-point SDP up to `sdp_max_nodes`, supergradient above.
+/// `auto`: the interior-point SDP up to `sdp_max_nodes`, the dual
+/// embedding above.
 #[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum EdgeWeightMethod {
     InteriorPoint,
+    DualEmbedding,
     Supergradient,
     #[default]
     Auto,
@@ -420,14 +422,14 @@ pub fn edge_weights_response(
     let mut errs = Invalids::default();
     let method = match req.method {
         EdgeWeightMethod::Auto if req.n <= config.sdp_max_nodes => EdgeWeightMethod::InteriorPoint,
-        EdgeWeightMethod::Auto => EdgeWeightMethod::Supergradient,
+        EdgeWeightMethod::Auto => EdgeWeightMethod::DualEmbedding,
         m => m,
     };
     if method == EdgeWeightMethod::InteriorPoint && req.n > config.sdp_max_nodes {
         errs.push(
             "/method",
             format!(
-                "the interior-point SDP accepts at most {} nodes; use \"supergradient\"",
+                "the interior-point SDP accepts at most {} nodes; use \"dual_embedding\"",
                 config.sdp_max_nodes
             ),
         );
@@ -469,10 +471,14 @@ pub fn edge_weights_response(
         costs: req.costs,
         max_weight: req.max_weight,
     };
-    if method == EdgeWeightMethod::Supergradient {
+    if method != EdgeWeightMethod::InteriorPoint {
         let start = std::time::Instant::now();
-        let out = crate::optimize::supergradient::solve(&p, &Default::default(), deadline)
-            .map_err(|e| spectral_error(config, e))?;
+        let out = if method == EdgeWeightMethod::Supergradient {
+            crate::optimize::supergradient::solve(&p, &Default::default(), deadline)
+        } else {
+            crate::optimize::embedding::solve(&p, &Default::default(), deadline)
+        }
+        .map_err(|e| spectral_error(config, e))?;
         return Ok(EdgeWeightsResponse {
             status: out.status.name(),
             weights: Some(out.weights),
@@ -485,7 +491,11 @@ pub fn edge_weights_response(
             bandwidth: None,
             lower_bound: Some(out.lower_bound),
             upper_bound: Some(out.upper_bound).filter(|x| x.is_finite()),
-            method: "supergradient",
+            method: if method == EdgeWeightMethod::Supergradient {
+                "supergradient"
+            } else {
+                "dual_embedding"
+            },
         });
     }
     let out = ew::solve(&p, &settings, deadline);

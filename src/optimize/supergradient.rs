@@ -77,7 +77,7 @@ fn project(y: &[f64], costs: Option<&[f64]>, budget: f64, cap: f64) -> Vec<f64> 
 }
 
 /// max g^T u over the feasible set (fractional knapsack by ratio g/c).
-fn linear_max(g: &[f64], costs: Option<&[f64]>, budget: f64, cap: f64) -> f64 {
+pub(crate) fn linear_max(g: &[f64], costs: Option<&[f64]>, budget: f64, cap: f64) -> f64 {
     let c = |k: usize| costs.map_or(1.0, |c| c[k]);
     let mut order: Vec<usize> = (0..g.len()).collect();
     order.sort_by(|&a, &b| (g[b] / c(b)).total_cmp(&(g[a] / c(a))));

@@ -1,0 +1,468 @@
+//! Large-scale lambda_2-maximising edge weights by the dual embedding
+//! (Göring, Helmberg & Wappler 2008; Sun, Boyd, Xiao & Diaconis 2006):
+//! low-rank descent on the smoothed dual, with certified bounds.
+//!
+//! The primal is max over w in W of lambda_2(L(w)), W = {0 <= w <= cap,
+//! c^T w = B (or <= B with costs)}. For any X PSD with X 1 = 0, tr X = 1,
+//! lambda_2(L(w)) <= <L(w), X> = g(X)^T w with g_e(X) = ||y_i - y_j||^2 for
+//! X = Y Y^T, so h(X) = max over W of g(X)^T w bounds the optimum from above,
+//! and strong duality makes min h = the optimum. We minimise the smoothed
+//! h_mu(X) = max over W of g^T w - mu/2 ||w||^2 (convex in X) over
+//! X = Y Y^T, Y in R^{n x r} on the unit sphere, orthogonal to 1 (Burer–
+//! Monteiro: with r above the rank of an optimal X, its second-order
+//! stationary points are global). Its maximiser w_mu(Y) = proj_W(g / mu) is
+//! the primal iterate; by minimax it maximises lambda_2 - mu/2 ||w||^2 at
+//! the saddle point, so it is within mu/2 ||w||^2 of optimal. mu shrinks
+//! fourfold whenever that slack exceeds a tenth of the certified gap.
+//!
+//! Both bounds are certified at every check: the lower one is lambda_2 of
+//! the returned weights (sparse Lanczos), the upper one is h(Y Y^T), exact
+//! for any Y. Each descent step costs O(m r).
+
+use rand::{Rng, SeedableRng};
+
+use super::{edge_weights, supergradient, SolveStatus};
+use crate::deadline::Deadline;
+use crate::graph::Graph;
+use crate::spectral::{self, SpectralError};
+
+/// Options of [`solve`], with defaults for n in the thousands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Stop when (upper - lower) <= rel_tol * upper. Default 1e-3.
+    pub rel_tol: f64,
+    /// Columns of Y. Default 24: 16 took twice the steps and 32 cost more
+    /// per step on random geometric graphs with n = 1000.
+    pub rank: usize,
+    /// Descent steps in all. Default 20000.
+    pub max_iter: usize,
+    /// Descent steps between certified checks (two sparse lambda_2 solves
+    /// each). Default 100.
+    pub check_every: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            rel_tol: 1e-3,
+            rank: 24,
+            max_iter: 20_000,
+            check_every: 100,
+        }
+    }
+}
+
+/// The feasible set W and its Euclidean projection.
+struct Feasible<'a> {
+    costs: Option<&'a [f64]>,
+    budget: f64,
+    cap: f64,
+}
+
+impl Feasible<'_> {
+    fn c(&self, k: usize) -> f64 {
+        self.costs.map_or(1.0, |c| c[k])
+    }
+
+    /// proj_W(y) into `out`: w = clamp(y - nu c, 0, cap) with the budget's
+    /// multiplier nu found by safeguarded Newton steps on the piecewise
+    /// linear spending (exact once the active set settles), from `guess`.
+    fn project(&self, y: &[f64], guess: &mut f64, out: &mut [f64]) {
+        // Spending at nu, and its slope -sum of c^2 over the unclamped edges.
+        let fill = |nu: f64, out: &mut [f64]| -> (f64, f64) {
+            let (mut spent, mut slope) = (0.0, 0.0);
+            for (k, o) in out.iter_mut().enumerate() {
+                let (c, v) = (self.c(k), y[k] - nu * self.c(k));
+                *o = v.clamp(0.0, self.cap);
+                spent += *o * c;
+                if v > 0.0 && v < self.cap {
+                    slope -= c * c;
+                }
+            }
+            (spent, slope)
+        };
+        if self.costs.is_some() && fill(0.0, out).0 <= self.budget {
+            *guess = 0.0;
+            return;
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (k, &v) in y.iter().enumerate() {
+            lo = lo.min((v - self.cap.min(self.budget / self.c(k))) / self.c(k));
+            hi = hi.max(v / self.c(k));
+        }
+        let mut nu = if guess.is_finite() && *guess > lo && *guess < hi {
+            *guess
+        } else {
+            0.5 * (lo + hi)
+        };
+        for _ in 0..64 {
+            let (spent, slope) = fill(nu, out);
+            let excess = spent - self.budget;
+            if excess.abs() <= 1e-11 * self.budget {
+                break;
+            }
+            if excess > 0.0 {
+                lo = nu;
+            } else {
+                hi = nu;
+            }
+            let newton = if slope < 0.0 {
+                nu - excess / slope
+            } else {
+                f64::NAN
+            };
+            nu = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 1e-16 * hi.abs().max(lo.abs()) {
+                break;
+            }
+        }
+        *guess = nu;
+        fill(nu, out);
+    }
+
+    /// An upper bound on ||w||^2 over W (max w_k times the total weight),
+    /// which scales the first smoothing.
+    fn max_norm2(&self, m: usize) -> f64 {
+        // Greedy on the cheapest edges at the cap is an upper bound when costs differ.
+        let cmin = (0..m).map(|k| self.c(k)).fold(f64::INFINITY, f64::min);
+        let per = self.cap.min(self.budget / cmin);
+        per * (self.budget / cmin).min(per * m as f64)
+    }
+}
+
+pub fn solve(
+    p: &edge_weights::Problem,
+    opts: &Options,
+    deadline: &Deadline,
+) -> Result<supergradient::Outcome, SpectralError> {
+    let g = &p.graph;
+    let (n, m, r) = (g.n(), g.m(), opts.rank.min(g.n() - 1).max(1));
+    let edges = g.edges();
+    let set = Feasible {
+        costs: p.costs.as_deref(),
+        budget: p.budget,
+        cap: p.max_weight.unwrap_or(f64::INFINITY),
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
+    let mut y: Vec<f64> = (0..n * r).map(|_| rng.random::<f64>() - 0.5).collect();
+    center_normalize(&mut y, n, r);
+    let mut at = Point::new(m, n * r);
+    at.eval(edges, &set, &y, r, f64::INFINITY);
+    let mut upper = at.upper(&set);
+    // First smoothing: the slack mu/2 ||w||^2 is half the bound at the start.
+    let mut mu = 0.5 * upper / set.max_norm2(m);
+    at.eval(edges, &set, &y, r, mu);
+    let mut trial = Point::new(m, n * r);
+    let mut ty = vec![0.0; n * r];
+    let mut memory = Lbfgs::default();
+    let (mut lower, mut best_w) = (0.0f64, vec![0.0; m]);
+    // Ergodic average of the primal iterates of the current smoothing stage:
+    // single iterates w_mu(Y) are 1/mu-sensitive to Y, their average is not.
+    let (mut avg, mut avg_count) = (vec![0.0; m], 0usize);
+    let (mut iterations, mut stalls) = (0, 0);
+    let status = loop {
+        if iterations >= opts.max_iter {
+            break SolveStatus::MaxIterations;
+        }
+        if deadline.expired() {
+            break SolveStatus::MaxTime;
+        }
+        iterations += 1;
+        let d = memory.direction(&at.grad, &y);
+        let slope = dot(&at.grad, &d);
+        let mut t = 1.0;
+        let accepted = loop {
+            ty.iter_mut()
+                .zip(y.iter().zip(&d))
+                .for_each(|(o, (a, b))| *o = a + t * b);
+            // The direction is orthogonal to 1 (L(w) 1 = 0), so only the
+            // norm needs restoring; the centring is renewed at each check.
+            normalize(&mut ty);
+            trial.value_at(edges, &set, &ty, r, mu);
+            if trial.value <= at.value + 1e-4 * t * slope {
+                break true;
+            }
+            // Near the minimiser h_mu changes below its rounding while the
+            // gradient still points the way: accept on the approximate Wolfe
+            // conditions (Hager & Zhang 2005), which test slopes, not values.
+            if trial.value <= at.value + 1e-12 * at.value.abs() {
+                trial.gradient(edges, &ty, r);
+                let s = dot(&trial.grad, &d);
+                if (0.9 * slope..=-0.8 * slope).contains(&s) {
+                    break true;
+                }
+            }
+            t *= 0.5;
+            if t < 1e-10 {
+                break false;
+            }
+        };
+        let stalled = !accepted;
+        if stalled {
+            if !memory.is_empty() {
+                memory.clear();
+                continue;
+            }
+            // No descent along the gradient itself: h_mu is minimised to
+            // rounding, so only a smaller mu can close the gap.
+            stalls += 1;
+        } else {
+            stalls = 0;
+            trial.gradient(edges, &ty, r);
+            memory.push(&ty, &y, &trial.grad, &at.grad);
+            std::mem::swap(&mut y, &mut ty);
+            std::mem::swap(&mut at, &mut trial);
+            avg.iter_mut().zip(&at.w).for_each(|(a, b)| *a += b);
+            avg_count += 1;
+        }
+        if stalled || iterations % opts.check_every == 0 {
+            center_normalize(&mut y, n, r);
+            at.eval(edges, &set, &y, r, mu);
+            upper = upper.min(at.upper(&set));
+            let mean: Vec<f64> = avg.iter().map(|a| a / avg_count.max(1) as f64).collect();
+            certify(g, [&at.w, &mean], &mut lower, &mut best_w, deadline)?;
+            if upper - lower <= opts.rel_tol * upper {
+                break SolveStatus::Solved;
+            }
+            if stalls >= MAX_STALLS {
+                break SolveStatus::SolvedInaccurate;
+            }
+            // Shrink the smoothing once its slack at the iterate no longer
+            // dominates the gap; restart the average and the curvature pairs.
+            if stalled || 0.5 * mu * dot(&at.w, &at.w) > 0.1 * (upper - lower) {
+                mu *= 0.25;
+                at.eval(edges, &set, &y, r, mu);
+                memory.clear();
+                avg.iter_mut().for_each(|a| *a = 0.0);
+                avg_count = 0;
+            }
+        }
+    };
+    if lower == 0.0 {
+        // Stopped before any check: certify the last iterate.
+        certify(g, [&at.w, &at.w], &mut lower, &mut best_w, deadline)?;
+    }
+    Ok(supergradient::Outcome {
+        status,
+        weights: best_w,
+        lower_bound: lower,
+        upper_bound: upper,
+        iterations,
+    })
+}
+
+/// Consecutive stalls (each followed by a smaller mu) before giving up.
+const MAX_STALLS: usize = 4;
+
+/// Keeps the candidate weights of highest lambda_2 as the certified lower bound.
+fn certify(
+    g: &Graph,
+    candidates: [&Vec<f64>; 2],
+    lower: &mut f64,
+    best: &mut [f64],
+    deadline: &Deadline,
+) -> Result<(), SpectralError> {
+    for cand in candidates {
+        let l2 = lambda2_of(g, cand, deadline)?;
+        if l2 > *lower {
+            *lower = l2;
+            best.copy_from_slice(cand);
+        }
+    }
+    Ok(())
+}
+
+fn lambda2_of(g: &Graph, w: &[f64], deadline: &Deadline) -> Result<f64, SpectralError> {
+    let gw = g
+        .with_weights(w.iter().map(|x| x.max(1e-300)).collect())
+        .map_err(|e| SpectralError::NoConvergence(e.to_string()))?;
+    spectral::lambda2(&gw, deadline)
+}
+
+/// h_mu and its Riemannian gradient at one Y, with w = w_mu(Y).
+struct Point {
+    lengths: Vec<f64>,
+    w: Vec<f64>,
+    scaled: Vec<f64>,
+    /// The projection's last multiplier, its next starting guess.
+    nu: f64,
+    value: f64,
+    grad: Vec<f64>,
+}
+
+impl Point {
+    fn new(m: usize, nr: usize) -> Self {
+        Self {
+            lengths: vec![0.0; m],
+            w: vec![0.0; m],
+            scaled: vec![0.0; m],
+            nu: f64::NAN,
+            value: 0.0,
+            grad: vec![0.0; nr],
+        }
+    }
+
+    /// Value and gradient at Y (mu = infinity computes the lengths only).
+    fn eval(&mut self, edges: &[[usize; 2]], set: &Feasible, y: &[f64], r: usize, mu: f64) {
+        self.value_at(edges, set, y, r, mu);
+        if mu.is_finite() {
+            self.gradient(edges, y, r);
+        }
+    }
+
+    /// h_mu at Y, and w_mu(Y).
+    fn value_at(&mut self, edges: &[[usize; 2]], set: &Feasible, y: &[f64], r: usize, mu: f64) {
+        lengths(edges, y, r, &mut self.lengths);
+        if mu.is_infinite() {
+            return;
+        }
+        self.scaled
+            .iter_mut()
+            .zip(&self.lengths)
+            .for_each(|(s, x)| *s = x / mu);
+        set.project(&self.scaled, &mut self.nu, &mut self.w);
+        self.value = self
+            .lengths
+            .iter()
+            .zip(&self.w)
+            .map(|(a, b)| a * b - 0.5 * mu * b * b)
+            .sum();
+    }
+
+    /// The gradient at the Y of the last [`Point::value_at`].
+    fn gradient(&mut self, edges: &[[usize; 2]], y: &[f64], r: usize) {
+        // Danskin: the gradient of h_mu(Y Y^T) in Y is 2 L(w) Y.
+        laplacian_times(edges, &self.w, y, r, &mut self.grad);
+        self.grad.iter_mut().for_each(|x| *x *= 2.0);
+        tangent(&mut self.grad, y);
+    }
+
+    /// The certified upper bound h(Y Y^T).
+    fn upper(&self, set: &Feasible) -> f64 {
+        supergradient::linear_max(&self.lengths, set.costs, set.budget, set.cap)
+    }
+}
+
+/// Limited-memory BFGS pairs on the sphere, transported by projection.
+#[derive(Default)]
+struct Lbfgs {
+    pairs: std::collections::VecDeque<(Vec<f64>, Vec<f64>, f64)>,
+}
+
+const LBFGS_MEMORY: usize = 8;
+
+impl Lbfgs {
+    fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    fn clear(&mut self) {
+        self.pairs.clear();
+    }
+
+    /// A descent direction in the tangent space at y (two-loop recursion).
+    fn direction(&self, grad: &[f64], y: &[f64]) -> Vec<f64> {
+        let mut d: Vec<f64> = grad.iter().map(|x| -x).collect();
+        let mut alphas = Vec::with_capacity(self.pairs.len());
+        for (s, yv, rho) in self.pairs.iter().rev() {
+            let a = rho * dot(s, &d);
+            d.iter_mut().zip(yv).for_each(|(di, yi)| *di -= a * yi);
+            alphas.push(a);
+        }
+        let scale = match self.pairs.back() {
+            Some((s, yv, _)) => dot(s, yv) / dot(yv, yv),
+            // A first step of length 0.01 on the unit sphere.
+            None => 0.01 / dot(grad, grad).sqrt().max(1e-300),
+        };
+        d.iter_mut().for_each(|x| *x *= scale);
+        for ((s, yv, rho), a) in self.pairs.iter().zip(alphas.iter().rev()) {
+            let b = rho * dot(yv, &d);
+            d.iter_mut().zip(s).for_each(|(di, si)| *di += (a - b) * si);
+        }
+        tangent(&mut d, y);
+        d
+    }
+
+    /// Records the step from `old` to `new` with their gradients, all
+    /// carried to the tangent space at `new`; skips pairs without curvature.
+    fn push(&mut self, new: &[f64], old: &[f64], grad_new: &[f64], grad_old: &[f64]) {
+        let mut s: Vec<f64> = new.iter().zip(old).map(|(a, b)| a - b).collect();
+        tangent(&mut s, new);
+        let mut g_old = grad_old.to_vec();
+        tangent(&mut g_old, new);
+        let yv: Vec<f64> = grad_new.iter().zip(&g_old).map(|(a, b)| a - b).collect();
+        let sy = dot(&s, &yv);
+        if sy > 1e-12 * dot(&s, &s).sqrt() * dot(&yv, &yv).sqrt() {
+            self.pairs.push_back((s, yv, 1.0 / sy));
+            if self.pairs.len() > LBFGS_MEMORY {
+                self.pairs.pop_front();
+            }
+        }
+    }
+}
+
+/// Four independent partial sums, so the compiler can vectorise: the
+/// L-BFGS recursion is dot products over n r entries.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+/// Removes from v its component along the unit vector y (the sphere's normal).
+fn tangent(v: &mut [f64], y: &[f64]) {
+    let a = dot(v, y);
+    v.iter_mut().zip(y).for_each(|(vi, yi)| *vi -= a * yi);
+}
+
+/// g_e = ||y_i - y_j||^2 for Y stored row-major (n x r).
+fn lengths(edges: &[[usize; 2]], y: &[f64], r: usize, out: &mut [f64]) {
+    for (o, &[i, j]) in out.iter_mut().zip(edges) {
+        *o = (0..r).map(|c| (y[i * r + c] - y[j * r + c]).powi(2)).sum();
+    }
+}
+
+/// out = L(w) Y.
+fn laplacian_times(edges: &[[usize; 2]], w: &[f64], y: &[f64], r: usize, out: &mut [f64]) {
+    out.iter_mut().for_each(|x| *x = 0.0);
+    for (&[i, j], &we) in edges.iter().zip(w) {
+        if we == 0.0 {
+            continue;
+        }
+        for c in 0..r {
+            let d = we * (y[i * r + c] - y[j * r + c]);
+            out[i * r + c] += d;
+            out[j * r + c] -= d;
+        }
+    }
+}
+
+fn normalize(y: &mut [f64]) {
+    let norm = dot(y, y).sqrt();
+    y.iter_mut().for_each(|x| *x /= norm);
+}
+
+/// Columns orthogonal to 1, unit Frobenius norm.
+fn center_normalize(y: &mut [f64], n: usize, r: usize) {
+    for c in 0..r {
+        let mean = (0..n).map(|i| y[i * r + c]).sum::<f64>() / n as f64;
+        (0..n).for_each(|i| y[i * r + c] -= mean);
+    }
+    let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt();
+    y.iter_mut().for_each(|x| *x /= norm);
+}
