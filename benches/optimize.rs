@@ -37,19 +37,24 @@ fn safe_velocity(c: &mut Criterion) {
     group.finish();
 }
 
+/// The seeded random geometric graph (mean degree 10) with unit budget.
+fn unit_budget_rgg(n: usize) -> edge_weights::Problem {
+    let (_, graph) = builders::random_geometric(n, 10.0, 5);
+    edge_weights::Problem {
+        graph,
+        budget: 1.0,
+        costs: None,
+        max_weight: None,
+    }
+}
+
 fn edge_weight_sdp(c: &mut Criterion) {
     let mut group = c.benchmark_group("edge_weight_sdp");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(5));
     for n in [20, 60, 100] {
-        let (_, g) = builders::random_geometric(n, 10.0, 5);
-        let p = edge_weights::Problem {
-            graph: g,
-            budget: 1.0,
-            costs: None,
-            max_weight: None,
-        };
+        let p = unit_budget_rgg(n);
         group.bench_with_input(BenchmarkId::new("interior_point", n), &p, |b, p| {
             b.iter(|| edge_weights::solve(black_box(p), &Settings::default(), &Deadline::never()))
         });
@@ -64,13 +69,7 @@ fn edge_weight_large(c: &mut Criterion) {
         .sample_size(10)
         .measurement_time(Duration::from_secs(10));
     for n in [100, 300, 1000] {
-        let (_, g) = builders::random_geometric(n, 10.0, 5);
-        let p = edge_weights::Problem {
-            graph: g,
-            budget: 1.0,
-            costs: None,
-            max_weight: None,
-        };
+        let p = unit_budget_rgg(n);
         group.bench_with_input(BenchmarkId::new("dual_embedding", n), &p, |b, p| {
             b.iter(|| embedding::solve(black_box(p), &Default::default(), &Deadline::never()))
         });
