@@ -385,3 +385,18 @@ proptest! {
         }
     }
 }
+
+/// At sizes where the game re-bases its rigid clusters, its rank and its
+/// redundant edges (in input order) equal exact elimination over F_p.
+#[test]
+fn pebble_game_agrees_with_elimination_on_large_graphs() {
+    use connctl::deadline::Deadline;
+    use connctl::rigidity::modular::generic_basis;
+    use connctl::workloads::{laman, random_2n};
+    for (n, e) in [(2000, random_2n(2000, 11)), (2000, laman(2000, 12))] {
+        let r = analyze(n, 2, &e, None);
+        let (basis, redundant) = generic_basis(n, 2, &e, &Deadline::never()).unwrap();
+        assert_eq!(r.rank, basis.rank());
+        assert_eq!(r.redundant_edges, redundant);
+    }
+}

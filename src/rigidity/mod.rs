@@ -18,6 +18,7 @@ pub mod augment;
 pub mod matrix;
 pub mod modular;
 pub mod pebble;
+mod regions;
 
 use crate::deadline::Deadline;
 use crate::validate::Invalids;

@@ -1,12 +1,23 @@
 //! The (2,3) pebble game (Jacobs & Hendrickson 1997): exact generic rigidity
-//! in the plane by Laman's condition, in O(n m) worst case and near-linear
-//! time on typical graphs.
+//! in the plane by Laman's condition.
 //!
 //! Every vertex starts with 2 pebbles. An edge is independent when 4
 //! pebbles can be gathered on its endpoints (by reversing directed paths to
 //! free pebbles); it is then covered by one of them and directed away from
 //! the vertex that paid. Accepted edges form a maximal independent set of
 //! the rigidity matroid, so their count is the generic rank.
+//!
+//! Why it stays fast past rigidity percolation: a giant rigid cluster holds
+//! most vertices but at most 3 free pebbles, so plain searches inside it
+//! cost O(n) each and the game turns quadratic (256 s at n = 10^5 on random
+//! graphs with 2n edges). Two devices remove that. Every failed search
+//! proves its closure rigid; closures sharing two vertices merge
+//! ([`super::regions`]), and an edge inside one class is rejected without
+//! a search. When a class doubles, its internal edges are swapped for a
+//! cone over two hubs (an equivalent basis, see `PebbleGame::rebase`),
+//! so every search inside reaches a free pebble in a step or two.
+
+use super::regions::Regions;
 
 /// Pebble-game state over a growing edge set.
 #[derive(Debug, Clone)]
@@ -19,10 +30,13 @@ pub struct PebbleGame {
     epoch: u32,
     parent: Vec<usize>,
     accepted: usize,
-    /// Label of a rigid (Laman-tight) region each vertex was last found in;
-    /// an edge with both ends in one region is redundant without a search.
-    region: Vec<u32>,
-    regions: u32,
+    /// Rigid regions proven so far: an edge with both ends in one is
+    /// redundant without a search.
+    regions: Regions,
+    /// Scratch membership flags for re-basing.
+    in_set: Vec<bool>,
+    /// Classes re-based so far.
+    rebases: usize,
 }
 
 impl PebbleGame {
@@ -35,8 +49,9 @@ impl PebbleGame {
             epoch: 0,
             parent: vec![usize::MAX; n],
             accepted: 0,
-            region: vec![0; n],
-            regions: 0,
+            regions: Regions::new(n),
+            in_set: vec![false; n],
+            rebases: 0,
         }
     }
 
@@ -53,8 +68,15 @@ impl PebbleGame {
         if !self.independent(u, v) {
             return false;
         }
-        self.pebbles[u] -= 1;
-        self.out[u].push(v);
+        // Pay from the end outside the larger proven region, so the few
+        // free pebbles of a big rigid cluster stay there.
+        let (payer, other) = if self.regions.size_of(u) <= self.regions.size_of(v) {
+            (u, v)
+        } else {
+            (v, u)
+        };
+        self.pebbles[payer] -= 1;
+        self.out[payer].push(other);
         self.accepted += 1;
         true
     }
@@ -62,7 +84,7 @@ impl PebbleGame {
     /// Whether {u, v} would be independent, gathering 4 pebbles on u and v.
     /// Rearranges pebbles (a valid state either way) but adds nothing.
     pub fn independent(&mut self, u: usize, v: usize) -> bool {
-        if self.region[u] != 0 && self.region[u] == self.region[v] {
+        if self.regions.same(u, v) {
             return false;
         }
         while self.pebbles[u] < 2 && self.fetch(u, &[v]) {}
@@ -76,26 +98,94 @@ impl PebbleGame {
 
     /// After a failed gathering, the directed closure of {u, v} holds exactly
     /// 3 free pebbles, so it spans 2k - 3 independent edges: it is rigid, and
-    /// stays rigid as edges are added. Label it (overwriting older labels
-    /// keeps this sound: every label ever given names a rigid set).
+    /// stays rigid as edges are added. Record it; re-base its class when
+    /// the class has doubled.
     fn label_closure(&mut self, u: usize, v: usize) {
-        self.regions += 1;
-        let id = self.regions;
         self.next_epoch();
         let e = self.epoch;
-        let mut stack = vec![u, v];
+        let mut closure = vec![u, v];
         self.stamp[u] = e;
         self.stamp[v] = e;
-        while let Some(x) = stack.pop() {
-            self.region[x] = id;
+        let mut head = 0;
+        while head < closure.len() {
+            let x = closure[head];
+            head += 1;
             for k in 0..self.out[x].len() {
                 let y = self.out[x][k];
                 if self.stamp[y] != e {
                     self.stamp[y] = e;
-                    stack.push(y);
+                    closure.push(y);
                 }
             }
         }
+        let root = self.regions.add_rigid(&closure);
+        if self.regions.due(root) {
+            self.rebase(root);
+        }
+    }
+
+    /// Replaces the accepted edges inside a rigid class S by a cone over two
+    /// hubs a, b (edge ab, and xa, xb for every other x). Both are bases of
+    /// the complete graph on S in the rigidity matroid, so every later
+    /// answer is unchanged; but in the cone every x reaches a hub's free
+    /// pebble in one step, where in the original a search could cross all
+    /// of S. Skipped unless S induces exactly 2|S| - 3 accepted edges
+    /// (a class can lose hinge vertices and be rigid only through the rest).
+    fn rebase(&mut self, root: u32) {
+        let set = self.regions.take_for_rebase(root, &mut self.in_set);
+        set.iter().for_each(|&x| self.in_set[x] = true);
+        let inside: usize = set
+            .iter()
+            .map(|&x| self.out[x].iter().filter(|&&y| self.in_set[y]).count())
+            .sum();
+        if inside + 3 == 2 * set.len() {
+            for &x in &set {
+                let before = self.out[x].len();
+                let in_set = &self.in_set;
+                self.out[x].retain(|&y| !in_set[y]);
+                self.pebbles[x] += (before - self.out[x].len()) as u8;
+            }
+        }
+        set.iter().for_each(|&x| self.in_set[x] = false);
+        if inside + 3 != 2 * set.len() {
+            return;
+        }
+        // Hubs without outside obligations hold the cluster's free pebbles.
+        let mut hubs: Vec<usize> = set
+            .iter()
+            .copied()
+            .filter(|&x| self.pebbles[x] == 2)
+            .take(2)
+            .collect();
+        for &x in &set {
+            if hubs.len() == 2 {
+                break;
+            }
+            if !hubs.contains(&x) {
+                hubs.push(x);
+            }
+        }
+        let (a, b) = (hubs[0], hubs[1]);
+        self.rebases += 1;
+        self.cover(a, b);
+        for &x in &set {
+            if x != a && x != b {
+                self.cover(x, a);
+                self.cover(x, b);
+            }
+        }
+    }
+
+    /// Orients an edge known to be independent of the accepted ones with a
+    /// pebble from either end, moving one there if neither has any.
+    fn cover(&mut self, p: usize, q: usize) {
+        if self.pebbles[p] == 0 && self.pebbles[q] == 0 && !self.fetch(p, &[q]) {
+            let found = self.fetch(q, &[p]);
+            debug_assert!(found, "an independent edge always finds a pebble");
+        }
+        let (payer, other) = if self.pebbles[p] > 0 { (p, q) } else { (q, p) };
+        self.pebbles[payer] -= 1;
+        self.out[payer].push(other);
     }
 
     /// Moves one free pebble to `root` along a directed path avoiding `pinned`;
@@ -271,4 +361,33 @@ struct Scratch {
     floppy: Vec<u32>,
     tick: u32,
     mark: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::workloads::random_2n;
+
+    fn play(n: usize, edges: &[[usize; 2]], rebase: bool) -> (Vec<bool>, Vec<Vec<usize>>) {
+        let mut g = PebbleGame::new(n);
+        if !rebase {
+            g.regions.min_size = u32::MAX;
+        }
+        let accepted = edges.iter().map(|&[u, v]| g.add(u, v)).collect();
+        assert_eq!(g.rebases > 0, rebase, "rebases: {}", g.rebases);
+        (accepted, g.rigid_components(edges))
+    }
+
+    /// Re-basing swaps one basis of a rigid class for another, so every
+    /// answer must equal the plain game's, on graphs with big rigid clusters.
+    #[test]
+    fn rebasing_changes_no_answer() {
+        for (n, edges) in [(3000, random_2n(3000, 7)), (5000, random_2n(5000, 8))] {
+            let mut shuffled = edges.clone();
+            shuffled.reverse();
+            for e in [edges, shuffled] {
+                assert_eq!(play(n, &e, true), play(n, &e, false));
+            }
+        }
+    }
 }
