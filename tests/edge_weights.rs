@@ -136,14 +136,12 @@ fn embedding_bracket(p: &Problem) -> connctl::optimize::supergradient::Outcome {
     }
     let cap = p.max_weight.unwrap_or(f64::INFINITY);
     assert!(out.weights.iter().all(|&w| (0.0..=cap).contains(&w)));
-    // Solved means the 1e-3 gap is certified; a stall (the primal weights
-    // are 1/mu-sensitive to the embedding) is reported, with its bracket.
-    let gap = out.upper_bound - out.lower_bound;
-    match out.status {
-        SolveStatus::Solved => assert!(gap <= 1e-3 * out.upper_bound, "{out:?}"),
-        SolveStatus::SolvedInaccurate => assert!(gap <= 5e-3 * out.upper_bound, "{out:?}"),
-        other => panic!("{other:?}"),
-    }
+    // Solved: the 1e-3 relative gap is certified by both bounds.
+    assert_eq!(out.status, SolveStatus::Solved, "{out:?}");
+    assert!(
+        out.upper_bound - out.lower_bound <= 1e-3 * out.upper_bound,
+        "{out:?}"
+    );
     out
 }
 
@@ -164,7 +162,6 @@ fn dual_embedding_brackets_the_closed_forms() {
         (builders::star(6), 0.2),
     ] {
         let out = embedding_bracket(&unit_budget(g));
-        assert_eq!(out.status, SolveStatus::Solved);
         assert!(
             out.lower_bound <= opt * (1.0 + 1e-12) && opt <= out.upper_bound * (1.0 + 1e-12),
             "[{}, {}] misses {opt}",

@@ -17,7 +17,13 @@
 //!
 //! Both bounds are certified at every check: the lower one is lambda_2 of
 //! the returned weights (sparse Lanczos), the upper one is h(Y Y^T), exact
-//! for any Y. Each descent step costs O(m r).
+//! for any Y. Each descent step costs O(m r). Two details matter in
+//! practice: the random start is low-pass filtered (the optimal Y spans the
+//! lowest Laplacian modes), and the lower bound also tries w at 4 mu and
+//! 16 mu for the same Y, because w_mu(Y) is 1/mu-sensitive to errors in Y
+//! while the upper bound wants mu small. A stall (no descent even along the
+//! gradient, four times in a row with mu shrinking) ends as
+//! `SolvedInaccurate` with its bracket.
 
 use rand::{Rng, SeedableRng};
 
@@ -150,6 +156,7 @@ pub fn solve(
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
     let mut y: Vec<f64> = (0..n * r).map(|_| rng.random::<f64>() - 0.5).collect();
     center_normalize(&mut y, n, r);
+    smooth_start(edges, &set, &mut y, n, r);
     let mut at = Point::new(m, n * r);
     at.eval(edges, &set, &y, r, f64::INFINITY);
     let mut upper = at.upper(&set);
@@ -224,7 +231,19 @@ pub fn solve(
             at.eval(edges, &set, &y, r, mu);
             upper = upper.min(at.upper(&set));
             let mean: Vec<f64> = avg.iter().map(|a| a / avg_count.max(1) as f64).collect();
-            certify(g, [&at.w, &mean], &mut lower, &mut best_w, deadline)?;
+            // w_mu(Y) is 1/mu-sensitive to Y: a coarser smoothing of the
+            // same Y often certifies more while the small mu serves the bound.
+            let coarse: Vec<Vec<f64>> = [4.0, 16.0]
+                .iter()
+                .map(|k| at.weights_at(&set, k * mu))
+                .collect();
+            certify(
+                g,
+                &[&at.w, &mean, &coarse[0], &coarse[1]],
+                &mut lower,
+                &mut best_w,
+                deadline,
+            )?;
             if upper - lower <= opts.rel_tol * upper {
                 break SolveStatus::Solved;
             }
@@ -244,7 +263,7 @@ pub fn solve(
     };
     if lower == 0.0 {
         // Stopped before any check: certify the last iterate.
-        certify(g, [&at.w, &at.w], &mut lower, &mut best_w, deadline)?;
+        certify(g, &[&at.w], &mut lower, &mut best_w, deadline)?;
     }
     Ok(supergradient::Outcome {
         status,
@@ -255,18 +274,47 @@ pub fn solve(
     })
 }
 
+/// Steps of the low-pass filter applied to the random start.
+const START_STEPS: usize = 50;
+
+/// Damps the high-frequency part of a random start: the optimal Y spans
+/// the lowest Laplacian modes, and O(m r) filter steps Y <- (I - L/g) Y
+/// (g a Gershgorin bound on L of the uniform feasible weights) remove what
+/// would cost the descent thousands of its own steps.
+fn smooth_start(edges: &[[usize; 2]], set: &Feasible, y: &mut [f64], n: usize, r: usize) {
+    let m = edges.len();
+    let mut w = vec![0.0; m];
+    set.project(&vec![set.budget; m], &mut f64::NAN.clone(), &mut w);
+    let mut degree = vec![0.0; n];
+    for (&[i, j], &we) in edges.iter().zip(&w) {
+        degree[i] += we;
+        degree[j] += we;
+    }
+    let bound = 2.0 * degree.iter().cloned().fold(0.0, f64::max);
+    if bound <= 0.0 {
+        return;
+    }
+    let mut ly = vec![0.0; y.len()];
+    for _ in 0..START_STEPS {
+        laplacian_times(edges, &w, y, r, &mut ly);
+        y.iter_mut().zip(&ly).for_each(|(a, b)| *a -= b / bound);
+        normalize(y);
+    }
+    center_normalize(y, n, r);
+}
+
 /// Consecutive stalls (each followed by a smaller mu) before giving up.
 const MAX_STALLS: usize = 4;
 
 /// Keeps the candidate weights of highest lambda_2 as the certified lower bound.
 fn certify(
     g: &Graph,
-    candidates: [&Vec<f64>; 2],
+    candidates: &[&[f64]],
     lower: &mut f64,
     best: &mut [f64],
     deadline: &Deadline,
 ) -> Result<(), SpectralError> {
-    for cand in candidates {
+    for &cand in candidates {
         let l2 = lambda2_of(g, cand, deadline)?;
         if l2 > *lower {
             *lower = l2;
@@ -339,6 +387,14 @@ impl Point {
         laplacian_times(edges, &self.w, y, r, &mut self.grad);
         self.grad.iter_mut().for_each(|x| *x *= 2.0);
         tangent(&mut self.grad, y);
+    }
+
+    /// w_mu'(Y) for another smoothing mu' of the same lengths.
+    fn weights_at(&self, set: &Feasible, mu: f64) -> Vec<f64> {
+        let scaled: Vec<f64> = self.lengths.iter().map(|x| x / mu).collect();
+        let mut w = vec![0.0; scaled.len()];
+        set.project(&scaled, &mut f64::NAN.clone(), &mut w);
+        w
     }
 
     /// The certified upper bound h(Y Y^T).
