@@ -324,9 +324,21 @@ fn certify(
     Ok(())
 }
 
+/// lambda_2 of L(w): the edges of positive weight only, so no weight
+/// spans hundreds of orders of magnitude (zero weights removed, not floored).
 fn lambda2_of(g: &Graph, w: &[f64], deadline: &Deadline) -> Result<f64, SpectralError> {
-    let gw = g
-        .with_weights(w.iter().map(|x| x.max(1e-300)).collect())
+    let (edges, weights): (Vec<[usize; 2]>, Vec<f64>) = g
+        .edges()
+        .iter()
+        .zip(w)
+        .filter(|(_, &x)| x > 0.0)
+        .map(|(&e, &x)| (e, x))
+        .unzip();
+    let unlimited = crate::graph::GraphLimits {
+        max_nodes: usize::MAX,
+        max_edges: usize::MAX,
+    };
+    let gw = Graph::new(g.n(), edges, Some(weights), false, &unlimited)
         .map_err(|e| SpectralError::NoConvergence(e.to_string()))?;
     spectral::lambda2(&gw, deadline)
 }

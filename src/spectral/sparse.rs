@@ -104,7 +104,7 @@ pub fn lanczos_fiedler(g: &Graph, deadline: &Deadline) -> Result<Fiedler, Spectr
                 }
             }
             let bj = dot(&w, &w).sqrt();
-            let (theta, s) = top_ritz(&alpha, &beta);
+            let (theta, s) = top_ritz(&alpha, &beta)?;
             let estimate = (bj * s[j]).abs() * (norm + sigma) / theta;
             let breakdown = bj <= 1e-13 * theta;
             let full = q.len() == BASIS || steps >= MAX_STEPS;
@@ -146,9 +146,16 @@ pub fn lanczos_fiedler(g: &Graph, deadline: &Deadline) -> Result<Fiedler, Spectr
     )))
 }
 
-/// Largest eigenpair of the Lanczos tridiagonal matrix.
-fn top_ritz(alpha: &[f64], beta: &[f64]) -> (f64, Vec<f64>) {
+/// Largest eigenpair of the Lanczos tridiagonal matrix. Fails (rather
+/// than panics) when the recurrence produced non-finite entries, which
+/// weights spanning hundreds of orders of magnitude can cause.
+fn top_ritz(alpha: &[f64], beta: &[f64]) -> Result<(f64, Vec<f64>), SpectralError> {
     let k = alpha.len();
+    if alpha.iter().chain(beta).any(|x| !x.is_finite()) {
+        return Err(SpectralError::NoConvergence(
+            "the Lanczos recurrence overflowed: the weights' range is too wide".into(),
+        ));
+    }
     let t = faer::Mat::<f64>::from_fn(k, k, |i, j| {
         if i == j {
             alpha[i]
@@ -162,9 +169,9 @@ fn top_ritz(alpha: &[f64], beta: &[f64]) -> (f64, Vec<f64>) {
     });
     let evd = t
         .self_adjoint_eigen(Side::Lower)
-        .expect("symmetric tridiagonal eigenproblems of this size always converge");
+        .map_err(|e| SpectralError::NoConvergence(format!("tridiagonal eigensolver: {e:?}")))?;
     let s = evd.U().col(k - 1).iter().copied().collect();
-    (evd.S().column_vector()[k - 1], s)
+    Ok((evd.S().column_vector()[k - 1], s))
 }
 
 fn rayleigh(g: &Graph, y: &[f64]) -> f64 {
