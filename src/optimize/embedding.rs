@@ -315,7 +315,13 @@ fn certify(
     deadline: &Deadline,
 ) -> Result<(), SpectralError> {
     for &cand in candidates {
-        let l2 = lambda2_of(g, cand, deadline)?;
+        // A candidate the eigensolver cannot certify is no candidate; only
+        // running out of time ends the solve.
+        let l2 = match lambda2_of(g, cand, deadline) {
+            Ok(l2) => l2,
+            Err(SpectralError::TimedOut) => return Err(SpectralError::TimedOut),
+            Err(_) => continue,
+        };
         if l2 > *lower {
             *lower = l2;
             best.copy_from_slice(cand);
