@@ -110,7 +110,21 @@ pub fn solve(
         let gw = g
             .with_weights(w.iter().map(|x| x.max(1e-300)).collect())
             .map_err(|e| SpectralError::NoConvergence(e.to_string()))?;
-        let f = spectral::fiedler(&gw, deadline)?;
+        let f = match spectral::fiedler(&gw, deadline) {
+            Ok(f) => f,
+            Err(SpectralError::TimedOut) => return Err(SpectralError::TimedOut),
+            // The eigensolver failed on these weights: say so, with the
+            // bracket certified so far.
+            Err(_) => {
+                return Ok(Outcome {
+                    status: SolveStatus::NumericalError,
+                    weights: best_w,
+                    lower_bound: lower,
+                    upper_bound: upper,
+                    iterations,
+                })
+            }
+        };
         // For any unit v orthogonal to 1, lambda_2(L(u)) <= v^T L(u) v = g^T u for
         // every u, so max over feasible u of g^T u bounds the optimum from above
         // whether or not v is an exact eigenvector.
