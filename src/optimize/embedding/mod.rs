@@ -27,6 +27,12 @@
 
 use rand::{Rng, SeedableRng};
 
+mod feasible;
+mod sphere;
+
+use feasible::Feasible;
+use sphere::{center_normalize, dot, laplacian_times, lengths, normalize, tangent, Lbfgs};
+
 use super::{edge_weights, supergradient, SolveStatus};
 use crate::deadline::Deadline;
 use crate::graph::Graph;
@@ -55,88 +61,6 @@ impl Default for Options {
             max_iter: 20_000,
             check_every: 100,
         }
-    }
-}
-
-/// The feasible set W and its Euclidean projection.
-struct Feasible<'a> {
-    costs: Option<&'a [f64]>,
-    budget: f64,
-    cap: f64,
-}
-
-impl Feasible<'_> {
-    fn c(&self, k: usize) -> f64 {
-        self.costs.map_or(1.0, |c| c[k])
-    }
-
-    /// proj_W(y) into `out`: w = clamp(y - nu c, 0, cap) with the budget's
-    /// multiplier nu found by safeguarded Newton steps on the piecewise
-    /// linear spending (exact once the active set settles), from `guess`.
-    fn project(&self, y: &[f64], guess: &mut f64, out: &mut [f64]) {
-        // Spending at nu, and its slope -sum of c^2 over the unclamped edges.
-        let fill = |nu: f64, out: &mut [f64]| -> (f64, f64) {
-            let (mut spent, mut slope) = (0.0, 0.0);
-            for (k, o) in out.iter_mut().enumerate() {
-                let (c, v) = (self.c(k), y[k] - nu * self.c(k));
-                *o = v.clamp(0.0, self.cap);
-                spent += *o * c;
-                if v > 0.0 && v < self.cap {
-                    slope -= c * c;
-                }
-            }
-            (spent, slope)
-        };
-        if self.costs.is_some() && fill(0.0, out).0 <= self.budget {
-            *guess = 0.0;
-            return;
-        }
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (k, &v) in y.iter().enumerate() {
-            lo = lo.min((v - self.cap.min(self.budget / self.c(k))) / self.c(k));
-            hi = hi.max(v / self.c(k));
-        }
-        let mut nu = if guess.is_finite() && *guess > lo && *guess < hi {
-            *guess
-        } else {
-            0.5 * (lo + hi)
-        };
-        for _ in 0..64 {
-            let (spent, slope) = fill(nu, out);
-            let excess = spent - self.budget;
-            if excess.abs() <= 1e-11 * self.budget {
-                break;
-            }
-            if excess > 0.0 {
-                lo = nu;
-            } else {
-                hi = nu;
-            }
-            let newton = if slope < 0.0 {
-                nu - excess / slope
-            } else {
-                f64::NAN
-            };
-            nu = if newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-            if hi - lo <= 1e-16 * hi.abs().max(lo.abs()) {
-                break;
-            }
-        }
-        *guess = nu;
-        fill(nu, out);
-    }
-
-    /// An upper bound on ||w||^2 over W (max w_k times the total weight),
-    /// which scales the first smoothing.
-    fn max_norm2(&self, m: usize) -> f64 {
-        // Greedy on the cheapest edges at the cap is an upper bound when costs differ.
-        let cmin = (0..m).map(|k| self.c(k)).fold(f64::INFINITY, f64::min);
-        let per = self.cap.min(self.budget / cmin);
-        per * (self.budget / cmin).min(per * m as f64)
     }
 }
 
@@ -284,7 +208,8 @@ const START_STEPS: usize = 50;
 fn smooth_start(edges: &[[usize; 2]], set: &Feasible, y: &mut [f64], n: usize, r: usize) {
     let m = edges.len();
     let mut w = vec![0.0; m];
-    set.project(&vec![set.budget; m], &mut f64::NAN.clone(), &mut w);
+    let mut guess = f64::NAN;
+    set.project(&vec![set.budget; m], &mut guess, &mut w);
     let mut degree = vec![0.0; n];
     for (&[i, j], &we) in edges.iter().zip(&w) {
         degree[i] += we;
@@ -411,7 +336,8 @@ impl Point {
     fn weights_at(&self, set: &Feasible, mu: f64) -> Vec<f64> {
         let scaled: Vec<f64> = self.lengths.iter().map(|x| x / mu).collect();
         let mut w = vec![0.0; scaled.len()];
-        set.project(&scaled, &mut f64::NAN.clone(), &mut w);
+        let mut guess = self.nu;
+        set.project(&scaled, &mut guess, &mut w);
         w
     }
 
@@ -419,124 +345,4 @@ impl Point {
     fn upper(&self, set: &Feasible) -> f64 {
         supergradient::linear_max(&self.lengths, set.costs, set.budget, set.cap)
     }
-}
-
-/// Limited-memory BFGS pairs on the sphere, transported by projection.
-#[derive(Default)]
-struct Lbfgs {
-    pairs: std::collections::VecDeque<(Vec<f64>, Vec<f64>, f64)>,
-}
-
-const LBFGS_MEMORY: usize = 8;
-
-impl Lbfgs {
-    fn is_empty(&self) -> bool {
-        self.pairs.is_empty()
-    }
-
-    fn clear(&mut self) {
-        self.pairs.clear();
-    }
-
-    /// A descent direction in the tangent space at y (two-loop recursion).
-    fn direction(&self, grad: &[f64], y: &[f64]) -> Vec<f64> {
-        let mut d: Vec<f64> = grad.iter().map(|x| -x).collect();
-        let mut alphas = Vec::with_capacity(self.pairs.len());
-        for (s, yv, rho) in self.pairs.iter().rev() {
-            let a = rho * dot(s, &d);
-            d.iter_mut().zip(yv).for_each(|(di, yi)| *di -= a * yi);
-            alphas.push(a);
-        }
-        let scale = match self.pairs.back() {
-            Some((s, yv, _)) => dot(s, yv) / dot(yv, yv),
-            // A first step of length 0.01 on the unit sphere.
-            None => 0.01 / dot(grad, grad).sqrt().max(1e-300),
-        };
-        d.iter_mut().for_each(|x| *x *= scale);
-        for ((s, yv, rho), a) in self.pairs.iter().zip(alphas.iter().rev()) {
-            let b = rho * dot(yv, &d);
-            d.iter_mut().zip(s).for_each(|(di, si)| *di += (a - b) * si);
-        }
-        tangent(&mut d, y);
-        d
-    }
-
-    /// Records the step from `old` to `new` with their gradients, all
-    /// carried to the tangent space at `new`; skips pairs without curvature.
-    fn push(&mut self, new: &[f64], old: &[f64], grad_new: &[f64], grad_old: &[f64]) {
-        let mut s: Vec<f64> = new.iter().zip(old).map(|(a, b)| a - b).collect();
-        tangent(&mut s, new);
-        let mut g_old = grad_old.to_vec();
-        tangent(&mut g_old, new);
-        let yv: Vec<f64> = grad_new.iter().zip(&g_old).map(|(a, b)| a - b).collect();
-        let sy = dot(&s, &yv);
-        if sy > 1e-12 * dot(&s, &s).sqrt() * dot(&yv, &yv).sqrt() {
-            self.pairs.push_back((s, yv, 1.0 / sy));
-            if self.pairs.len() > LBFGS_MEMORY {
-                self.pairs.pop_front();
-            }
-        }
-    }
-}
-
-/// Four independent partial sums, so the compiler can vectorise: the
-/// L-BFGS recursion is dot products over n r entries.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    acc.iter().sum::<f64>() + tail
-}
-
-/// Removes from v its component along the unit vector y (the sphere's normal).
-fn tangent(v: &mut [f64], y: &[f64]) {
-    let a = dot(v, y);
-    v.iter_mut().zip(y).for_each(|(vi, yi)| *vi -= a * yi);
-}
-
-/// g_e = ||y_i - y_j||^2 for Y stored row-major (n x r).
-fn lengths(edges: &[[usize; 2]], y: &[f64], r: usize, out: &mut [f64]) {
-    for (o, &[i, j]) in out.iter_mut().zip(edges) {
-        *o = (0..r).map(|c| (y[i * r + c] - y[j * r + c]).powi(2)).sum();
-    }
-}
-
-/// out = L(w) Y.
-fn laplacian_times(edges: &[[usize; 2]], w: &[f64], y: &[f64], r: usize, out: &mut [f64]) {
-    out.iter_mut().for_each(|x| *x = 0.0);
-    for (&[i, j], &we) in edges.iter().zip(w) {
-        if we == 0.0 {
-            continue;
-        }
-        for c in 0..r {
-            let d = we * (y[i * r + c] - y[j * r + c]);
-            out[i * r + c] += d;
-            out[j * r + c] -= d;
-        }
-    }
-}
-
-fn normalize(y: &mut [f64]) {
-    let norm = dot(y, y).sqrt();
-    y.iter_mut().for_each(|x| *x /= norm);
-}
-
-/// Columns orthogonal to 1, unit Frobenius norm.
-fn center_normalize(y: &mut [f64], n: usize, r: usize) {
-    for c in 0..r {
-        let mean = (0..n).map(|i| y[i * r + c]).sum::<f64>() / n as f64;
-        (0..n).for_each(|i| y[i * r + c] -= mean);
-    }
-    let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt();
-    y.iter_mut().for_each(|x| *x /= norm);
 }
