@@ -781,12 +781,15 @@ components:
           items: {$ref: '#/components/schemas/Edge'}
         augmentation:
           type: object
-          required: [complete, rank_after, deficit, candidates_considered]
+          required: [complete, rank_after, deficit, candidates_considered, skipped]
           properties:
             complete: {type: boolean}
             rank_after: {type: integer, minimum: 0}
             deficit: {type: integer, minimum: 0}
             candidates_considered: {type: integer, minimum: 0}
+            skipped:
+              type: ['string', 'null']
+              description: Why no augmentation was searched (a non-rigid graph above 2000 nodes without `candidate_edges`, or `positions` with `max_length`, has too many non-edges to rank); null when it was. Every other answer stands.
           additionalProperties: false
         method: {type: string, enum: [pebble_game, generic_rank_mod_p]}
       additionalProperties: false

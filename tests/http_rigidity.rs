@@ -95,3 +95,34 @@ async fn rigidity_rejections_name_the_field() {
     r.assert_problem(422);
     assert_eq!(r.pointers(), ["/n"]);
 }
+
+/// Above 2000 nodes with no candidates the augmentation is skipped, said so,
+/// and every other answer stands; given candidates, it is searched.
+#[tokio::test]
+async fn large_graph_without_candidates_skips_only_the_augmentation() {
+    let s = Server::start().await;
+    let n = connctl::api::rigidity::MAX_ALL_PAIRS_NODES + 1;
+    let path: Vec<[usize; 2]> = (0..n - 1).map(|i| [i, i + 1]).collect();
+    let r = s.post(PATH, &json!({"n": n, "edges": path})).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("RigidityResponse", &r.json);
+    assert_eq!(r.json["rank"], n - 1);
+    assert_eq!(r.json["rigid"], false);
+    assert!(r.json["augmentation"]["skipped"].is_string());
+    assert_eq!(r.json["augmentation"]["complete"], false);
+    assert_eq!(r.json["augmentation"]["deficit"], 2 * n - 3 - (n - 1));
+    assert_eq!(r.json["suggested_edges"].as_array().unwrap().len(), 0);
+    // The chords i -> i + 2 make the path a chain of triangles: rigid.
+    let chords: Vec<[usize; 2]> = (0..n - 2).map(|i| [i, i + 2]).collect();
+    let r = s
+        .post(
+            PATH,
+            &json!({"n": n, "edges": path, "candidate_edges": chords}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("RigidityResponse", &r.json);
+    assert_eq!(r.json["augmentation"]["skipped"], serde_json::Value::Null);
+    assert_eq!(r.json["augmentation"]["complete"], true);
+    assert_eq!(r.json["suggested_edges"].as_array().unwrap().len(), n - 2);
+}

@@ -39,6 +39,8 @@ pub struct AugmentationWire {
     /// How far the rank stays short of `max_rank` after adding.
     pub deficit: usize,
     pub candidates_considered: usize,
+    /// Why no augmentation was searched; None when it was.
+    pub skipped: Option<String>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -114,14 +116,18 @@ pub fn rigidity_response(
     }
     let report = rigidity::analyze_until(n, d, &edges, req.positions.as_deref(), deadline)
         .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?;
-    let aug = if report.rigid {
-        augment::Augmentation {
+    let unsearched = |reason: Option<String>| {
+        let aug = augment::Augmentation {
             added: Vec::new(),
-            complete: true,
+            complete: report.rigid,
             rank_after: report.rank,
-            deficit: 0,
+            deficit: report.max_rank - report.rank,
             candidates: 0,
-        }
+        };
+        (aug, reason)
+    };
+    let (aug, skipped) = if report.rigid {
+        unsearched(None)
     } else {
         // Within range, candidates come from the spatial grid instead of all pairs.
         let ranged: Option<Vec<[usize; 2]>> = match (&candidates, &req.positions, req.max_length) {
@@ -134,18 +140,19 @@ pub fn rigidity_response(
             _ => None,
         };
         if candidates.is_none() && ranged.is_none() && n > MAX_ALL_PAIRS_NODES {
-            return Err(ApiError::invalid(
-                "/candidate_edges",
-                format!("a graph above {MAX_ALL_PAIRS_NODES} nodes has too many non-edges to search: give `candidate_edges`, or `positions` with `max_length`"),
-            ));
+            unsearched(Some(format!(
+                "a graph above {MAX_ALL_PAIRS_NODES} nodes has too many non-edges to rank: give `candidate_edges`, or `positions` with `max_length`"
+            )))
+        } else {
+            let cand = augment::Candidates {
+                edges: candidates.as_deref().or(ranged.as_deref()),
+                positions: req.positions.as_deref(),
+                max_length: req.max_length,
+            };
+            let aug = augment::augment_until(n, d, &edges, &cand, deadline)
+                .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?;
+            (aug, None)
         }
-        let cand = augment::Candidates {
-            edges: candidates.as_deref().or(ranged.as_deref()),
-            positions: req.positions.as_deref(),
-            max_length: req.max_length,
-        };
-        augment::augment_until(n, d, &edges, &cand, deadline)
-            .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?
     };
     let at = report.at_positions.as_ref();
     Ok(RigidityResponse {
@@ -167,6 +174,7 @@ pub fn rigidity_response(
             rank_after: aug.rank_after,
             deficit: aug.deficit,
             candidates_considered: aug.candidates,
+            skipped,
         },
         method: report.method.name(),
     })
