@@ -29,6 +29,14 @@ pub struct GraphLimits {
     pub max_edges: usize,
 }
 
+impl GraphLimits {
+    /// No limit: for graphs built internally from already validated ones.
+    pub const UNLIMITED: Self = Self {
+        max_nodes: usize::MAX,
+        max_edges: usize::MAX,
+    };
+}
+
 impl Default for GraphLimits {
     fn default() -> Self {
         Self {
@@ -193,10 +201,7 @@ impl Graph {
             self.edges.clone(),
             Some(weights),
             self.directed,
-            &GraphLimits {
-                max_nodes: usize::MAX,
-                max_edges: usize::MAX,
-            },
+            &GraphLimits::UNLIMITED,
         )
     }
 

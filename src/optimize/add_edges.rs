@@ -57,10 +57,7 @@ fn with_edges(base: &Graph, add: &[[usize; 2]]) -> Graph {
         e,
         Some(w),
         false,
-        &crate::graph::GraphLimits {
-            max_nodes: usize::MAX,
-            max_edges: usize::MAX,
-        },
+        &crate::graph::GraphLimits::UNLIMITED,
     )
     .expect("candidates are validated distinct non-edges")
 }

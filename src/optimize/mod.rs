@@ -17,6 +17,7 @@ pub mod add_edges;
 pub mod csc;
 pub mod edge_weights;
 pub mod embedding;
+mod feasible;
 pub mod laplacian_sdp;
 pub mod safe_velocity;
 pub mod supergradient;

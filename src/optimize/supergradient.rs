@@ -10,6 +10,7 @@
 //! Polyak's, aimed at the best upper bound; each iteration is one sparse
 //! Lanczos solve, warm-started from the previous Fiedler vector's problem.
 
+use super::feasible::Feasible;
 use super::{edge_weights, SolveStatus};
 use crate::deadline::Deadline;
 use crate::graph::Graph;
@@ -43,56 +44,6 @@ pub struct Outcome {
     pub iterations: usize,
 }
 
-/// Euclidean projection onto {0 <= w <= cap, c^T w = B} (c = 1 without costs;
-/// with costs the budget is an inequality, projected as equality only when
-/// violated), by bisection on the multiplier.
-fn project(y: &[f64], costs: Option<&[f64]>, budget: f64, cap: f64) -> Vec<f64> {
-    let c = |k: usize| costs.map_or(1.0, |c| c[k]);
-    let at = |mu: f64| -> Vec<f64> {
-        y.iter()
-            .enumerate()
-            .map(|(k, &x)| (x - mu * c(k)).clamp(0.0, cap))
-            .collect()
-    };
-    let spent = |w: &[f64]| w.iter().enumerate().map(|(k, x)| x * c(k)).sum::<f64>();
-    if costs.is_some() && spent(&at(0.0)) <= budget {
-        return at(0.0);
-    }
-    let (mut lo, mut hi) = (-1.0, 1.0);
-    while spent(&at(lo)) < budget && lo > -1e12 {
-        lo *= 2.0;
-    }
-    while spent(&at(hi)) > budget && hi < 1e12 {
-        hi *= 2.0;
-    }
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if spent(&at(mid)) > budget {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    at(hi)
-}
-
-/// max g^T u over the feasible set (fractional knapsack by ratio g/c).
-pub(crate) fn linear_max(g: &[f64], costs: Option<&[f64]>, budget: f64, cap: f64) -> f64 {
-    let c = |k: usize| costs.map_or(1.0, |c| c[k]);
-    let mut order: Vec<usize> = (0..g.len()).collect();
-    order.sort_by(|&a, &b| (g[b] / c(b)).total_cmp(&(g[a] / c(a))));
-    let (mut left, mut total) = (budget, 0.0);
-    for k in order {
-        if left <= 0.0 || g[k] <= 0.0 {
-            break;
-        }
-        let take = cap.min(left / c(k));
-        total += take * g[k];
-        left -= take * c(k);
-    }
-    total
-}
-
 pub fn solve(
     p: &edge_weights::Problem,
     opts: &Options,
@@ -100,9 +51,10 @@ pub fn solve(
 ) -> Result<Outcome, SpectralError> {
     let g: &Graph = &p.graph;
     let m = g.m();
-    let cap = p.max_weight.unwrap_or(f64::INFINITY);
-    let costs = p.costs.as_deref();
-    let mut w = project(&vec![p.budget / m as f64; m], costs, p.budget, cap);
+    let set = Feasible::of(p);
+    let mut nu = f64::NAN;
+    let mut w = vec![0.0; m];
+    set.project(&vec![p.budget / m as f64; m], &mut nu, &mut w);
     let (mut best_w, mut lower, mut upper) = (w.clone(), 0.0f64, f64::INFINITY);
     let mut iterations = 0;
     while iterations < opts.max_iter {
@@ -138,7 +90,7 @@ pub fn solve(
             .iter()
             .map(|&[i, j]| (v[i] - v[j]).powi(2))
             .collect();
-        upper = upper.min(linear_max(&sg, costs, p.budget, cap));
+        upper = upper.min(set.linear_max(&sg));
         if f.lambda2 > lower {
             lower = f.lambda2;
             best_w = w.clone();
@@ -158,7 +110,7 @@ pub fn solve(
         }
         let step = (upper - f.lambda2).max(opts.rel_tol * upper) / norm2;
         let y: Vec<f64> = w.iter().zip(&sg).map(|(a, b)| a + step * b).collect();
-        w = project(&y, costs, p.budget, cap);
+        set.project(&y, &mut nu, &mut w);
         if deadline.expired() {
             return Ok(Outcome {
                 status: SolveStatus::MaxTime,

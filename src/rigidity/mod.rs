@@ -92,11 +92,13 @@ pub fn validate(
         errs.push("/dim", format!("must be 2 or 3, got {d}"));
         return Err(errs);
     }
-    let unlimited = crate::graph::GraphLimits {
-        max_nodes: usize::MAX,
-        max_edges: usize::MAX,
-    };
-    crate::graph::Graph::new(n, edges.to_vec(), None, false, &unlimited)?;
+    crate::graph::Graph::new(
+        n,
+        edges.to_vec(),
+        None,
+        false,
+        &crate::graph::GraphLimits::UNLIMITED,
+    )?;
     if let Some(p) = positions {
         if p.len() != n {
             errs.push(

@@ -27,15 +27,14 @@
 
 use rand::{Rng, SeedableRng};
 
-mod feasible;
 mod sphere;
 
-use feasible::Feasible;
 use sphere::{center_normalize, dot, laplacian_times, lengths, normalize, tangent, Lbfgs};
 
+use super::feasible::Feasible;
 use super::{edge_weights, supergradient, SolveStatus};
 use crate::deadline::Deadline;
-use crate::graph::Graph;
+use crate::graph::{Graph, GraphLimits};
 use crate::spectral::{self, SpectralError};
 
 /// Options of [`solve`], with defaults for n in the thousands.
@@ -48,8 +47,8 @@ pub struct Options {
     pub rank: usize,
     /// Descent steps in all. Default 20000.
     pub max_iter: usize,
-    /// Descent steps between certified checks (two sparse lambda_2 solves
-    /// each). Default 100.
+    /// Descent steps between certified checks (a sparse lambda_2 solve per
+    /// candidate, four candidates). Default 100.
     pub check_every: usize,
 }
 
@@ -72,11 +71,7 @@ pub fn solve(
     let g = &p.graph;
     let (n, m, r) = (g.n(), g.m(), opts.rank.min(g.n() - 1).max(1));
     let edges = g.edges();
-    let set = Feasible {
-        costs: p.costs.as_deref(),
-        budget: p.budget,
-        cap: p.max_weight.unwrap_or(f64::INFINITY),
-    };
+    let set = Feasible::of(p);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
     let mut y: Vec<f64> = (0..n * r).map(|_| rng.random::<f64>() - 0.5).collect();
     center_normalize(&mut y, n, r);
@@ -115,6 +110,7 @@ pub fn solve(
             normalize(&mut ty);
             trial.value_at(edges, &set, &ty, r, mu);
             if trial.value <= at.value + 1e-4 * t * slope {
+                trial.gradient(edges, &ty, r);
                 break true;
             }
             // Near the minimiser h_mu changes below its rounding while the
@@ -143,7 +139,6 @@ pub fn solve(
             stalls += 1;
         } else {
             stalls = 0;
-            trial.gradient(edges, &ty, r);
             memory.push(&ty, &y, &trial.grad, &at.grad);
             std::mem::swap(&mut y, &mut ty);
             std::mem::swap(&mut at, &mut trial);
@@ -265,11 +260,7 @@ fn lambda2_of(g: &Graph, w: &[f64], deadline: &Deadline) -> Result<f64, Spectral
         .filter(|(_, &x)| x > 0.0)
         .map(|(&e, &x)| (e, x))
         .unzip();
-    let unlimited = crate::graph::GraphLimits {
-        max_nodes: usize::MAX,
-        max_edges: usize::MAX,
-    };
-    let gw = Graph::new(g.n(), edges, Some(weights), false, &unlimited)
+    let gw = Graph::new(g.n(), edges, Some(weights), false, &GraphLimits::UNLIMITED)
         .map_err(|e| SpectralError::NoConvergence(e.to_string()))?;
     spectral::lambda2(&gw, deadline)
 }
@@ -343,6 +334,6 @@ impl Point {
 
     /// The certified upper bound h(Y Y^T).
     fn upper(&self, set: &Feasible) -> f64 {
-        supergradient::linear_max(&self.lengths, set.costs, set.budget, set.cap)
+        set.linear_max(&self.lengths)
     }
 }

@@ -1,14 +1,23 @@
-//! The feasible weights W = {0 <= w <= cap, c^T w = B (or <= B with
-//! costs)} and the Euclidean projection onto it.
+//! The feasible edge weights W = {0 <= w <= cap, c^T w = B (or <= B with
+//! costs)} of the large-scale lambda_2 methods: the Euclidean projection
+//! onto W and the maximum of a linear function over it.
 
-/// The feasible set W and its Euclidean projection.
-pub(super) struct Feasible<'a> {
+/// The feasible set W of an edge-weight problem.
+pub(crate) struct Feasible<'a> {
     pub costs: Option<&'a [f64]>,
     pub budget: f64,
     pub cap: f64,
 }
 
-impl Feasible<'_> {
+impl<'a> Feasible<'a> {
+    pub fn of(p: &'a super::edge_weights::Problem) -> Self {
+        Self {
+            costs: p.costs.as_deref(),
+            budget: p.budget,
+            cap: p.max_weight.unwrap_or(f64::INFINITY),
+        }
+    }
+
     fn c(&self, k: usize) -> f64 {
         self.costs.map_or(1.0, |c| c[k])
     }
@@ -80,5 +89,21 @@ impl Feasible<'_> {
         let cmin = (0..m).map(|k| self.c(k)).fold(f64::INFINITY, f64::min);
         let per = self.cap.min(self.budget / cmin);
         per * (self.budget / cmin).min(per * m as f64)
+    }
+
+    /// max g^T w over W (fractional knapsack by ratio g/c).
+    pub fn linear_max(&self, g: &[f64]) -> f64 {
+        let mut order: Vec<usize> = (0..g.len()).collect();
+        order.sort_by(|&a, &b| (g[b] / self.c(b)).total_cmp(&(g[a] / self.c(a))));
+        let (mut left, mut total) = (self.budget, 0.0);
+        for k in order {
+            if left <= 0.0 || g[k] <= 0.0 {
+                break;
+            }
+            let take = self.cap.min(left / self.c(k));
+            total += take * g[k];
+            left -= take * self.c(k);
+        }
+        total
     }
 }
