@@ -27,17 +27,19 @@
 //! thread under the solve budget -> wire response (finite numbers only).
 
 pub mod api;
+pub mod app;
 pub mod cli;
-mod cli_runs;
 pub mod config;
 pub mod control;
 pub mod deadline;
 pub mod graph;
+pub mod ode;
 pub mod optimize;
 pub mod plot;
 pub mod rigidity;
 pub mod scenario;
 pub mod sim;
 pub mod spectral;
+pub mod strict;
 pub mod validate;
 pub mod workloads;

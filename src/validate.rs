@@ -93,3 +93,37 @@ pub fn check_finite(errs: &mut Invalids, pointer: impl FnOnce() -> String, x: f6
         );
     }
 }
+
+/// Largest magnitude accepted for a coordinate or parameter (m, m/s, 1/s).
+pub const MAX_COORD: f64 = 1e9;
+
+/// Checks that every coordinate of `pts` is finite and within [`MAX_COORD`].
+pub fn points(errs: &mut Invalids, pointer: &str, pts: &[[f64; 2]]) {
+    for (i, p) in pts.iter().enumerate() {
+        for (k, &x) in p.iter().enumerate() {
+            check_finite(errs, || format!("{pointer}/{i}/{k}"), x, MAX_COORD);
+        }
+    }
+}
+
+/// One path segment as an RFC 6901 reference token (`~` and `/` escaped).
+pub fn escape(key: &str) -> String {
+    key.replace('~', "~0").replace('/', "~1")
+}
+
+/// The RFC 6901 pointer of a serde path.
+pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => out.push_str(&format!("/{index}")),
+            Segment::Map { key } => {
+                out.push('/');
+                out.push_str(&escape(key));
+            }
+            Segment::Enum { .. } | Segment::Unknown => {}
+        }
+    }
+    out
+}

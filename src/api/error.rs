@@ -39,6 +39,18 @@ impl From<Invalids> for ApiError {
     }
 }
 
+impl From<crate::app::ServiceError> for ApiError {
+    fn from(e: crate::app::ServiceError) -> Self {
+        use crate::app::ServiceError as S;
+        match e {
+            S::Malformed(m) => Self::MalformedJson(m),
+            S::Invalid(i) => Self::Invalid(i),
+            S::Timeout(d) => Self::Timeout(d.as_millis()),
+            S::Internal(m) => Self::Internal(m),
+        }
+    }
+}
+
 impl ApiError {
     pub fn invalid(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
         Self::Invalid(Invalids::one(pointer, detail))

@@ -1,42 +1,28 @@
-//! The HTTP service: the only module that knows axum.
+//! The HTTP adapter: the only module that knows axum. It is thin: every
+//! endpoint is a [`crate::app`] use case, routed by [`endpoint`].
 //!
-//! - [`error`]: [`ApiError`] and the RFC 9457 mapping of every error response;
-//! - [`extract`]: the JSON body extractor (415/413/400/422 with pointers);
+//! - [`error`]: [`ApiError`] (the use case's [`ServiceError`] plus the
+//!   transport's own failures) and the RFC 9457 mapping of every error response;
+//! - [`extract`]: the JSON body extractor (415/413/408 here; 400/422 from
+//!   [`crate::app::decode`]);
 //! - [`budget`]: the global solve budget (503 + Retry-After) and time budget (504);
-//! - [`graph_input`]: a graph as requests spell it, validated into [`crate::graph::Graph`];
-//! - [`graph`]: the laplacian and spectrum resources;
-//! - [`rigidity`]: the rigidity resource;
-//! - [`optimize`]: the safe-velocity QP and edge-weight SDP resources;
-//! - [`law_wire`]: control laws as requests spell them;
-//! - [`control`]: the per-step control resource and the law state's wire form;
-//! - [`scenario_wire`]: scenario documents; [`simulate`]: the simulate and compare resources;
 //! - [`ops`]: health, readiness, version, metrics, the OpenAPI document;
-//! - [`metrics`]: Prometheus instrumentation;
-//! - [`offline`]: every endpoint's request path without the network (fuzzing).
+//! - [`metrics`]: Prometheus instrumentation.
 //!
 //! [`router`] assembles routes and middleware in one place; [`serve`] runs
 //! it on a listener until a shutdown future resolves.
 
 pub mod budget;
-pub mod control;
 pub mod error;
 pub mod extract;
-pub mod graph;
-pub mod graph_input;
-pub mod law_wire;
 pub mod metrics;
-pub mod offline;
 pub mod ops;
-pub mod optimize;
-pub mod rigidity;
-pub mod scenario_wire;
-pub mod simulate;
 
 use std::future::Future;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use axum::extract::DefaultBodyLimit;
+use axum::extract::{DefaultBodyLimit, State};
 use axum::routing::{get, post};
 use axum::Router;
 use tokio::net::TcpListener;
@@ -45,6 +31,8 @@ use tower_http::timeout::RequestBodyTimeoutLayer;
 use tower_http::trace::TraceLayer;
 
 pub use error::ApiError;
+
+use crate::app::{UseCase, VisitUseCases};
 
 use crate::config::Config;
 
@@ -72,25 +60,30 @@ impl AppState {
     }
 }
 
-impl AppState {
-    /// Runs a resource's pure response function on the solve budget, with
-    /// the request's time budget as its deadline.
-    pub async fn solve<Req, Res>(
-        &self,
-        req: Req,
-        f: fn(&Config, Req, &crate::deadline::Deadline) -> Result<Res, ApiError>,
-    ) -> Result<axum::Json<Res>, ApiError>
-    where
-        Req: Send + 'static,
-        Res: Send + 'static,
-    {
-        let config = self.config.clone();
-        let budget = config.request_timeout;
-        let res = self
-            .budget
-            .run(budget, move |d| f(&config, req, &d))
-            .await?;
-        Ok(axum::Json(res))
+/// The handler of every POST endpoint: the body is parsed on the async
+/// thread (a malformed request never takes a solve slot), then the use case
+/// runs on the solve budget with the request's time budget as its deadline.
+pub async fn endpoint<U: UseCase>(
+    State(state): State<AppState>,
+    extract::JsonBody(req): extract::JsonBody<U::Request>,
+) -> Result<axum::Json<U::Response>, ApiError> {
+    let config = state.config.clone();
+    let budget = config.request_timeout;
+    let res = state
+        .budget
+        .run(budget, move |d| {
+            U::run(&config, req, &d).map_err(ApiError::from)
+        })
+        .await?;
+    Ok(axum::Json(res))
+}
+
+struct Routes(Router<AppState>);
+
+impl VisitUseCases for Routes {
+    fn visit<U: UseCase>(&mut self) {
+        let r = std::mem::take(&mut self.0);
+        self.0 = r.route(U::PATH, post(endpoint::<U>));
     }
 }
 
@@ -99,16 +92,10 @@ impl AppState {
 pub fn router(state: AppState) -> Router {
     let body_limit = state.config.max_body_bytes;
     let body_timeout = state.config.body_timeout;
-    Router::new()
-        .route("/v1/graph/laplacian", post(graph::laplacian))
-        .route("/v1/graph/spectrum", post(graph::spectrum))
-        .route("/v1/graph/rigidity", post(rigidity::rigidity))
-        .route("/v1/control/safe-velocity", post(optimize::safe_velocity))
-        .route("/v1/control/step", post(control::step))
-        .route("/v1/simulate", post(simulate::simulate))
-        .route("/v1/compare", post(simulate::compare))
-        .route("/v1/optimize/edge-weights", post(optimize::edge_weights))
-        .route("/v1/optimize/add-edges", post(optimize::add_edges))
+    let mut routes = Routes(Router::new());
+    crate::app::visit_use_cases(&mut routes);
+    routes
+        .0
         .route("/healthz", get(ops::healthz))
         .route("/readyz", get(ops::readyz))
         .route("/version", get(ops::version))

@@ -12,45 +12,14 @@
 //! below 1e-3 is clamped to 1e-3 (csch^2 = 1e6) so an estimate at or under eps
 //! gives the strongest push, not a NaN.
 
-use super::estimator::{EstimatorState, Gains};
-use super::{axpy, disk_graph, norm2, sub, Law, P2};
+use super::estimator::EstimatorState;
+use super::laws::Lambda2Ascent;
+use super::{axpy, disk_graph, norm2, sub, P2};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
 
 /// Smallest lambda_2 margin the csch^2 factor sees (module docs).
 pub const MIN_MARGIN: f64 = 1e-3;
-
-/// Parameters: estimator gains, range R (m; default the scene's
-/// communication radius), sigma (m; default R/3), eps (threshold, default
-/// 0.1), gain k (default 0.1 m^2/s), optional nominal task law.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Ascent {
-    pub gains: Gains,
-    pub range: Option<f64>,
-    pub sigma: Option<f64>,
-    pub epsilon: f64,
-    pub gain: f64,
-    pub nominal: Option<Box<Law>>,
-}
-
-impl Default for Ascent {
-    fn default() -> Self {
-        Self {
-            gains: Gains::default(),
-            range: None,
-            sigma: None,
-            epsilon: 0.1,
-            gain: 0.1,
-            nominal: None,
-        }
-    }
-}
-
-impl Ascent {
-    pub fn sigma(&self, range: f64) -> f64 {
-        self.sigma.unwrap_or(range / 3.0)
-    }
-}
 
 /// The Gaussian-weighted proximity graph.
 pub fn gaussian_graph(x: &[P2], range: f64, sigma: f64) -> Graph {
@@ -87,9 +56,16 @@ pub fn csch2(margin: f64) -> f64 {
 }
 
 /// u += the ascent term (module docs) computed from the estimator state.
-pub fn velocity(p: &Ascent, g: &Graph, x: &[P2], sigma: f64, s: &EstimatorState, u: &mut [P2]) {
+pub fn velocity(
+    p: &Lambda2Ascent,
+    g: &Graph,
+    x: &[P2],
+    sigma: f64,
+    s: &EstimatorState,
+    u: &mut [P2],
+) {
     let n = x.len() as f64;
-    let est = s.lambda2_estimates(&p.gains);
+    let est = s.lambda2_estimates(&p.gains());
     // Each agent normalises with its own estimate of ||y||^2 = n Ave(y^2);
     // the pairwise term uses agent i's scale for both ends, as i computes it.
     for (&[i, j], &a) in g.edges().iter().zip(g.weights()) {

@@ -3,36 +3,51 @@
 //! `min_lambda2` it is the centralized lambda_2 barrier law (Capelli &
 //! Sabattini 2020); without it, a collision and obstacle certificate.
 
-use super::{Law, Scene, P2};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::{Scene, P2};
 use crate::deadline::Deadline;
 use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm, Workspace};
 use crate::optimize::Settings;
+use crate::validate::{check_finite, Invalids, MAX_COORD};
 
 /// QP parameters; the speed limit and obstacles come from the scene.
 /// Defaults: the Robotarium's D_s = 0.15 m, gamma = 100, cubic barrier;
-/// euclidean speed norm; no workspace; no connectivity rows.
-#[derive(Debug, Clone, PartialEq)]
+/// euclidean speed norm; no workspace; no connectivity rows. A request's
+/// `filter` spells it as it is here.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct Filter {
+    /// Centre-to-centre safety distance D_s (m).
     pub safety_distance: f64,
+    /// Barrier gain gamma.
     pub gamma: f64,
+    /// alpha(h) in dh/dt >= -gamma alpha(h).
     pub barrier: Barrier,
+    /// The norm of the speed limit.
     pub speed_norm: SpeedNorm,
+    /// Rectangle the agents' discs stay in.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub workspace: Option<Workspace>,
     /// Keep lambda_2 of the smooth proximity graph above this.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub min_lambda2: Option<f64>,
     /// Range R (m) of the lambda_2 barrier and kept edges; default the
     /// scene's communication radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub range: Option<f64>,
     /// Keep every scene-graph edge within the range.
     pub keep_graph_edges: bool,
+    /// Solver settings.
     pub settings: Settings,
 }
 
 impl Default for Filter {
     fn default() -> Self {
         Self {
-            safety_distance: 0.15,
-            gamma: 100.0,
+            safety_distance: sv::DEFAULT_SAFETY_DISTANCE,
+            gamma: sv::DEFAULT_GAMMA,
             barrier: Barrier::Cubic,
             speed_norm: SpeedNorm::Euclidean,
             workspace: None,
@@ -44,31 +59,28 @@ impl Default for Filter {
     }
 }
 
-/// `lambda2_barrier`: a nominal law filtered by the QP with the lambda_2
-/// barrier. Default: all-agents goal nominal, min_lambda2 = 0.05, linear
-/// barrier with gamma = 5 (the cubic Robotarium default is for collision
-/// distances in metres, not for lambda_2 margins).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Lambda2Barrier {
-    pub nominal: Box<Law>,
-    pub filter: Filter,
-}
-
-impl Default for Lambda2Barrier {
-    fn default() -> Self {
-        Self {
-            nominal: Box::new(Law::Goal(Default::default())),
-            filter: Filter {
-                min_lambda2: Some(0.05),
-                barrier: Barrier::Linear,
-                gamma: 5.0,
-                ..Filter::default()
-            },
-        }
-    }
-}
-
 impl Filter {
+    /// Checks the values (pointers below `at`, e.g. `/filter`).
+    pub fn validate(&self, at: &str, errs: &mut Invalids) {
+        use crate::control::laws::{positive, positive_opt};
+        if let Some(e) = self.min_lambda2 {
+            check_finite(errs, || format!("{at}/min_lambda2"), e, MAX_COORD);
+            if e < 0.0 {
+                errs.push(
+                    format!("{at}/min_lambda2"),
+                    format!("must be nonnegative, got {e}"),
+                );
+            }
+        }
+        positive(errs, at, "safety_distance", self.safety_distance);
+        positive(errs, at, "gamma", self.gamma);
+        positive_opt(errs, at, "range", self.range);
+        if let Some(w) = &self.workspace {
+            sv::check_workspace(errs, &format!("{at}/workspace"), w, self.safety_distance);
+        }
+        self.settings.validate(&format!("{at}/settings"), errs);
+    }
+
     /// Needs a range (kept edges or the lambda_2 barrier)?
     pub fn needs_range(&self) -> bool {
         self.min_lambda2.is_some() || self.keep_graph_edges

@@ -17,30 +17,9 @@
 //! The link set is the law's state (sorted pairs i < j). Without a state, the
 //! initial links are all pairs closer than R.
 
-use super::{axpy, disk_graph, norm2, pair, sub, Event, Law, P2};
+use super::{axpy, disk_graph, norm2, pair, sub, Event, P2};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
-
-/// Parameters: range R (m; default the scene's communication radius), add
-/// radius r (m; default 0.8 R), potential gain k (default 1), and the
-/// nominal task law (default none).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct HybridLinks {
-    pub range: Option<f64>,
-    pub add_radius: Option<f64>,
-    pub gain: Option<f64>,
-    pub nominal: Option<Box<Law>>,
-}
-
-impl HybridLinks {
-    pub fn gain(&self) -> f64 {
-        self.gain.unwrap_or(1.0)
-    }
-
-    pub fn add_radius(&self, range: f64) -> f64 {
-        self.add_radius.unwrap_or(0.8 * range)
-    }
-}
 
 /// Initial links: every pair closer than `range`.
 pub fn initial_links(x: &[P2], range: f64) -> Vec<[usize; 2]> {
@@ -133,8 +112,14 @@ pub fn potential(x: &[P2], range: f64, add_radius: f64, links: &[[usize; 2]]) ->
 }
 
 /// u -= k grad psi for every kept link shorter than R.
-pub fn velocity(p: &HybridLinks, x: &[P2], range: f64, links: &[[usize; 2]], u: &mut [P2]) {
-    let (rr, r2) = (range * range, p.add_radius(range).powi(2));
+pub fn velocity(
+    gain: f64,
+    x: &[P2],
+    (range, add_radius): (f64, f64),
+    links: &[[usize; 2]],
+    u: &mut [P2],
+) {
+    let (rr, r2) = (range * range, add_radius * add_radius);
     for &[i, j] in links {
         let xij = sub(x[i], x[j]);
         let d2 = norm2(xij);
@@ -144,7 +129,7 @@ pub fn velocity(p: &HybridLinks, x: &[P2], range: f64, links: &[[usize; 2]], u: 
             continue;
         }
         let dpsi = (2.0 * s * q + s * s) / (q * q);
-        let c = p.gain() * 2.0 * dpsi;
+        let c = gain * 2.0 * dpsi;
         axpy(&mut u[i], -c, xij);
         axpy(&mut u[j], c, xij);
     }

@@ -17,40 +17,16 @@
 
 use clarabel::solver::SupportedConeT;
 
+use super::laws::Lambda2Max;
 use super::{disk_graph, norm2, sub, P2};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::ordering;
 use crate::optimize::csc::Triplets;
-use crate::optimize::{laplacian_sdp, RunInfo, Settings};
+use crate::optimize::{laplacian_sdp, RunInfo};
 
 /// Proximal weight mu (module docs), small against lambda_2 changes.
 pub const PROXIMAL: f64 = 1e-4;
-
-/// Parameters: range R (m; default the scene's communication radius),
-/// trust region rho (m, default 0.05), minimum separation s (m, default
-/// 0.15), time constant tau (s, default 0.5: speeds up to rho / tau = 0.1
-/// m/s), solver settings.
-#[derive(Debug, Clone, PartialEq)]
-pub struct KimMesbahi {
-    pub range: Option<f64>,
-    pub trust_region: f64,
-    pub min_separation: f64,
-    pub tau: f64,
-    pub settings: Settings,
-}
-
-impl Default for KimMesbahi {
-    fn default() -> Self {
-        Self {
-            range: None,
-            trust_region: 0.05,
-            min_separation: 0.15,
-            tau: 0.5,
-            settings: Settings::default(),
-        }
-    }
-}
 
 /// The solved step.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,7 +38,7 @@ pub struct StepSdp {
     pub info: RunInfo,
 }
 
-pub fn solve(p: &KimMesbahi, x: &[P2], range: f64, deadline: &Deadline) -> StepSdp {
+pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepSdp {
     let n = x.len();
     let g = disk_graph(x, range, ProximityWeight::Smooth);
     let pos = ordering::reverse_cuthill_mckee(&g);

@@ -1,10 +1,8 @@
 //! [`Controller`]: a validated law in its scene, evaluated at positions.
 
 use super::estimator::{self, EstimatorState};
-use super::{
-    ascent, hybrid, kim_mesbahi, potential, saturate, task, tension, ControlError, Event,
-    GraphRule, Law, LawState, Scene, P2,
-};
+use super::laws::{Lambda2Ascent, LinkLaw};
+use super::{ascent, saturate, ControlError, Event, GraphRule, Law, LawState, Scene, P2};
 use crate::deadline::Deadline;
 use crate::optimize::safe_velocity::Outcome;
 use crate::optimize::RunInfo;
@@ -61,17 +59,6 @@ pub struct Step {
     pub directed: bool,
 }
 
-fn needs_range(law: &Law) -> Option<Option<f64>> {
-    match law {
-        Law::Lambda2Barrier(b) if b.filter.needs_range() => Some(b.filter.range),
-        Law::Lambda2Max(k) => Some(k.range),
-        Law::Lambda2Ascent(a) => Some(a.range),
-        Law::ConnectivityPotential(p) => Some(p.range),
-        Law::HybridLinks(h) => Some(h.range),
-        _ => None,
-    }
-}
-
 impl Controller {
     /// Checks that the scene has what the law needs (pointers are relative
     /// to the request body: `/law/...`, `/formation`, `/goal`).
@@ -83,8 +70,9 @@ impl Controller {
             _ => None,
         };
         law.visit(&mut |l| {
-            let kind = l.kind();
-            if let Some(r) = needs_range(l) {
+            let b = l.behaviour();
+            if let Some(r) = b.range() {
+                let kind = l.kind();
                 if r.or(radius).is_none() {
                     errs.push(
                         "/law",
@@ -95,30 +83,9 @@ impl Controller {
                     errs.push("/positions", format!("{kind} needs at least two agents"));
                 }
             }
-            match l {
-                Law::FormationDisplacement(_) | Law::FormationDistance(_) if scene.formation.is_none() => {
-                    errs.push("/formation", format!("{kind} needs a target formation"));
-                }
-                Law::EdgeTension(t) if t.formation && scene.formation.is_none() => {
-                    errs.push("/formation", "edge_tension with formation: true needs a target formation");
-                }
-                Law::Goal(g) => {
-                    if scene.goal.is_none() {
-                        errs.push("/goal", "the goal law needs a goal");
-                    }
-                    if let super::GoalMode::Leader(k) = g.mode {
-                        if k >= n {
-                            errs.push("/law", format!("leader {k} is not an agent in 0..{n}"));
-                        }
-                    }
-                }
-                Law::CyclicPursuit(_) if n < 2 => {
-                    errs.push("/positions", "cyclic pursuit needs at least two agents");
-                }
-                _ => {}
-            }
-            links_laws += usize::from(matches!(l, Law::EdgeTension(_) | Law::HybridLinks(_)));
-            ascents += usize::from(matches!(l, Law::Lambda2Ascent(_)));
+            b.require(&scene, n, &mut errs);
+            links_laws += usize::from(b.links().is_some());
+            ascents += usize::from(b.estimator().is_some());
         });
         if links_laws > 1 {
             errs.push(
@@ -160,7 +127,14 @@ impl Controller {
         &self.scene
     }
 
-    fn range(&self, own: Option<f64>) -> f64 {
+    /// The team size.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// A law's range: its own, or the scene's communication radius
+    /// (validated to exist in [`Controller::new`]).
+    pub fn range(&self, own: Option<f64>) -> f64 {
         own.or(match self.scene.graph {
             GraphRule::Radius(r) => Some(r),
             _ => None,
@@ -169,27 +143,28 @@ impl Controller {
     }
 
     /// The link-state law, if any.
-    fn links_law(&self) -> Option<&Law> {
+    fn links_law(&self) -> Option<&dyn LinkLaw> {
         let mut found = None;
         self.law.visit(&mut |l| {
-            if matches!(l, Law::EdgeTension(_) | Law::HybridLinks(_)) {
-                found = Some(l);
+            if let Some(k) = l.behaviour().links() {
+                found = Some(k);
             }
         });
         found
     }
 
-    fn ascent_law(&self) -> Option<&ascent::Ascent> {
+    fn ascent_law(&self) -> Option<&Lambda2Ascent> {
         let mut found = None;
         self.law.visit(&mut |l| {
-            if let Law::Lambda2Ascent(a) = l {
+            if let Some(a) = l.behaviour().estimator() {
                 found = Some(a);
             }
         });
         found
     }
 
-    fn formation(&self) -> Option<&[P2]> {
+    /// The target shape, when the scene has one.
+    pub fn formation(&self) -> Option<&[P2]> {
         self.scene.formation.as_deref()
     }
 
@@ -215,22 +190,7 @@ impl Controller {
                         errs.push("/state/links", "must be sorted and without duplicates");
                     }
                 }
-                None => {
-                    state.links = Some(match law {
-                        Law::HybridLinks(h) => hybrid::initial_links(x, self.range(h.range)),
-                        Law::EdgeTension(t) => {
-                            let mut links = Vec::new();
-                            tension::update(
-                                t,
-                                x,
-                                t.formation.then(|| self.formation()).flatten(),
-                                &mut links,
-                            );
-                            links
-                        }
-                        _ => unreachable!("links_law returns link laws"),
-                    });
-                }
+                None => state.links = Some(law.initial_links(self, x)),
             },
             None => state.links = None,
         }
@@ -257,18 +217,8 @@ impl Controller {
 
     /// The discrete update of the link-state laws at x.
     pub fn update(&self, x: &[P2], state: &mut LawState) -> Vec<Event> {
-        let Some(links) = state.links.as_mut() else {
-            return Vec::new();
-        };
-        match self.links_law() {
-            Some(Law::HybridLinks(h)) => {
-                let r = self.range(h.range);
-                hybrid::update(x, r, h.add_radius(r), links)
-            }
-            Some(Law::EdgeTension(t)) => {
-                let f = t.formation.then(|| self.formation()).flatten();
-                tension::update(t, x, f, links)
-            }
+        match (state.links.as_mut(), self.links_law()) {
+            (Some(links), Some(law)) => law.update_links(self, x, links),
             _ => Vec::new(),
         }
     }
@@ -298,8 +248,8 @@ impl Controller {
     }
 
     /// Adds `law`'s controls to u; true when a QP (which enforces the speed
-    /// limit itself) produced them.
-    fn accumulate(
+    /// limit itself) produced them. Laws call it for the laws nested in them.
+    pub fn accumulate(
         &self,
         law: &Law,
         x: &[P2],
@@ -311,99 +261,8 @@ impl Controller {
         if deadline.expired() {
             return Err(ControlError::OutOfTime);
         }
-        let scene = &self.scene;
-        match law {
-            Law::Consensus(c) => task::consensus(&scene.graph_at(x), x, c.gain, u),
-            Law::CyclicPursuit(c) => task::consensus(
-                &crate::graph::builders::directed_cycle(x.len()),
-                x,
-                c.gain,
-                u,
-            ),
-            Law::FormationDisplacement(k) => {
-                let f = self.formation().expect("validated");
-                task::formation_displacement(&scene.graph_at(x), x, f, k.gain, u);
-            }
-            Law::FormationDistance(k) => {
-                let f = self.formation().expect("validated");
-                task::formation_distance(&scene.graph_at(x), x, f, k.gain, u);
-            }
-            Law::Goal(g) => task::goal(x, scene.goal.expect("validated"), g, u),
-            Law::ObstacleRepulsion(r) => task::repulsion(x, &scene.obstacles, r, u),
-            Law::TangentCone(t) => {
-                let mut v = vec![[0.0; 2]; x.len()];
-                let filtered = self.accumulate(&t.nominal, x, state, &mut v, eval, deadline)?;
-                eval.diagnostics.projected +=
-                    task::tangent_cone(x, &scene.obstacles, t.band, &mut v);
-                add(u, &v);
-                return Ok(filtered);
-            }
-            Law::Lambda2Barrier(b) => {
-                let mut v = vec![[0.0; 2]; x.len()];
-                self.accumulate(&b.nominal, x, state, &mut v, eval, deadline)?;
-                let range = b.filter.needs_range().then(|| self.range(b.filter.range));
-                let out = b.filter.apply(scene, x, &v, range, deadline);
-                match &out.controls {
-                    Some(c) if c.iter().flatten().all(|z| z.is_finite()) => add(u, c),
-                    _ => eval.failure = Some((law.kind(), out.info.status.name())),
-                }
-                eval.diagnostics.qp = Some(out);
-                return Ok(true);
-            }
-            Law::Lambda2Max(k) => {
-                let step = kim_mesbahi::solve(k, x, self.range(k.range), deadline);
-                match &step.dx {
-                    Some(dx) => {
-                        for (ui, d) in u.iter_mut().zip(dx) {
-                            super::axpy(ui, 1.0 / k.tau, *d);
-                        }
-                    }
-                    None => eval.failure = Some((law.kind(), step.info.status.name())),
-                }
-                eval.diagnostics.sdp = Some((step.info, step.lambda2_linearized));
-            }
-            Law::Lambda2Ascent(a) => {
-                let range = self.range(a.range);
-                let sigma = a.sigma(range);
-                let g = ascent::gaussian_graph(x, range, sigma);
-                let est = state.estimator.as_ref().expect("completed state");
-                if let Some(nom) = &a.nominal {
-                    self.accumulate(nom, x, state, u, eval, deadline)?;
-                }
-                ascent::velocity(a, &g, x, sigma, est, u);
-                eval.d_estimator = Some(estimator::derivative(&g, &a.gains, est));
-                eval.diagnostics.lambda2_estimates = Some(est.lambda2_estimates(&a.gains));
-            }
-            Law::EdgeTension(t) => {
-                let f = t.formation.then(|| self.formation()).flatten();
-                let links = state.links.as_deref().unwrap_or_default();
-                tension::velocity(t, x, f, links, u);
-            }
-            Law::ConnectivityPotential(p) => {
-                if let Some(nom) = &p.nominal {
-                    self.accumulate(nom, x, state, u, eval, deadline)?;
-                }
-                match potential::velocity(p, x, self.range(p.range), u) {
-                    Ok(phi) => eval.diagnostics.potential = Some(phi),
-                    Err(e) => eval.diagnostics.warnings.push(e.to_string()),
-                }
-            }
-            Law::HybridLinks(h) => {
-                if let Some(nom) = &h.nominal {
-                    self.accumulate(nom, x, state, u, eval, deadline)?;
-                }
-                let links = state.links.as_deref().unwrap_or_default();
-                hybrid::velocity(h, x, self.range(h.range), links, u);
-            }
-            Law::Sum(terms) => {
-                let mut filtered = false;
-                for t in terms {
-                    filtered |= self.accumulate(t, x, state, u, eval, deadline)?;
-                }
-                return Ok(filtered && terms.len() == 1);
-            }
-        }
-        Ok(false)
+        law.behaviour()
+            .accumulate(self, x, state, u, eval, deadline)
     }
 
     /// A bound on the estimator's fastest rate (1/s) at x, so integrators
@@ -412,7 +271,7 @@ impl Controller {
         let (a, est) = (self.ascent_law()?, state.estimator.as_ref()?);
         let range = self.range(a.range);
         let g = ascent::gaussian_graph(x, range, a.sigma(range));
-        Some(estimator::stiffness(&g, &a.gains, est))
+        Some(estimator::stiffness(&g, &a.gains(), est))
     }
 
     /// lambda_2 of the graph the estimator runs on (lambda2_ascent), to
@@ -429,14 +288,11 @@ impl Controller {
         if let Some(l) = &state.links {
             return (l.clone(), false);
         }
-        let mut pursuit = false;
-        self.law
-            .visit(&mut |l| pursuit |= matches!(l, Law::CyclicPursuit(_)));
-        let g = if pursuit {
-            crate::graph::builders::directed_cycle(x.len())
-        } else {
-            self.scene.graph_at(x)
-        };
+        let mut own = None;
+        self.law.visit(&mut |l| {
+            own = own.take().or_else(|| l.behaviour().own_graph(x.len()));
+        });
+        let g = own.unwrap_or_else(|| self.scene.graph_at(x));
         (g.edges().to_vec(), g.is_directed())
     }
 
@@ -445,7 +301,7 @@ impl Controller {
     fn rigidity_warning(&self, x: &[P2], diagnostics: &mut Diagnostics) {
         let mut distance = false;
         self.law
-            .visit(&mut |l| distance |= matches!(l, Law::FormationDistance(_)));
+            .visit(&mut |l| distance |= l.behaviour().needs_rigidity());
         if !distance {
             return;
         }
@@ -487,7 +343,7 @@ impl Controller {
         if let (Some(a), Some(est)) = (self.ascent_law(), state.estimator.as_mut()) {
             let range = self.range(a.range);
             let g = ascent::gaussian_graph(x, range, a.sigma(range));
-            advance_estimator(&g, &a.gains, est, dt).map_err(|e| StepError::Dt(e.to_string()))?;
+            advance_estimator(&g, &a.gains(), est, dt).map_err(|e| StepError::Dt(e.to_string()))?;
         }
         let (edges, directed) = self.edges(x, &state);
         Ok(Step {
@@ -501,12 +357,16 @@ impl Controller {
 }
 
 /// Why a step was refused.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StepError {
     /// The state sent back does not fit this law and team.
+    #[error("the law state does not fit: {0}")]
     State(Invalids),
     /// dt is too long for the estimator to advance stably.
+    #[error("dt: {0}")]
     Dt(String),
+    /// The law itself failed.
+    #[error(transparent)]
     Control(ControlError),
 }
 
@@ -524,7 +384,7 @@ pub fn advance_estimator(
     let rate = estimator::stiffness(g, gains, s);
     let steps = (dt * rate / 0.5).ceil().max(1.0);
     if steps > MAX_ESTIMATOR_SUBSTEPS as f64 {
-        return Err(ControlError::Invalid(format!(
+        return Err(ControlError::Numerical(format!(
             "dt = {dt} s needs {steps} estimator substeps at these gains (limit {MAX_ESTIMATOR_SUBSTEPS}): use a shorter dt"
         )));
     }
@@ -536,20 +396,13 @@ pub fn advance_estimator(
         )
     };
     for _ in 0..steps as usize {
-        let Ok(()) = crate::sim::rk4_step(f, &mut y, h);
+        let Ok(()) = crate::ode::rk4_step(f, &mut y, h);
     }
     if y.iter().any(|v| !v.is_finite()) {
-        return Err(ControlError::Invalid(
+        return Err(ControlError::Numerical(
             "the estimator diverged: lower its gains or dt".into(),
         ));
     }
     *s = EstimatorState::from_slice(&y);
     Ok(())
-}
-
-fn add(u: &mut [P2], v: &[P2]) {
-    for (a, b) in u.iter_mut().zip(v) {
-        a[0] += b[0];
-        a[1] += b[1];
-    }
 }

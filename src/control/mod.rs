@@ -1,5 +1,7 @@
 //! Control laws for single-integrator teams (`dx_i/dt = u_i`, positions in m,
-//! velocities in m/s), behind one [`Law`] type.
+//! velocities in m/s), behind one [`Law`] type: each law is one module of
+//! [`laws`] (its parameters, defaults, validation, wire form and behaviour),
+//! and the algorithms they share live beside it.
 //!
 //! A law maps positions (and, for the stateful ones, a [`LawState`]) to
 //! controls. Stateful laws split in two parts, as a hybrid system does:
@@ -25,6 +27,7 @@ pub mod filter;
 pub mod hybrid;
 pub mod kim_mesbahi;
 mod law;
+pub mod laws;
 pub mod potential;
 pub mod task;
 pub mod tension;
@@ -36,6 +39,7 @@ use crate::optimize::safe_velocity::Obstacle;
 use crate::validate::Invalids;
 
 pub use law::{advance_estimator, Controller, Diagnostics, Eval, Step, StepError};
+pub use laws::{GoalMode, Law, KINDS};
 
 /// A planar position or velocity.
 pub type P2 = [f64; 2];
@@ -94,22 +98,21 @@ pub fn disk_graph(x: &[P2], radius: f64, weight: ProximityWeight) -> Graph {
         .unwrap_or_else(|_| Graph::from_parts_unchecked(x.len(), Vec::new(), Vec::new(), false))
 }
 
-/// Goal-seeking variants (the problem set's goal terms).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum GoalMode {
-    /// Only this agent is pulled to the goal: u_l += -k (x_l - g).
-    Leader(usize),
-    /// Every agent: u_i += -k (x_i - g).
-    All,
-    /// The centroid: u_i += -k (xbar - g) for all i.
-    Centroid,
-    /// Reach distance d* from the goal: u_i += k (||x_i - g||^2 - d*^2) (g - x_i).
-    Reach(f64),
-}
-
 /// Obstacle repulsion strength profile.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum Falloff {
+    #[default]
     /// (x - q) / ||x - q||: unit push.
     Inverse,
     /// (x - q) / ||x - q||^2: push growing as 1/d near the obstacle.
@@ -117,143 +120,25 @@ pub enum Falloff {
 }
 
 /// Which potential Zavlanos & Pappas (2007) put on connectivity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum PotentialVariant {
+    #[default]
     /// 1 / det(P^T L P): the product of the nonzero eigenvalues.
     Determinant,
     /// 1 / lambda_2.
     Lambda2,
 }
-
-/// Every law connctl implements, with its parameters (units in each module).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Law {
-    Consensus(task::Consensus),
-    CyclicPursuit(task::Consensus),
-    FormationDisplacement(task::Gain),
-    FormationDistance(task::Gain),
-    Goal(task::Goal),
-    ObstacleRepulsion(task::Repulsion),
-    TangentCone(task::TangentCone),
-    Lambda2Barrier(filter::Lambda2Barrier),
-    Lambda2Max(kim_mesbahi::KimMesbahi),
-    Lambda2Ascent(ascent::Ascent),
-    EdgeTension(tension::EdgeTension),
-    ConnectivityPotential(potential::Potential),
-    HybridLinks(hybrid::HybridLinks),
-    /// The sum of several laws' controls (a task law plus obstacle terms).
-    Sum(Vec<Law>),
-}
-
-impl Law {
-    /// The API name of the law.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Consensus(_) => "consensus",
-            Self::CyclicPursuit(_) => "cyclic_pursuit",
-            Self::FormationDisplacement(_) => "formation_displacement",
-            Self::FormationDistance(_) => "formation_distance",
-            Self::Goal(_) => "goal",
-            Self::ObstacleRepulsion(_) => "obstacle_repulsion",
-            Self::TangentCone(_) => "tangent_cone",
-            Self::Lambda2Barrier(_) => "lambda2_barrier",
-            Self::Lambda2Max(_) => "lambda2_max",
-            Self::Lambda2Ascent(_) => "lambda2_ascent",
-            Self::EdgeTension(_) => "edge_tension",
-            Self::ConnectivityPotential(_) => "connectivity_potential",
-            Self::HybridLinks(_) => "hybrid_links",
-            Self::Sum(_) => "sum",
-        }
-    }
-
-    /// The law with its documented defaults, by API name.
-    pub fn default_of(kind: &str) -> Option<Self> {
-        Some(match kind {
-            "consensus" => Self::Consensus(Default::default()),
-            "cyclic_pursuit" => Self::CyclicPursuit(Default::default()),
-            "formation_displacement" => Self::FormationDisplacement(Default::default()),
-            "formation_distance" => Self::FormationDistance(Default::default()),
-            "goal" => Self::Goal(Default::default()),
-            "obstacle_repulsion" => Self::ObstacleRepulsion(Default::default()),
-            "tangent_cone" => Self::TangentCone(Default::default()),
-            "lambda2_barrier" => Self::Lambda2Barrier(Default::default()),
-            "lambda2_max" => Self::Lambda2Max(Default::default()),
-            "lambda2_ascent" => Self::Lambda2Ascent(Default::default()),
-            "edge_tension" => Self::EdgeTension(Default::default()),
-            "connectivity_potential" => Self::ConnectivityPotential(Default::default()),
-            "hybrid_links" => Self::HybridLinks(Default::default()),
-            _ => return None,
-        })
-    }
-
-    /// The law with `nominal` as its task law, for the laws that filter or
-    /// add to one (tangent_cone, lambda2_barrier, lambda2_ascent,
-    /// connectivity_potential, hybrid_links); other laws are returned as they are.
-    pub fn with_nominal(self, nominal: Law) -> Law {
-        let nominal = Box::new(nominal);
-        match self {
-            Self::TangentCone(t) => Self::TangentCone(task::TangentCone { nominal, ..t }),
-            Self::Lambda2Barrier(b) => {
-                Self::Lambda2Barrier(filter::Lambda2Barrier { nominal, ..b })
-            }
-            Self::Lambda2Ascent(a) => Self::Lambda2Ascent(ascent::Ascent {
-                nominal: Some(nominal),
-                ..a
-            }),
-            Self::ConnectivityPotential(p) => Self::ConnectivityPotential(potential::Potential {
-                nominal: Some(nominal),
-                ..p
-            }),
-            Self::HybridLinks(h) => Self::HybridLinks(hybrid::HybridLinks {
-                nominal: Some(nominal),
-                ..h
-            }),
-            other => other,
-        }
-    }
-
-    /// The law run through the safe-velocity `filter`, when there is one.
-    pub fn filtered(self, filter: Option<&filter::Filter>) -> Law {
-        match filter {
-            Some(f) => Self::Lambda2Barrier(filter::Lambda2Barrier {
-                nominal: Box::new(self),
-                filter: f.clone(),
-            }),
-            None => self,
-        }
-    }
-
-    /// Visits this law and every law nested in it.
-    pub fn visit<'a>(&'a self, f: &mut dyn FnMut(&'a Law)) {
-        f(self);
-        match self {
-            Self::TangentCone(t) => t.nominal.visit(f),
-            Self::Lambda2Barrier(b) => b.nominal.visit(f),
-            Self::Lambda2Ascent(a) => a.nominal.iter().for_each(|l| l.visit(f)),
-            Self::ConnectivityPotential(p) => p.nominal.iter().for_each(|l| l.visit(f)),
-            Self::HybridLinks(h) => h.nominal.iter().for_each(|l| l.visit(f)),
-            Self::Sum(ls) => ls.iter().for_each(|l| l.visit(f)),
-            _ => {}
-        }
-    }
-}
-
-/// Every API kind name, in the documented order.
-pub const KINDS: [&str; 13] = [
-    "consensus",
-    "cyclic_pursuit",
-    "formation_displacement",
-    "formation_distance",
-    "goal",
-    "obstacle_repulsion",
-    "tangent_cone",
-    "lambda2_barrier",
-    "lambda2_max",
-    "lambda2_ascent",
-    "edge_tension",
-    "connectivity_potential",
-    "hybrid_links",
-];
 
 /// State that travels with the request and response (the service keeps none).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -279,37 +164,50 @@ pub enum Event {
 /// Why a law could not produce controls.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
+    /// The input does not fit the law (pointers relative to the request).
     #[error("{0}")]
-    Invalid(String),
+    Invalid(Invalids),
+    /// A numerical method failed on this input.
+    #[error("{0}")]
+    Numerical(String),
+    /// The time budget ran out.
     #[error("the time budget ran out")]
     OutOfTime,
 }
 
 impl From<Invalids> for ControlError {
     fn from(e: Invalids) -> Self {
-        Self::Invalid(
-            e.0.iter()
-                .map(|i| format!("{}: {}", i.pointer, i.detail))
-                .collect::<Vec<_>>()
-                .join("; "),
-        )
+        Self::Invalid(e)
     }
 }
 
-/// Scales each agent's control into the speed limit; returns how many were scaled.
+/// Scales each agent's control into the speed limit; returns how many were
+/// scaled. The limit holds exactly: a scaled vector whose rounded norm still
+/// exceeds it is shrunk by one ulp-sized step more.
 pub fn saturate(u: &mut [P2], u_max: Option<f64>) -> usize {
     let Some(umax) = u_max else { return 0 };
     let mut count = 0;
     for ui in u.iter_mut() {
         let s = ui[0].hypot(ui[1]);
         if s > umax {
-            let f = umax / s;
+            let mut f = umax / s;
+            while (ui[0] * f).hypot(ui[1] * f) > umax {
+                f *= 1.0 - f64::EPSILON;
+            }
             ui[0] *= f;
             ui[1] *= f;
             count += 1;
         }
     }
     count
+}
+
+/// Adds v to u, agent by agent.
+pub(crate) fn add(u: &mut [P2], v: &[P2]) {
+    for (a, b) in u.iter_mut().zip(v) {
+        a[0] += b[0];
+        a[1] += b[1];
+    }
 }
 
 /// Canonical undirected pair.
@@ -325,7 +223,7 @@ pub(crate) fn norm2(a: P2) -> f64 {
     a[0] * a[0] + a[1] * a[1]
 }
 
-pub(crate) fn axpy(u: &mut P2, k: f64, v: P2) {
+pub fn axpy(u: &mut P2, k: f64, v: P2) {
     u[0] += k * v[0];
     u[1] += k * v[1];
 }
@@ -335,6 +233,6 @@ pub fn lambda2_of(g: &Graph, deadline: &Deadline) -> Result<f64, ControlError> {
     match crate::spectral::lambda2(g, deadline) {
         Ok(v) => Ok(v),
         Err(crate::spectral::SpectralError::TimedOut) => Err(ControlError::OutOfTime),
-        Err(e) => Err(ControlError::Invalid(e.to_string())),
+        Err(e) => Err(ControlError::Numerical(e.to_string())),
     }
 }

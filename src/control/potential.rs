@@ -15,33 +15,11 @@
 
 use faer::{Mat, Side};
 
-use super::{axpy, disk_graph, sub, ControlError, Law, PotentialVariant, P2};
+use super::{axpy, disk_graph, sub, ControlError, PotentialVariant, P2};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::matrices::laplacian;
 use crate::spectral::gradient::lambda2_position_gradient;
 use crate::spectral::zero_tolerance;
-
-/// Parameters: potential variant (default determinant), gain k (default
-/// 0.1), range R (m; default the scene's communication radius), and an
-/// optional nominal task law.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Potential {
-    pub variant: PotentialVariant,
-    pub gain: f64,
-    pub range: Option<f64>,
-    pub nominal: Option<Box<Law>>,
-}
-
-impl Default for Potential {
-    fn default() -> Self {
-        Self {
-            variant: PotentialVariant::Determinant,
-            gain: 0.1,
-            range: None,
-            nominal: None,
-        }
-    }
-}
 
 /// phi and grad phi at x; `Err` when the graph is disconnected (phi = inf).
 pub fn value_and_gradient(
@@ -54,11 +32,11 @@ pub fn value_and_gradient(
     let l = laplacian(&g);
     let evd = l
         .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| ControlError::Invalid(format!("eigensolver failed: {e:?}")))?;
+        .map_err(|e| ControlError::Numerical(format!("eigensolver failed: {e:?}")))?;
     let vals: Vec<f64> = evd.S().column_vector().iter().copied().collect();
     let tol = zero_tolerance(&g);
     if n < 2 || vals[1] <= tol {
-        return Err(ControlError::Invalid(
+        return Err(ControlError::Numerical(
             "the communication graph is disconnected: the potential is infinite".into(),
         ));
     }
@@ -99,10 +77,16 @@ pub fn value_and_gradient(
 }
 
 /// u += -k grad phi; returns phi.
-pub fn velocity(p: &Potential, x: &[P2], range: f64, u: &mut [P2]) -> Result<f64, ControlError> {
-    let (phi, grad) = value_and_gradient(p.variant, x, range)?;
+pub fn velocity(
+    variant: PotentialVariant,
+    gain: f64,
+    x: &[P2],
+    range: f64,
+    u: &mut [P2],
+) -> Result<f64, ControlError> {
+    let (phi, grad) = value_and_gradient(variant, x, range)?;
     for (ui, gi) in u.iter_mut().zip(&grad) {
-        axpy(ui, -p.gain, *gi);
+        axpy(ui, -gain, *gi);
     }
     Ok(phi)
 }

@@ -7,86 +7,10 @@
 //! lengths), and m/s for obstacle repulsion (1/d falloff: a push of `gain`
 //! m/s; 1/d^2: `gain / d` m/s at distance d).
 
-use super::{axpy, norm2, sub, Falloff, GoalMode, Law, P2};
+use super::laws::GoalMode;
+use super::{axpy, norm2, sub, Falloff, P2};
 use crate::graph::Graph;
 use crate::optimize::safe_velocity::Obstacle;
-
-/// Consensus gain k (1/s): u = -k (L kron I) x. Default 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Consensus {
-    pub gain: f64,
-}
-
-impl Default for Consensus {
-    fn default() -> Self {
-        Self { gain: 1.0 }
-    }
-}
-
-/// A formation gain k; default 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Gain {
-    pub gain: f64,
-}
-
-impl Default for Gain {
-    fn default() -> Self {
-        Self { gain: 1.0 }
-    }
-}
-
-/// Goal term: gain k_g (1/s) and which agents are pulled. Default: all, k = 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Goal {
-    pub gain: f64,
-    pub mode: GoalMode,
-}
-
-impl Default for Goal {
-    fn default() -> Self {
-        Self {
-            gain: 1.0,
-            mode: GoalMode::All,
-        }
-    }
-}
-
-/// Thresholded repulsion: active within `influence` (m) of an obstacle's
-/// boundary (of its centre for a point obstacle, radius 0). Defaults: gain
-/// 1 m/s, influence 0.5 m, 1/d falloff (the problem set's eq. 20).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Repulsion {
-    pub gain: f64,
-    pub influence: f64,
-    pub falloff: Falloff,
-}
-
-impl Default for Repulsion {
-    fn default() -> Self {
-        Self {
-            gain: 1.0,
-            influence: 0.5,
-            falloff: Falloff::Inverse,
-        }
-    }
-}
-
-/// Tangent-cone projection of a nominal law within `band` (m) of each
-/// circular obstacle's boundary. Default: the all-agents goal, band 0.2 m.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TangentCone {
-    pub nominal: Box<Law>,
-    pub band: f64,
-}
-
-impl Default for TangentCone {
-    fn default() -> Self {
-        Self {
-            nominal: Box::new(Law::Goal(Goal::default())),
-            band: 0.2,
-        }
-    }
-}
 
 /// u_i -= k sum_{(i,j)} w_ij (x_i - x_j); undirected edges act both ways,
 /// directed (i, j) only on i (i uses j).
@@ -125,9 +49,8 @@ pub fn formation_distance(g: &Graph, x: &[P2], f: &[P2], gain: f64, u: &mut [P2]
 }
 
 /// The goal terms of the problem set (eqs. 15-18), scaled by the gain.
-pub fn goal(x: &[P2], g: P2, law: &Goal, u: &mut [P2]) {
-    let k = law.gain;
-    match law.mode {
+pub fn goal(x: &[P2], g: P2, k: f64, mode: GoalMode, u: &mut [P2]) {
+    match mode {
         GoalMode::Leader(l) => axpy(&mut u[l], k, sub(g, x[l])),
         GoalMode::All => {
             for (ui, &xi) in u.iter_mut().zip(x) {
@@ -154,19 +77,24 @@ pub fn goal(x: &[P2], g: P2, law: &Goal, u: &mut [P2]) {
 
 /// Repulsion (x_i - q)/||x_i - q|| or /||x_i - q||^2 from each obstacle
 /// within reach (problem set eqs. 19-20).
-pub fn repulsion(x: &[P2], obstacles: &[Obstacle], law: &Repulsion, u: &mut [P2]) {
+pub fn repulsion(
+    x: &[P2],
+    obstacles: &[Obstacle],
+    (gain, influence, falloff): (f64, f64, Falloff),
+    u: &mut [P2],
+) {
     for (ui, &xi) in u.iter_mut().zip(x) {
         for o in obstacles {
             let d = sub(xi, o.center);
             let r = norm2(d).sqrt();
-            if r == 0.0 || r > o.radius + law.influence {
+            if r == 0.0 || r > o.radius + influence {
                 continue;
             }
-            let denom = match law.falloff {
+            let denom = match falloff {
                 Falloff::Inverse => r,
                 Falloff::InverseSquare => r * r,
             };
-            axpy(ui, law.gain / denom, d);
+            axpy(ui, gain / denom, d);
         }
     }
 }

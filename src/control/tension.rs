@@ -13,30 +13,9 @@
 //! The paper's guarantee is for continuous time; a sampled step can
 //! overshoot Delta. Such a link is dropped and reported as [`Event::Lost`].
 
+use super::laws::EdgeTension;
 use super::{axpy, disk_graph, norm2, pair, sub, Event, P2};
 use crate::graph::builders::ProximityWeight;
-
-/// Parameters: range `delta` (m, default 1), hysteresis `epsilon` (m,
-/// default 0.1, 0 < eps < Delta), `gain` (default 1; u is in m/s when
-/// positions are in m), and `formation` (use the target shape's offsets).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EdgeTension {
-    pub delta: f64,
-    pub epsilon: f64,
-    pub gain: f64,
-    pub formation: bool,
-}
-
-impl Default for EdgeTension {
-    fn default() -> Self {
-        Self {
-            delta: 1.0,
-            epsilon: 0.1,
-            gain: 1.0,
-            formation: false,
-        }
-    }
-}
 
 /// e_ij and Delta_ij for one link (offsets: the target shape, if any).
 fn error(p: &EdgeTension, x: &[P2], f: Option<&[P2]>, [i, j]: [usize; 2]) -> (P2, f64) {

@@ -25,18 +25,25 @@ pub mod supergradient;
 use std::time::Duration;
 
 use clarabel::solver::SolverStatus;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// Solver settings shared by every program; defaults suit control loops.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Requests spell them as they are here (`settings: {...}`); absent fields
+/// keep the defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct Settings {
-    /// Absolute duality-gap tolerance (clarabel's `tol_gap_abs`). Default 1e-8.
+    /// Absolute duality-gap tolerance (clarabel's `tol_gap_abs`).
     pub eps_abs: f64,
-    /// Relative gap and feasibility tolerance (`tol_gap_rel`, `tol_feas`). Default 1e-8.
+    /// Relative gap and feasibility tolerance (`tol_gap_rel`, `tol_feas`).
     pub eps_rel: f64,
-    /// Interior-point iteration limit. Default 200.
+    /// Interior-point iteration limit.
     pub max_iter: u32,
-    /// Wall-clock limit passed to clarabel; `None` is unbounded.
-    pub time_limit: Option<Duration>,
+    /// Wall-clock limit (ms) passed to clarabel, also capped by the
+    /// request's time budget; absent is unbounded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_limit_ms: Option<u64>,
 }
 
 impl Default for Settings {
@@ -45,12 +52,45 @@ impl Default for Settings {
             eps_abs: 1e-8,
             eps_rel: 1e-8,
             max_iter: 200,
-            time_limit: None,
+            time_limit_ms: None,
         }
     }
 }
 
 impl Settings {
+    /// The wall-clock limit, if any.
+    pub fn time_limit(&self) -> Option<Duration> {
+        self.time_limit_ms.map(Duration::from_millis)
+    }
+
+    /// Checks the values (pointers below `at`, e.g. `/settings`).
+    pub fn validate(&self, at: &str, errs: &mut crate::validate::Invalids) {
+        for (name, x) in [("eps_abs", self.eps_abs), ("eps_rel", self.eps_rel)] {
+            if !(x.is_finite() && x > 0.0 && x < 1.0) {
+                errs.push(
+                    format!("{at}/{name}"),
+                    format!("must be in (0, 1), got {x}"),
+                );
+            }
+        }
+        if self.max_iter == 0 {
+            errs.push(format!("{at}/max_iter"), "must be at least 1");
+        }
+    }
+
+    /// These settings with the time limit capped at `remaining`.
+    pub fn capped(&self, remaining: Option<Duration>) -> Self {
+        let limit = match (self.time_limit(), remaining) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        Self {
+            // Round up so a sub-millisecond remainder is not read as "none".
+            time_limit_ms: limit.map(|d| d.as_micros().div_ceil(1000) as u64),
+            ..*self
+        }
+    }
+
     pub(crate) fn clarabel(&self) -> clarabel::solver::DefaultSettings<f64> {
         let mut s = clarabel::solver::DefaultSettings::<f64> {
             verbose: false,
@@ -60,7 +100,7 @@ impl Settings {
             max_iter: self.max_iter,
             ..Default::default()
         };
-        if let Some(t) = self.time_limit {
+        if let Some(t) = self.time_limit() {
             s.time_limit = t.as_secs_f64().max(1e-6);
         }
         s

@@ -35,9 +35,12 @@ use super::{RunInfo, Settings, SolveStatus};
 use crate::deadline::Deadline;
 use crate::graph::builders::{grid_pairs, proximity, ProximityWeight};
 use crate::spectral::{fiedler, gradient};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// alpha in the barrier condition dh/dt >= -gamma alpha(h).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum Barrier {
     /// alpha(h) = h.
     Linear,
@@ -55,7 +58,9 @@ impl Barrier {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The norm of the speed limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum SpeedNorm {
     /// ||u_i||_2 <= u_max, a second-order cone.
     #[default]
@@ -64,17 +69,62 @@ pub enum SpeedNorm {
     Box,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A circular obstacle (radius 0: a point).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Obstacle {
+    /// Centre (m).
     pub center: [f64; 2],
+    /// Radius (m); 0 for a point obstacle.
     pub radius: f64,
 }
 
 /// Axis-aligned rectangle the agents' discs must stay in.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Workspace {
+    /// Lower-left corner (m).
     pub min: [f64; 2],
+    /// Upper-right corner (m).
     pub max: [f64; 2],
+}
+
+/// The Robotarium's centre-to-centre safety distance D_s (m).
+pub const DEFAULT_SAFETY_DISTANCE: f64 = 0.15;
+/// The Robotarium's barrier gain gamma.
+pub const DEFAULT_GAMMA: f64 = 100.0;
+
+impl Obstacle {
+    /// Checks the obstacle (pointer `at`): a finite centre and a finite
+    /// radius >= 0 (0 is a point obstacle), the same rule on every endpoint.
+    pub fn validate(&self, at: &str, errs: &mut crate::validate::Invalids) {
+        crate::validate::points(errs, &format!("{at}/center"), &[self.center]);
+        let p = format!("{at}/radius");
+        crate::validate::check_finite(errs, || p.clone(), self.radius, crate::validate::MAX_COORD);
+        if self.radius < 0.0 {
+            errs.push(p, format!("must be nonnegative, got {}", self.radius));
+        }
+    }
+}
+
+/// Checks a workspace (pointer `at`): finite corners, and wider than the
+/// safety distance on both axes so every disc fits.
+pub fn check_workspace(
+    errs: &mut crate::validate::Invalids,
+    at: &str,
+    w: &Workspace,
+    safety_distance: f64,
+) {
+    crate::validate::points(errs, &format!("{at}/min"), &[w.min]);
+    crate::validate::points(errs, &format!("{at}/max"), &[w.max]);
+    for k in 0..2 {
+        if w.max[k] - w.min[k] <= safety_distance {
+            errs.push(
+                format!("{at}/max/{k}"),
+                "the workspace must be wider than the safety distance",
+            );
+        }
+    }
 }
 
 /// One problem instance; see the module docs for each term. Defaults are
@@ -350,13 +400,7 @@ fn solve_rows(
     settings: &Settings,
     deadline: &Deadline,
 ) -> Outcome {
-    let budget = |s: &Settings| Settings {
-        time_limit: match (s.time_limit, deadline.remaining()) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        },
-        ..*s
-    };
+    let budget = |s: &Settings| s.capped(deadline.remaining());
     let hard = run(p, &rows, false, &budget(settings));
     if hard.0.status != SolveStatus::Infeasible {
         return finish(p, &rows, hard, considered, lambda2, false);

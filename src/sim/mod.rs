@@ -8,31 +8,10 @@
 //! adaptive Dormand-Prince 5(4). Everything is sequential and seeded by the
 //! input alone, so the same input gives byte-identical output.
 
-mod dopri;
-
-pub use dopri::{dopri5, DopriExhausted, DopriOptions, DopriStats};
+pub use crate::ode::{dopri5, rk4_step, DopriExhausted, DopriOptions, DopriStats};
 
 use crate::control::{ControlError, Controller, Eval, Event, LawState, P2};
 use crate::deadline::Deadline;
-
-/// One classical Runge-Kutta step of y' = f(y), in place.
-pub fn rk4_step<E>(
-    mut f: impl FnMut(&[f64]) -> Result<Vec<f64>, E>,
-    y: &mut [f64],
-    h: f64,
-) -> Result<(), E> {
-    let at = |y: &[f64], k: &[f64], c: f64| -> Vec<f64> {
-        y.iter().zip(k).map(|(a, b)| a + c * b).collect()
-    };
-    let k1 = f(y)?;
-    let k2 = f(&at(y, &k1, h / 2.0))?;
-    let k3 = f(&at(y, &k2, h / 2.0))?;
-    let k4 = f(&at(y, &k3, h))?;
-    for i in 0..y.len() {
-        y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    Ok(())
-}
 
 /// How positions flow between control updates.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,12 +4,15 @@
 use serde::{Deserialize, Serialize};
 
 use super::control::{check_law, controller_parts, GraphRuleWire, SceneWire};
-use super::law_wire::{FilterWire, LawSpec};
-use super::optimize::{points, positive, ObstacleWire};
+use super::optimize::positive;
 use crate::config::Config;
+use crate::control::filter::Filter;
+use crate::control::laws::LawSpec;
 use crate::control::{Law, P2};
+use crate::optimize::safe_velocity::Obstacle;
 use crate::scenario::{Initial, Metrics, Scenario};
 use crate::sim::{DopriOptions, Ending, Integrator};
+use crate::validate::points;
 use crate::validate::{check_finite, Invalids};
 
 #[derive(Debug, Clone, Deserialize)]
@@ -58,11 +61,11 @@ pub struct ScenarioWire {
     pub goal: Option<[f64; 2]>,
     pub formation: Option<Vec<[f64; 2]>>,
     #[serde(default)]
-    pub obstacles: Vec<ObstacleWire>,
+    pub obstacles: Vec<Obstacle>,
     pub graph: Option<GraphRuleWire>,
     pub u_max: Option<f64>,
     pub law: Option<LawSpec>,
-    pub filter: Option<FilterWire>,
+    pub filter: Option<Filter>,
     /// Simulated time (s).
     pub horizon: f64,
     #[serde(default = "default_dt")]
@@ -187,7 +190,9 @@ impl ScenarioWire {
             graph: self.graph,
             u_max: self.u_max,
         };
-        let spec = self.law.unwrap_or(LawSpec::Name("consensus".into()));
+        let spec = self
+            .law
+            .unwrap_or_else(|| LawSpec::named("consensus").expect("a law"));
         let parts = controller_parts(config, &mut errs, &x0, spec, self.filter, scene);
         errs.into_result()?;
         let parts = parts.expect("validated");
@@ -225,11 +230,8 @@ pub fn law_for(
     errs: &mut Invalids,
 ) -> Option<Law> {
     let mut local = Invalids::default();
-    let bare = matches!(spec, LawSpec::Name(_));
-    let mut law = super::law_wire::law(&mut local, at, spec);
-    if bare && law.kind() != sc.law.kind() {
-        law = law.with_nominal(sc.law.clone());
-    }
+    spec.law.validate(at, &mut local);
+    let law = spec.inheriting(&sc.law);
     if local.is_empty() {
         check_law(
             config,

@@ -1,14 +1,18 @@
 //! The `connctl` command line: `serve`, and one-shot commands that print
 //! exactly the JSON the matching endpoint returns.
 
-use std::io::Read;
+mod io;
+mod runs;
+
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
-use crate::api::{self, ApiError};
+use crate::api;
+use crate::app::{graph, rigidity, run_json, UseCase};
 use crate::config::Config;
 use crate::deadline::Deadline;
+use io::one_shot;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -83,60 +87,29 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             })?;
             Ok(0)
         }
-        Command::Spectrum { file } => one_shot(&file, |body| {
-            let req = api::extract::parse(body)?;
-            let deadline = Deadline::after(config.request_timeout);
-            to_json(&api::graph::spectrum_response(&config, req, &deadline)?)
-        }),
-        Command::Rigidity { file } => one_shot(&file, |body| {
-            let req = api::extract::parse(body)?;
-            let deadline = Deadline::after(config.request_timeout);
-            to_json(&api::rigidity::rigidity_response(&config, req, &deadline)?)
-        }),
-        Command::Laplacian { file } => one_shot(&file, |body| {
-            let req = api::extract::parse(body)?;
-            to_json(&api::graph::laplacian_response(&config, req)?)
-        }),
+        Command::Spectrum { file } => endpoint::<graph::Spectrum>(&config, &file),
+        Command::Rigidity { file } => endpoint::<rigidity::Rigidity>(&config, &file),
+        Command::Laplacian { file } => endpoint::<graph::Laplacian>(&config, &file),
         Command::Simulate {
             file,
             law,
             out,
             plot,
             sample_every,
-        } => crate::cli_runs::simulate(&config, &file, law, out, plot, sample_every),
+        } => runs::simulate(&config, &file, law, out, plot, sample_every),
         Command::Compare {
             file,
             laws,
             plot,
             out,
-        } => crate::cli_runs::compare(&config, &file, laws, plot, out),
+        } => runs::compare(&config, &file, laws, plot, out),
     }
 }
 
-pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> Result<String, ApiError> {
-    serde_json::to_string_pretty(v).map_err(|e| ApiError::Internal(e.to_string()))
-}
-
-/// Reads FILE, prints the answer on stdout (exit 0) or the problem document
-/// on stderr (exit 2), as the endpoint would have.
-pub(crate) fn one_shot(
-    file: &PathBuf,
-    f: impl FnOnce(&[u8]) -> Result<String, ApiError>,
-) -> anyhow::Result<i32> {
-    let mut body = Vec::new();
-    if file.as_os_str() == "-" {
-        std::io::stdin().read_to_end(&mut body)?;
-    } else {
-        body = std::fs::read(file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
-    }
-    match f(&body) {
-        Ok(out) => {
-            println!("{out}");
-            Ok(0)
-        }
-        Err(e) => {
-            eprintln!("{}", serde_json::to_string_pretty(&e.problem())?);
-            Ok(2)
-        }
-    }
+/// Prints what the endpoint of use case `U` answers for the document in FILE.
+fn endpoint<U: UseCase>(config: &Config, file: &PathBuf) -> anyhow::Result<i32> {
+    one_shot(file, |body| {
+        let deadline = Deadline::after(config.request_timeout);
+        io::to_json(&run_json::<U>(config, body, &deadline)?)
+    })
 }

@@ -1,13 +1,9 @@
 //! `POST /v1/graph/rigidity`: generic and infinitesimal rigidity, and which edges to add.
 
-use axum::extract::State;
-use axum::Json;
 use serde::{Deserialize, Serialize};
 
-use super::error::ApiError;
-use super::extract::JsonBody;
 use super::graph_input::{check_positions, edges_of, EdgeWire, MAX_COORD};
-use super::AppState;
+use super::ServiceError;
 use crate::config::Config;
 use crate::deadline::Deadline;
 use crate::graph::builders::grid_pairs;
@@ -62,13 +58,6 @@ pub struct RigidityResponse {
     pub method: &'static str,
 }
 
-pub async fn rigidity(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<RigidityRequest>,
-) -> Result<Json<RigidityResponse>, ApiError> {
-    state.solve(req, rigidity_response).await
-}
-
 /// Largest 3-D framework. Its generic rank is sparse elimination over F_p
 /// (80 ms for 1000 nodes and 3n edges, `benches/rigidity.rs`); fill can make
 /// it cubic on dense graphs, so the request deadline bounds it as well.
@@ -82,7 +71,7 @@ pub fn rigidity_response(
     config: &Config,
     req: RigidityRequest,
     deadline: &Deadline,
-) -> Result<RigidityResponse, ApiError> {
+) -> Result<RigidityResponse, ServiceError> {
     let (n, d) = (req.n, req.dim);
     let edges = edges_of(Some(req.edges)).unwrap_or_default();
     check_limits(config, n, d, edges.len(), req.positions.is_some())?;
@@ -115,7 +104,7 @@ pub fn rigidity_response(
         errs.into_result()?;
     }
     let report = rigidity::analyze_until(n, d, &edges, req.positions.as_deref(), deadline)
-        .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?;
+        .ok_or(ServiceError::Timeout(config.request_timeout))?;
     let unsearched = |reason: Option<String>| {
         let aug = augment::Augmentation {
             added: Vec::new(),
@@ -150,7 +139,7 @@ pub fn rigidity_response(
                 max_length: req.max_length,
             };
             let aug = augment::augment_until(n, d, &edges, &cand, deadline)
-                .ok_or(ApiError::Timeout(config.request_timeout.as_millis()))?;
+                .ok_or(ServiceError::Timeout(config.request_timeout))?;
             (aug, None)
         }
     };
@@ -187,7 +176,7 @@ fn check_limits(
     d: usize,
     m: usize,
     positions: bool,
-) -> Result<(), ApiError> {
+) -> Result<(), ServiceError> {
     let mut errs = Invalids::default();
     if !(2..=3).contains(&d) {
         errs.push("/dim", format!("must be 2 or 3, got {d}"));
@@ -222,4 +211,21 @@ fn check_limits(
         );
     }
     errs.into_result().map_err(Into::into)
+}
+
+/// `POST /v1/graph/rigidity`.
+pub struct Rigidity;
+
+impl super::UseCase for Rigidity {
+    const PATH: &'static str = "/v1/graph/rigidity";
+    type Request = RigidityRequest;
+    type Response = RigidityResponse;
+
+    fn run(
+        config: &Config,
+        req: RigidityRequest,
+        deadline: &Deadline,
+    ) -> Result<RigidityResponse, ServiceError> {
+        rigidity_response(config, req, deadline)
+    }
 }

@@ -11,9 +11,7 @@ use crate::graph::builders::{self, ProximityWeight};
 use crate::graph::Graph;
 use crate::validate::{check_finite, Invalids};
 
-/// Largest coordinate magnitude accepted, in metres: far beyond any
-/// workspace, and small enough that squared distances stay exact-ish.
-pub const MAX_COORD: f64 = 1e9;
+pub use crate::validate::MAX_COORD;
 
 #[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]

@@ -1,109 +1,15 @@
 //! `POST /v1/control/safe-velocity` and `POST /v1/optimize/edge-weights`.
 
-use std::time::Duration;
-
-use axum::extract::State;
-use axum::Json;
 use serde::{Deserialize, Serialize};
 
-use super::error::ApiError;
-use super::extract::JsonBody;
 use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
-use super::AppState;
+use super::ServiceError;
 use crate::config::Config;
 use crate::deadline::Deadline;
 use crate::graph::Graph;
 use crate::optimize::safe_velocity::{self as sv, Barrier, Obstacle, Row, SpeedNorm, Workspace};
 use crate::optimize::{edge_weights as ew, RunInfo, Settings};
-use crate::validate::{check_finite, Invalids};
-
-/// Solver settings as requests spell them; absent fields keep [`Settings`]' defaults.
-#[derive(Debug, Clone, Copy, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SettingsWire {
-    pub eps_abs: Option<f64>,
-    pub eps_rel: Option<f64>,
-    pub max_iter: Option<u32>,
-    pub time_limit_ms: Option<u64>,
-}
-
-impl SettingsWire {
-    fn build(self, errs: &mut Invalids) -> Settings {
-        self.build_at(errs, "/settings")
-    }
-
-    /// Validates the settings found at pointer `at`.
-    pub fn build_at(self, errs: &mut Invalids, at: &str) -> Settings {
-        let d = Settings::default();
-        for (name, v) in [("eps_abs", self.eps_abs), ("eps_rel", self.eps_rel)] {
-            if let Some(x) = v {
-                if !(x.is_finite() && x > 0.0 && x < 1.0) {
-                    errs.push(
-                        format!("{at}/{name}"),
-                        format!("must be in (0, 1), got {x}"),
-                    );
-                }
-            }
-        }
-        if self.max_iter == Some(0) {
-            errs.push(format!("{at}/max_iter"), "must be at least 1");
-        }
-        Settings {
-            eps_abs: self.eps_abs.unwrap_or(d.eps_abs),
-            eps_rel: self.eps_rel.unwrap_or(d.eps_rel),
-            max_iter: self.max_iter.unwrap_or(d.max_iter),
-            time_limit: self.time_limit_ms.map(Duration::from_millis),
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum BarrierWire {
-    Linear,
-    #[default]
-    Cubic,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum SpeedNormWire {
-    #[default]
-    Euclidean,
-    Box,
-}
-
-impl From<BarrierWire> for Barrier {
-    fn from(b: BarrierWire) -> Self {
-        match b {
-            BarrierWire::Linear => Self::Linear,
-            BarrierWire::Cubic => Self::Cubic,
-        }
-    }
-}
-
-impl From<SpeedNormWire> for SpeedNorm {
-    fn from(s: SpeedNormWire) -> Self {
-        match s {
-            SpeedNormWire::Euclidean => Self::Euclidean,
-            SpeedNormWire::Box => Self::Box,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ObstacleWire {
-    pub center: [f64; 2],
-    pub radius: f64,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WorkspaceWire {
-    pub min: [f64; 2],
-    pub max: [f64; 2],
-}
+use crate::validate::{check_finite, points, Invalids};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -115,27 +21,27 @@ pub struct SafeVelocityRequest {
     #[serde(default = "default_gamma")]
     pub gamma: f64,
     #[serde(default)]
-    pub barrier: BarrierWire,
+    pub barrier: Barrier,
     #[serde(default)]
-    pub obstacles: Vec<ObstacleWire>,
+    pub obstacles: Vec<Obstacle>,
     pub u_max: Option<f64>,
     #[serde(default)]
-    pub speed_norm: SpeedNormWire,
-    pub workspace: Option<WorkspaceWire>,
+    pub speed_norm: SpeedNorm,
+    pub workspace: Option<Workspace>,
     #[serde(default)]
     pub keep_edges: Vec<EdgeWire>,
     pub range: Option<f64>,
     pub min_lambda2: Option<f64>,
     #[serde(default)]
-    pub settings: SettingsWire,
+    pub settings: Settings,
 }
 
 fn default_ds() -> f64 {
-    0.15
+    sv::DEFAULT_SAFETY_DISTANCE
 }
 
 fn default_gamma() -> f64 {
-    100.0
+    sv::DEFAULT_GAMMA
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -186,13 +92,6 @@ pub(crate) fn row_wire(r: Row) -> ActiveWire {
     }
 }
 
-pub async fn safe_velocity(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<SafeVelocityRequest>,
-) -> Result<Json<SafeVelocityResponse>, ApiError> {
-    state.solve(req, safe_velocity_response).await
-}
-
 pub(crate) fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
     check_finite(errs, || pointer.to_string(), x, MAX_COORD);
     if x <= 0.0 {
@@ -200,42 +99,11 @@ pub(crate) fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
     }
 }
 
-/// Validates a workspace (at pointer `at`) for agents of the given safety distance.
-pub(crate) fn workspace(
-    errs: &mut Invalids,
-    at: &str,
-    w: WorkspaceWire,
-    safety_distance: f64,
-) -> Workspace {
-    points(errs, &format!("{at}/min"), &[w.min]);
-    points(errs, &format!("{at}/max"), &[w.max]);
-    for k in 0..2 {
-        if w.max[k] - w.min[k] <= safety_distance {
-            errs.push(
-                format!("{at}/max/{k}"),
-                "the workspace must be wider than the safety distance",
-            );
-        }
-    }
-    Workspace {
-        min: w.min,
-        max: w.max,
-    }
-}
-
-pub(crate) fn points(errs: &mut Invalids, pointer: &str, pts: &[[f64; 2]]) {
-    for (i, p) in pts.iter().enumerate() {
-        for (k, &x) in p.iter().enumerate() {
-            check_finite(errs, || format!("{pointer}/{i}/{k}"), x, MAX_COORD);
-        }
-    }
-}
-
 /// Validates a safe-velocity request into the numerics problem.
 pub fn safe_velocity_problem(
     config: &Config,
     req: SafeVelocityRequest,
-) -> Result<(sv::Problem, Settings), ApiError> {
+) -> Result<(sv::Problem, Settings), ServiceError> {
     let mut errs = Invalids::default();
     let n = req.positions.len();
     if n == 0 {
@@ -261,15 +129,14 @@ pub fn safe_velocity_problem(
     positive(&mut errs, "/safety_distance", req.safety_distance);
     positive(&mut errs, "/gamma", req.gamma);
     for (k, o) in req.obstacles.iter().enumerate() {
-        points(&mut errs, &format!("/obstacles/{k}/center"), &[o.center]);
-        positive(&mut errs, &format!("/obstacles/{k}/radius"), o.radius);
+        o.validate(&format!("/obstacles/{k}"), &mut errs);
     }
     if let Some(u) = req.u_max {
         positive(&mut errs, "/u_max", u);
     }
-    let workspace = req
-        .workspace
-        .map(|w| workspace(&mut errs, "/workspace", w, req.safety_distance));
+    if let Some(w) = &req.workspace {
+        sv::check_workspace(&mut errs, "/workspace", w, req.safety_distance);
+    }
     let keep = edges_of(Some(req.keep_edges)).unwrap_or_default();
     for (k, &[i, j]) in keep.iter().enumerate() {
         if i >= n || j >= n || i == j {
@@ -290,25 +157,19 @@ pub fn safe_velocity_problem(
             errs.push("/min_lambda2", format!("must be nonnegative, got {e}"));
         }
     }
-    let settings = req.settings.build(&mut errs);
+    req.settings.validate("/settings", &mut errs);
+    let settings = req.settings;
     errs.into_result()?;
     let problem = sv::Problem {
         positions: req.positions,
         nominal: req.nominal,
         safety_distance: req.safety_distance,
         gamma: req.gamma,
-        barrier: req.barrier.into(),
-        obstacles: req
-            .obstacles
-            .iter()
-            .map(|o| Obstacle {
-                center: o.center,
-                radius: o.radius,
-            })
-            .collect(),
+        barrier: req.barrier,
+        obstacles: req.obstacles,
         u_max: req.u_max,
-        speed_norm: req.speed_norm.into(),
-        workspace,
+        speed_norm: req.speed_norm,
+        workspace: req.workspace,
         keep_edges: keep,
         range: req.range,
         min_lambda2: req.min_lambda2,
@@ -320,7 +181,7 @@ pub fn safe_velocity_response(
     config: &Config,
     req: SafeVelocityRequest,
     deadline: &Deadline,
-) -> Result<SafeVelocityResponse, ApiError> {
+) -> Result<SafeVelocityResponse, ServiceError> {
     let (problem, settings) = safe_velocity_problem(config, req)?;
     Ok(outcome_wire(sv::solve(&problem, &settings, deadline)))
 }
@@ -371,7 +232,7 @@ pub struct EdgeWeightsRequest {
     #[serde(default)]
     pub method: EdgeWeightMethod,
     #[serde(default)]
-    pub settings: SettingsWire,
+    pub settings: Settings,
 }
 
 /// `auto`: the interior-point SDP up to `sdp_max_nodes`, the dual
@@ -407,18 +268,11 @@ pub struct EdgeWeightsResponse {
     pub method: &'static str,
 }
 
-pub async fn edge_weights(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<EdgeWeightsRequest>,
-) -> Result<Json<EdgeWeightsResponse>, ApiError> {
-    state.solve(req, edge_weights_response).await
-}
-
 pub fn edge_weights_response(
     config: &Config,
     req: EdgeWeightsRequest,
     deadline: &Deadline,
-) -> Result<EdgeWeightsResponse, ApiError> {
+) -> Result<EdgeWeightsResponse, ServiceError> {
     let mut errs = Invalids::default();
     let method = match req.method {
         EdgeWeightMethod::Auto if req.n <= config.sdp_max_nodes => EdgeWeightMethod::InteriorPoint,
@@ -453,7 +307,8 @@ pub fn edge_weights_response(
             positive(&mut errs, &format!("/costs/{k}"), x);
         }
     }
-    let settings = req.settings.build(&mut errs);
+    req.settings.validate("/settings", &mut errs);
+    let settings = req.settings;
     errs.into_result()?;
     let g = Graph::new(
         req.n,
@@ -463,7 +318,7 @@ pub fn edge_weights_response(
         &config.graph,
     )?;
     if g.n() < 2 || crate::graph::components::components(&g).1 > 1 {
-        return Err(ApiError::invalid("/edges", "the candidate edges must connect all n >= 2 nodes, or lambda_2 is 0 for every weighting"));
+        return Err(ServiceError::invalid("/edges", "the candidate edges must connect all n >= 2 nodes, or lambda_2 is 0 for every weighting"));
     }
     let p = ew::Problem {
         graph: g,
@@ -517,12 +372,10 @@ pub fn edge_weights_response(
 
 /// Spectral failures inside an optimisation: out of time is a 504; the
 /// rest cannot come from valid input and are reported as internal.
-fn spectral_error(config: &Config, e: crate::spectral::SpectralError) -> ApiError {
+fn spectral_error(config: &Config, e: crate::spectral::SpectralError) -> ServiceError {
     match e {
-        crate::spectral::SpectralError::TimedOut => {
-            ApiError::Timeout(config.request_timeout.as_millis())
-        }
-        other => ApiError::Internal(other.to_string()),
+        crate::spectral::SpectralError::TimedOut => ServiceError::Timeout(config.request_timeout),
+        other => ServiceError::Internal(other.to_string()),
     }
 }
 
@@ -535,7 +388,7 @@ pub struct AddEdgesRequest {
     pub candidate_edges: Vec<EdgeWire>,
     pub k: usize,
     #[serde(default)]
-    pub settings: SettingsWire,
+    pub settings: Settings,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -560,18 +413,11 @@ pub struct AddEdgesResponse {
     pub solve_time_ms: f64,
 }
 
-pub async fn add_edges(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<AddEdgesRequest>,
-) -> Result<Json<AddEdgesResponse>, ApiError> {
-    state.solve(req, add_edges_response).await
-}
-
 pub fn add_edges_response(
     config: &Config,
     req: AddEdgesRequest,
     deadline: &Deadline,
-) -> Result<AddEdgesResponse, ApiError> {
+) -> Result<AddEdgesResponse, ServiceError> {
     let mut errs = Invalids::default();
     if req.n > config.sdp_max_nodes {
         errs.push(
@@ -582,7 +428,8 @@ pub fn add_edges_response(
             ),
         );
     }
-    let settings = req.settings.build(&mut errs);
+    req.settings.validate("/settings", &mut errs);
+    let settings = req.settings;
     errs.into_result()?;
     let mut errs = Invalids::default();
     let base = Graph::new(
@@ -653,4 +500,55 @@ pub fn add_edges_response(
         iterations: out.info.iterations,
         solve_time_ms: out.info.solve_time.as_secs_f64() * 1e3,
     })
+}
+
+/// `POST /v1/control/safe-velocity`.
+pub struct SafeVelocity;
+
+impl super::UseCase for SafeVelocity {
+    const PATH: &'static str = "/v1/control/safe-velocity";
+    type Request = SafeVelocityRequest;
+    type Response = SafeVelocityResponse;
+
+    fn run(
+        config: &Config,
+        req: SafeVelocityRequest,
+        deadline: &Deadline,
+    ) -> Result<SafeVelocityResponse, ServiceError> {
+        safe_velocity_response(config, req, deadline)
+    }
+}
+
+/// `POST /v1/optimize/edge-weights`.
+pub struct EdgeWeights;
+
+impl super::UseCase for EdgeWeights {
+    const PATH: &'static str = "/v1/optimize/edge-weights";
+    type Request = EdgeWeightsRequest;
+    type Response = EdgeWeightsResponse;
+
+    fn run(
+        config: &Config,
+        req: EdgeWeightsRequest,
+        deadline: &Deadline,
+    ) -> Result<EdgeWeightsResponse, ServiceError> {
+        edge_weights_response(config, req, deadline)
+    }
+}
+
+/// `POST /v1/optimize/add-edges`.
+pub struct AddEdges;
+
+impl super::UseCase for AddEdges {
+    const PATH: &'static str = "/v1/optimize/add-edges";
+    type Request = AddEdgesRequest;
+    type Response = AddEdgesResponse;
+
+    fn run(
+        config: &Config,
+        req: AddEdgesRequest,
+        deadline: &Deadline,
+    ) -> Result<AddEdgesResponse, ServiceError> {
+        add_edges_response(config, req, deadline)
+    }
 }

@@ -1,25 +1,22 @@
 //! `POST /v1/control/step`: one control step of any law, stateless on the
 //! server (the law's state travels in the request and response).
 
-use axum::extract::State;
-use axum::Json;
 use serde::{Deserialize, Serialize};
 
-use super::error::ApiError;
-use super::extract::JsonBody;
-use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
-use super::law_wire::{self, FilterWire, LawSpec};
-use super::optimize::{micros, outcome_wire, points, ObstacleWire, SafeVelocityResponse};
-use super::AppState;
+use super::graph_input::{edges_of, EdgeWire};
+use super::optimize::{micros, outcome_wire, SafeVelocityResponse};
+use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;
 use crate::control::filter::Filter;
+use crate::control::laws::LawSpec;
 use crate::control::StepError;
 use crate::control::{ControlError, Controller, Event, GraphRule, Law, LawState, Scene, P2};
 use crate::deadline::Deadline;
 use crate::graph::{Graph, GraphLimits};
 use crate::optimize::safe_velocity::Obstacle;
 use crate::validate::{check_finite, Invalids};
+use crate::validate::{points, MAX_COORD};
 
 /// The graph the task laws use: explicit edges, or a disk graph.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -37,7 +34,7 @@ pub struct GraphRuleWire {
 pub struct SceneWire {
     pub goal: Option<[f64; 2]>,
     pub formation: Option<Vec<[f64; 2]>>,
-    pub obstacles: Vec<ObstacleWire>,
+    pub obstacles: Vec<Obstacle>,
     pub graph: Option<GraphRuleWire>,
     pub u_max: Option<f64>,
 }
@@ -51,30 +48,10 @@ impl SceneWire {
         if let Some(f) = &self.formation {
             points(errs, "/formation", f);
         }
-        let obstacles = self
-            .obstacles
-            .iter()
-            .enumerate()
-            .map(|(k, o)| {
-                points(errs, &format!("/obstacles/{k}/center"), &[o.center]);
-                check_finite(
-                    errs,
-                    || format!("/obstacles/{k}/radius"),
-                    o.radius,
-                    MAX_COORD,
-                );
-                if o.radius < 0.0 {
-                    errs.push(
-                        format!("/obstacles/{k}/radius"),
-                        format!("must be nonnegative, got {}", o.radius),
-                    );
-                }
-                Obstacle {
-                    center: o.center,
-                    radius: o.radius,
-                }
-            })
-            .collect();
+        for (k, o) in self.obstacles.iter().enumerate() {
+            o.validate(&format!("/obstacles/{k}"), errs);
+        }
+        let obstacles = self.obstacles;
         if let Some(u) = self.u_max {
             check_finite(errs, || "/u_max".into(), u, MAX_COORD);
             if u <= 0.0 {
@@ -231,10 +208,10 @@ pub struct StepRequest {
     pub goal: Option<[f64; 2]>,
     pub formation: Option<Vec<[f64; 2]>>,
     #[serde(default)]
-    pub obstacles: Vec<ObstacleWire>,
+    pub obstacles: Vec<Obstacle>,
     pub graph: Option<GraphRuleWire>,
     pub u_max: Option<f64>,
-    pub filter: Option<FilterWire>,
+    pub filter: Option<Filter>,
     pub state: Option<StateWire>,
     /// Time until the next step (s): how far the estimator advances.
     #[serde(default = "default_dt")]
@@ -314,13 +291,6 @@ pub struct StepResponse {
     pub state: StateWire,
 }
 
-pub async fn step(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<StepRequest>,
-) -> Result<Json<StepResponse>, ApiError> {
-    state.solve(req, step_response).await
-}
-
 /// Validated step input.
 pub struct StepInput {
     pub controller: Controller,
@@ -384,7 +354,7 @@ pub fn controller_parts(
     errs: &mut Invalids,
     positions: &[P2],
     spec: LawSpec,
-    filter: Option<FilterWire>,
+    filter: Option<Filter>,
     scene: SceneWire,
 ) -> Option<Parts> {
     let n = positions.len();
@@ -398,8 +368,10 @@ pub fn controller_parts(
         );
     }
     points(errs, "/positions", positions);
-    let law = law_wire::law(errs, "/law", spec);
-    let filter = filter.map(|f| law_wire::filter(errs, "/filter", f));
+    let law = spec.validated("/law", errs);
+    if let Some(f) = &filter {
+        f.validate("/filter", errs);
+    }
     let scene = scene.build(errs, n, config);
     if !errs.is_empty() {
         return None;
@@ -426,13 +398,13 @@ pub fn controller(
     errs: &mut Invalids,
     positions: &[P2],
     spec: LawSpec,
-    filter: Option<FilterWire>,
+    filter: Option<Filter>,
     scene: SceneWire,
 ) -> Option<Controller> {
     controller_parts(config, errs, positions, spec, filter, scene).map(|p| p.controller)
 }
 
-fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ApiError> {
+fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceError> {
     let mut errs = Invalids::default();
     check_finite(&mut errs, || "/dt".into(), req.dt, 1e6);
     if req.dt <= 0.0 {
@@ -467,10 +439,11 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ApiError> 
 }
 
 /// Maps a law's refusal to the API error.
-pub fn control_error(config: &Config, e: ControlError) -> ApiError {
+pub fn control_error(config: &Config, e: ControlError) -> ServiceError {
     match e {
-        ControlError::OutOfTime => ApiError::Timeout(config.request_timeout.as_millis()),
-        ControlError::Invalid(m) => ApiError::invalid("/law", m),
+        ControlError::OutOfTime => ServiceError::Timeout(config.request_timeout),
+        ControlError::Invalid(e) => ServiceError::Invalid(e),
+        ControlError::Numerical(m) => ServiceError::invalid("/law", m),
     }
 }
 
@@ -478,15 +451,15 @@ pub fn step_response(
     config: &Config,
     req: StepRequest,
     deadline: &Deadline,
-) -> Result<StepResponse, ApiError> {
+) -> Result<StepResponse, ServiceError> {
     let input = step_input(config, req)?;
     let x = &input.positions;
     let step = input
         .controller
         .step(x, input.state, input.dt, deadline)
         .map_err(|e| match e {
-            StepError::State(errs) => ApiError::Invalid(errs),
-            StepError::Dt(m) => ApiError::invalid("/dt", m),
+            StepError::State(errs) => ServiceError::Invalid(errs),
+            StepError::Dt(m) => ServiceError::invalid("/dt", m),
             StepError::Control(c) => control_error(config, c),
         })?;
     let lambda2 = if step.directed {
@@ -541,4 +514,21 @@ pub fn step_response(
         events: step.events.iter().map(EventWire::from).collect(),
         state: StateWire::from_state(&step.state),
     })
+}
+
+/// `POST /v1/control/step`.
+pub struct Step;
+
+impl super::UseCase for Step {
+    const PATH: &'static str = "/v1/control/step";
+    type Request = StepRequest;
+    type Response = StepResponse;
+
+    fn run(
+        config: &Config,
+        req: StepRequest,
+        deadline: &Deadline,
+    ) -> Result<StepResponse, ServiceError> {
+        step_response(config, req, deadline)
+    }
 }

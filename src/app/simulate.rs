@@ -7,16 +7,12 @@
 
 use std::time::Duration;
 
-use axum::extract::State;
-use axum::Json;
 use serde::{Deserialize, Serialize};
 
-use super::error::ApiError;
-use super::extract::JsonBody;
-use super::law_wire::LawSpec;
 use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
-use super::AppState;
+use super::ServiceError;
 use crate::config::Config;
+use crate::control::laws::LawSpec;
 use crate::control::{Law, P2};
 use crate::deadline::Deadline;
 use crate::plot::{self, Panel};
@@ -82,9 +78,9 @@ fn budget(deadline: &Deadline) -> Deadline {
     }
 }
 
-fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ApiError> {
+fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceError> {
     match sample_every {
-        Some(0) => Err(ApiError::invalid("/sample_every", "must be at least 1")),
+        Some(0) => Err(ServiceError::invalid("/sample_every", "must be at least 1")),
         Some(k) => Ok(k),
         None => Ok(sc.steps.div_ceil(DEFAULT_SAMPLES).max(1)),
     }
@@ -136,22 +132,15 @@ fn trajectory_wire(t: scenario::Trajectory) -> TrajectoryWire {
     }
 }
 
-pub async fn simulate(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<SimulateRequest>,
-) -> Result<Json<SimulateResponse>, ApiError> {
-    state.solve(req, simulate_response).await
-}
-
-fn prefixed(e: Invalids, at: &str) -> ApiError {
-    ApiError::Invalid(e.prefixed(at))
+fn prefixed(e: Invalids, at: &str) -> ServiceError {
+    ServiceError::Invalid(e.prefixed(at))
 }
 
 pub fn simulate_response(
     config: &Config,
     req: SimulateRequest,
     deadline: &Deadline,
-) -> Result<SimulateResponse, ApiError> {
+) -> Result<SimulateResponse, ServiceError> {
     simulate_with_progress(config, req, deadline, |_, _| {})
 }
 
@@ -161,7 +150,7 @@ pub fn simulate_with_progress(
     req: SimulateRequest,
     deadline: &Deadline,
     mut progress: impl FnMut(usize, usize),
-) -> Result<SimulateResponse, ApiError> {
+) -> Result<SimulateResponse, ServiceError> {
     let sc = req
         .scenario
         .build(config)
@@ -230,13 +219,6 @@ pub struct CompareResponse {
 /// Most laws in one comparison.
 pub const MAX_LAWS: usize = 16;
 
-pub async fn compare(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<CompareRequest>,
-) -> Result<Json<CompareResponse>, ApiError> {
-    state.solve(req, compare_response).await
-}
-
 /// Runs every law, reporting (law index, period, periods per law); also the
 /// CLI's `compare`. Returns the outcomes so callers can draw more.
 pub fn compare_runs(
@@ -244,7 +226,7 @@ pub fn compare_runs(
     req: CompareRequest,
     deadline: &Deadline,
     mut progress: impl FnMut(usize, usize, usize),
-) -> Result<(Scenario, Vec<String>, Vec<Outcome>, bool), ApiError> {
+) -> Result<(Scenario, Vec<String>, Vec<Outcome>, bool), ServiceError> {
     let sc = req
         .scenario
         .build(config)
@@ -316,7 +298,7 @@ pub fn compare_response(
     config: &Config,
     req: CompareRequest,
     deadline: &Deadline,
-) -> Result<CompareResponse, ApiError> {
+) -> Result<CompareResponse, ServiceError> {
     let (sc, names, outs, plot) = compare_runs(config, req, deadline, |_, _, _| {})?;
     let plots = plot.then(|| compare_plots(&sc, &names, &outs));
     Ok(compare_answer(&sc, &names, &outs, plots))
@@ -337,5 +319,39 @@ pub fn compare_answer(
             .map(|(n, o)| summary(n.clone(), o, sc))
             .collect(),
         plots,
+    }
+}
+
+/// `POST /v1/simulate`.
+pub struct Simulate;
+
+impl super::UseCase for Simulate {
+    const PATH: &'static str = "/v1/simulate";
+    type Request = SimulateRequest;
+    type Response = SimulateResponse;
+
+    fn run(
+        config: &Config,
+        req: SimulateRequest,
+        deadline: &Deadline,
+    ) -> Result<SimulateResponse, ServiceError> {
+        simulate_response(config, req, deadline)
+    }
+}
+
+/// `POST /v1/compare`.
+pub struct Compare;
+
+impl super::UseCase for Compare {
+    const PATH: &'static str = "/v1/compare";
+    type Request = CompareRequest;
+    type Response = CompareResponse;
+
+    fn run(
+        config: &Config,
+        req: CompareRequest,
+        deadline: &Deadline,
+    ) -> Result<CompareResponse, ServiceError> {
+        compare_response(config, req, deadline)
     }
 }

@@ -3,18 +3,20 @@
 //! budget (offline runs may be long).
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::api::law_wire::LawSpec;
-use crate::api::scenario_wire::ScenarioWire;
-use crate::api::simulate::{
-    compare_plots, compare_runs, simulate_with_progress, CompareRequest, SimulateRequest,
+use super::io::{one_shot, to_json, write};
+use crate::app::decode::parse;
+use crate::app::scenario_wire::{ending_name, ScenarioWire};
+use crate::app::simulate::{
+    compare_answer, compare_plots, compare_runs, simulate_with_progress, CompareRequest,
+    SimulateRequest,
 };
-use crate::api::ApiError;
-use crate::cli::{one_shot, to_json};
+use crate::app::ServiceError;
 use crate::config::Config;
+use crate::control::laws::LawSpec;
 use crate::deadline::Deadline;
 
 fn bar(total: u64, what: &str) -> ProgressBar {
@@ -31,20 +33,17 @@ fn bar(total: u64, what: &str) -> ProgressBar {
     pb
 }
 
-fn write(path: &Path, text: &str) -> Result<(), ApiError> {
-    std::fs::write(path, text).map_err(|e| ApiError::Internal(format!("{}: {e}", path.display())))
-}
-
-fn scenario(body: &[u8]) -> Result<ScenarioWire, ApiError> {
-    crate::api::extract::parse(body)
+fn scenario(body: &[u8]) -> Result<ScenarioWire, ServiceError> {
+    parse(body)
 }
 
 /// A law given on the command line: a JSON object, or a kind name.
-fn law_arg(s: &str) -> Result<LawSpec, ApiError> {
+fn law_arg(s: &str) -> Result<LawSpec, ServiceError> {
     if s.trim_start().starts_with('{') {
-        crate::api::extract::parse(s.as_bytes())
+        parse(s.as_bytes())
     } else {
-        Ok(LawSpec::Name(s.trim().to_string()))
+        let name = serde_json::Value::String(s.trim().to_string());
+        serde_json::from_value(name).map_err(|e| ServiceError::invalid("/law", e.to_string()))
     }
 }
 
@@ -122,14 +121,14 @@ pub fn compare(
         }
         if let Some(dir) = &plot {
             std::fs::create_dir_all(dir)
-                .map_err(|e| ApiError::Internal(format!("{}: {e}", dir.display())))?;
+                .map_err(|e| ServiceError::Internal(format!("{}: {e}", dir.display())))?;
             let p = compare_plots(&sc, &names, &outs);
             write(&dir.join("trajectories.svg"), &p.trajectories)?;
             write(&dir.join("lambda2.svg"), &p.lambda2)?;
             write(&dir.join("min_distance.svg"), &p.min_distance)?;
         }
         if let Some(path) = &out {
-            let res = crate::api::simulate::compare_answer(&sc, &names, &outs, None);
+            let res = compare_answer(&sc, &names, &outs, None);
             write(path, &to_json(&res)?)?;
         }
         let mut table = format!(
@@ -149,7 +148,7 @@ pub fn compare(
             table.push_str(&format!(
                 "{:<24} {:>10} {:>10} {:>8} {:>9.2} {:>9.4} {:>10} {:>11} {:>9.3}\n",
                 n,
-                crate::api::scenario_wire::ending_name(&o.ending),
+                ending_name(&o.ending),
                 cell(Some(m.lambda2_min)),
                 m.link_breaks,
                 m.time_disconnected,

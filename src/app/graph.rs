@@ -1,13 +1,9 @@
 //! `POST /v1/graph/laplacian` and `POST /v1/graph/spectrum`.
 
-use axum::extract::State;
-use axum::Json;
 use serde::{Deserialize, Serialize};
 
-use super::error::ApiError;
-use super::extract::JsonBody;
 use super::graph_input::{edges_of, EdgeWire, GraphFields, ProximityInput};
-use super::AppState;
+use super::ServiceError;
 use crate::config::Config;
 use crate::deadline::Deadline;
 use crate::graph::{matrices, Graph};
@@ -110,25 +106,11 @@ pub struct SpectrumResponse {
     pub gradient: Option<Lambda2Gradient>,
 }
 
-pub async fn laplacian(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<LaplacianRequest>,
-) -> Result<Json<LaplacianResponse>, ApiError> {
-    state.solve(req, |c, r, _| laplacian_response(c, r)).await
-}
-
-pub async fn spectrum(
-    State(state): State<AppState>,
-    JsonBody(req): JsonBody<SpectrumRequest>,
-) -> Result<Json<SpectrumResponse>, ApiError> {
-    state.solve(req, spectrum_response).await
-}
-
 /// The laplacian endpoint without HTTP (also the CLI's `laplacian`).
 pub fn laplacian_response(
     config: &Config,
     req: LaplacianRequest,
-) -> Result<LaplacianResponse, ApiError> {
+) -> Result<LaplacianResponse, ServiceError> {
     let fields = GraphFields {
         n: req.n,
         edges: edges_of(req.edges),
@@ -138,7 +120,7 @@ pub fn laplacian_response(
     };
     let g = fields.build(config)?;
     if g.n() > config.matrix_max_nodes {
-        return Err(ApiError::invalid(
+        return Err(ServiceError::invalid(
             "/n",
             format!(
                 "dense matrices are returned for at most {} nodes; use /v1/graph/spectrum for larger graphs",
@@ -163,7 +145,7 @@ pub fn spectrum_response(
     config: &Config,
     req: SpectrumRequest,
     deadline: &Deadline,
-) -> Result<SpectrumResponse, ApiError> {
+) -> Result<SpectrumResponse, ServiceError> {
     let proximity = req.proximity.clone();
     let fields = GraphFields {
         n: req.n,
@@ -174,7 +156,7 @@ pub fn spectrum_response(
     };
     let g = fields.build(config)?;
     if req.gradient && g.is_directed() {
-        return Err(ApiError::invalid(
+        return Err(ServiceError::invalid(
             "/gradient",
             "lambda_2 gradients are defined for undirected graphs",
         ));
@@ -189,17 +171,15 @@ pub fn spectrum_response(
         dense_max_nodes: config.dense_max_nodes,
     };
     if req.eigenvectors && opts.method == Method::Sparse {
-        return Err(ApiError::invalid(
+        return Err(ServiceError::invalid(
             "/eigenvectors",
             "the sparse method computes only the Fiedler vector",
         ));
     }
     let s = match spectral::spectrum(&g, &opts, deadline) {
         Ok(s) => s,
-        Err(SpectralError::TimedOut) => {
-            return Err(ApiError::Timeout(config.request_timeout.as_millis()))
-        }
-        Err(SpectralError::Unsupported(msg)) => return Err(ApiError::invalid("/method", msg)),
+        Err(SpectralError::TimedOut) => return Err(ServiceError::Timeout(config.request_timeout)),
+        Err(SpectralError::Unsupported(msg)) => return Err(ServiceError::invalid("/method", msg)),
         Err(SpectralError::NoConvergence(msg)) => return Ok(unsolved(&g, &opts, msg)),
     };
     let all_finite = s
@@ -307,5 +287,39 @@ fn unsolved(g: &Graph, opts: &SpectrumOptions, detail: String) -> SpectrumRespon
         edges: None,
         weights: None,
         gradient: None,
+    }
+}
+
+/// `POST /v1/graph/laplacian`.
+pub struct Laplacian;
+
+impl super::UseCase for Laplacian {
+    const PATH: &'static str = "/v1/graph/laplacian";
+    type Request = LaplacianRequest;
+    type Response = LaplacianResponse;
+
+    fn run(
+        config: &Config,
+        req: LaplacianRequest,
+        _deadline: &Deadline,
+    ) -> Result<LaplacianResponse, ServiceError> {
+        laplacian_response(config, req)
+    }
+}
+
+/// `POST /v1/graph/spectrum`.
+pub struct Spectrum;
+
+impl super::UseCase for Spectrum {
+    const PATH: &'static str = "/v1/graph/spectrum";
+    type Request = SpectrumRequest;
+    type Response = SpectrumResponse;
+
+    fn run(
+        config: &Config,
+        req: SpectrumRequest,
+        deadline: &Deadline,
+    ) -> Result<SpectrumResponse, ServiceError> {
+        spectrum_response(config, req, deadline)
     }
 }

@@ -1,0 +1,149 @@
+//! The application layer: one use case per endpoint, no HTTP.
+//!
+//! Each use case owns its request and response types (the wire form, apart
+//! from the numerics' domain types) and a `run(&Config, Request, &Deadline)`
+//! that validates, computes and encodes. The HTTP adapter ([`crate::api`]),
+//! the CLI, the benches, the fuzz target and the examples all call this layer;
+//! [`visit_use_cases`] is the one list of endpoints they share.
+//!
+//! - [`graph_input`]: a graph as requests spell it;
+//! - [`graph`]: `laplacian` and `spectrum`; [`rigidity`]: `rigidity`;
+//! - [`optimize`]: `safe-velocity`, `edge-weights`, `add-edges`;
+//! - [`control`]: `control/step` and the scene as requests spell it;
+//! - [`scenario_wire`]: scenario documents; [`simulate`]: `simulate`, `compare`;
+//! - [`decode`]: JSON bytes to typed requests, with pointers.
+
+pub mod control;
+pub mod decode;
+pub mod graph;
+pub mod graph_input;
+pub mod optimize;
+pub mod rigidity;
+pub mod scenario_wire;
+pub mod simulate;
+
+use std::time::Duration;
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::config::Config;
+use crate::deadline::Deadline;
+use crate::validate::Invalids;
+
+/// Why a use case gave no answer; every variant is the caller's to report.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ServiceError {
+    /// The document is not JSON.
+    #[error("{0}")]
+    Malformed(String),
+    /// Values that break the contract, with pointers.
+    #[error("{0}")]
+    Invalid(Invalids),
+    /// The time budget (this long) ran out before an answer.
+    #[error("the request exceeded its time budget of {} ms", .0.as_millis())]
+    Timeout(Duration),
+    /// A bug: an invariant of the service failed.
+    #[error("{0}")]
+    Internal(String),
+}
+
+impl From<Invalids> for ServiceError {
+    fn from(e: Invalids) -> Self {
+        Self::Invalid(e)
+    }
+}
+
+impl ServiceError {
+    /// One invalid value.
+    pub fn invalid(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
+        Self::Invalid(Invalids::one(pointer, detail))
+    }
+}
+
+/// One endpoint's computation.
+pub trait UseCase: 'static {
+    /// The POST path that serves it.
+    const PATH: &'static str;
+    /// The request document.
+    type Request: DeserializeOwned + Send + 'static;
+    /// The response document.
+    type Response: Serialize + Send + 'static;
+    /// Validates, computes and encodes.
+    fn run(
+        config: &Config,
+        req: Self::Request,
+        deadline: &Deadline,
+    ) -> Result<Self::Response, ServiceError>;
+}
+
+/// Parses `body`, runs the use case, and encodes its answer as JSON.
+pub fn run_json<U: UseCase>(
+    config: &Config,
+    body: &[u8],
+    deadline: &Deadline,
+) -> Result<Value, ServiceError> {
+    let req = decode::parse::<U::Request>(body)?;
+    let res = U::run(config, req, deadline)?;
+    serde_json::to_value(res).map_err(|e| ServiceError::Internal(e.to_string()))
+}
+
+/// Something done once per use case, with its type (the HTTP adapter adds a
+/// route; the offline table stores [`run_json`]).
+pub trait VisitUseCases {
+    /// Called once per use case, in the documented order.
+    fn visit<U: UseCase>(&mut self);
+}
+
+/// A use case by path, type-erased for the offline callers.
+pub struct Endpoint {
+    /// The POST path.
+    pub path: &'static str,
+    /// [`run_json`] of its use case.
+    pub run: fn(&Config, &[u8], &Deadline) -> Result<Value, ServiceError>,
+}
+
+/// The one list of endpoints: visits every use case in the documented order.
+pub fn visit_use_cases(v: &mut impl VisitUseCases) {
+    v.visit::<graph::Laplacian>();
+    v.visit::<graph::Spectrum>();
+    v.visit::<rigidity::Rigidity>();
+    v.visit::<optimize::SafeVelocity>();
+    v.visit::<control::Step>();
+    v.visit::<optimize::EdgeWeights>();
+    v.visit::<optimize::AddEdges>();
+    v.visit::<simulate::Simulate>();
+    v.visit::<simulate::Compare>();
+}
+
+struct Table(Vec<Endpoint>);
+
+impl VisitUseCases for Table {
+    fn visit<U: UseCase>(&mut self) {
+        self.0.push(Endpoint {
+            path: U::PATH,
+            run: run_json::<U>,
+        });
+    }
+}
+
+/// Every POST endpoint, in the documented order.
+pub fn endpoints() -> Vec<Endpoint> {
+    let mut t = Table(Vec::new());
+    visit_use_cases(&mut t);
+    t.0
+}
+
+/// The use case at `path` run on `body`; `None` for an unknown path.
+pub fn handle(
+    path: &str,
+    body: &[u8],
+    config: &Config,
+    deadline: &Deadline,
+) -> Option<Result<Value, ServiceError>> {
+    endpoints()
+        .into_iter()
+        .find(|e| e.path == path)
+        .map(|e| (e.run)(config, body, deadline))
+}

@@ -1,0 +1,158 @@
+//! `lambda2_ascent`: distributed supergradient ascent of lambda_2 on the
+//! Yang et al. (2010) estimate ([`crate::control::ascent`],
+//! [`crate::control::estimator`]). The estimator's variables are the law's
+//! state; each step advances them over `dt`.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::{nonnegative, positive, positive_opt, Behaviour, Law, LawKind};
+use crate::control::estimator::{self, Gains};
+use crate::control::{ascent, ControlError, Controller, Eval, LawState, P2};
+use crate::deadline::Deadline;
+use crate::validate::{check_finite, Invalids, MAX_COORD};
+
+/// Ascent parameters: estimator gains (1/s), range, Gaussian width, threshold, gain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Lambda2Ascent {
+    /// Range R (m); default the scene's communication radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub range: Option<f64>,
+    /// Width sigma (m) of the Gaussian link weights; default R / 3.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<f64>,
+    /// Threshold eps the potential keeps lambda_2 above.
+    pub epsilon: f64,
+    /// Ascent gain k (m²/s).
+    pub gain: f64,
+    /// Estimator gain k1 (1/s).
+    pub k1: f64,
+    /// Estimator gain k2 (1/s).
+    pub k2: f64,
+    /// Estimator gain k3 (1/s).
+    pub k3: f64,
+    /// PI-consensus gain gamma (1/s).
+    pub gamma: f64,
+    /// PI-consensus proportional gain kP (1/s).
+    pub kp: f64,
+    /// PI-consensus integral gain kI (1/s).
+    pub ki: f64,
+    /// Optional task law added to the ascent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nominal: Option<Box<Law>>,
+}
+
+impl Default for Lambda2Ascent {
+    fn default() -> Self {
+        // Yang et al.'s equilibrium is stable for lambda_2 < 10 with these gains.
+        Self {
+            range: None,
+            sigma: None,
+            epsilon: 0.1,
+            gain: 0.1,
+            k1: 10.0,
+            k2: 1.0,
+            k3: 20.0,
+            gamma: 25.0,
+            kp: 50.0,
+            ki: 200.0,
+            nominal: None,
+        }
+    }
+}
+
+impl Lambda2Ascent {
+    /// The estimator's gains.
+    pub fn gains(&self) -> Gains {
+        Gains {
+            k1: self.k1,
+            k2: self.k2,
+            k3: self.k3,
+            gamma: self.gamma,
+            kp: self.kp,
+            ki: self.ki,
+        }
+    }
+
+    /// sigma at range R.
+    pub fn sigma(&self, range: f64) -> f64 {
+        self.sigma.unwrap_or(range / 3.0)
+    }
+}
+
+impl LawKind for Lambda2Ascent {
+    const KIND: &'static str = "lambda2_ascent";
+}
+
+impl Behaviour for Lambda2Ascent {
+    fn validate(&self, at: &str, errs: &mut Invalids) {
+        for (name, v) in [
+            ("k1", self.k1),
+            ("k2", self.k2),
+            ("k3", self.k3),
+            ("gamma", self.gamma),
+            ("kp", self.kp),
+            ("ki", self.ki),
+        ] {
+            positive(errs, at, name, v);
+        }
+        positive_opt(errs, at, "range", self.range);
+        positive_opt(errs, at, "sigma", self.sigma);
+        check_finite(errs, || format!("{at}/epsilon"), self.epsilon, MAX_COORD);
+        if self.epsilon < 0.0 {
+            errs.push(
+                format!("{at}/epsilon"),
+                format!("must be nonnegative, got {}", self.epsilon),
+            );
+        }
+        nonnegative(errs, at, "gain", self.gain);
+    }
+
+    fn range(&self) -> Option<Option<f64>> {
+        Some(self.range)
+    }
+
+    fn children(&self) -> Vec<(String, &Law)> {
+        self.nominal
+            .iter()
+            .map(|l| ("/nominal".into(), &**l))
+            .collect()
+    }
+
+    fn set_nominal(&mut self, nominal: Law) -> bool {
+        self.nominal = Some(Box::new(nominal));
+        true
+    }
+
+    fn nominal(&self) -> Option<&Law> {
+        self.nominal.as_deref()
+    }
+
+    fn estimator(&self) -> Option<&Lambda2Ascent> {
+        Some(self)
+    }
+
+    fn accumulate(
+        &self,
+        cx: &Controller,
+        x: &[P2],
+        state: &LawState,
+        u: &mut [P2],
+        eval: &mut Eval,
+        deadline: &Deadline,
+    ) -> Result<bool, ControlError> {
+        let range = cx.range(self.range);
+        let sigma = self.sigma(range);
+        let g = ascent::gaussian_graph(x, range, sigma);
+        let est = state.estimator.as_ref().expect("completed state");
+        if let Some(nom) = &self.nominal {
+            cx.accumulate(nom, x, state, u, eval, deadline)?;
+        }
+        let gains = self.gains();
+        ascent::velocity(self, &g, x, sigma, est, u);
+        eval.d_estimator = Some(estimator::derivative(&g, &gains, est));
+        eval.diagnostics.lambda2_estimates = Some(est.lambda2_estimates(&gains));
+        Ok(false)
+    }
+}
