@@ -12,7 +12,7 @@ use serde_json::{json, Value};
 use std::hint::black_box;
 use std::time::Duration;
 
-use connctl::api::control::{step_response, StepRequest};
+use connctl::app::control::{step_response, StepRequest};
 use connctl::config::Config;
 use connctl::control::KINDS;
 use connctl::deadline::Deadline;
@@ -64,7 +64,7 @@ fn in_process(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(1));
     for &n in &SIZES {
-        for kind in KINDS {
+        for kind in KINDS.iter().copied().filter(|&k| k != "sum") {
             let body = request(kind, n);
             group.bench_with_input(BenchmarkId::new(kind, n), &body, |b, body| {
                 b.iter(|| {
@@ -98,7 +98,7 @@ fn over_http(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(1));
     for &n in &SIZES {
-        for kind in KINDS {
+        for kind in KINDS.iter().copied().filter(|&k| k != "sum") {
             let body = request(kind, n).to_string();
             group.bench_with_input(BenchmarkId::new(kind, n), &body, |b, body| {
                 b.iter(|| {
@@ -125,7 +125,7 @@ fn over_http(c: &mut Criterion) {
 /// A 10-agent, 1000-period simulation per law (dt = 0.01 s, RK4): the
 /// scenario of the stress tests, a team pulled apart by its formation.
 fn simulate_runs(c: &mut Criterion) {
-    use connctl::api::scenario_wire::{law_for, ScenarioWire};
+    use connctl::app::scenario_wire::{law_for, ScenarioWire};
     let config = Config::default();
     let wire: ScenarioWire = serde_json::from_value(json!({
         "initial": {"kind": "line", "n": 10, "start": [0, 0], "end": [4.5, 0]},
@@ -145,13 +145,13 @@ fn simulate_runs(c: &mut Criterion) {
         .sample_size(10)
         .warm_up_time(Duration::from_millis(100))
         .measurement_time(Duration::from_secs(2));
-    for kind in KINDS {
+    for kind in KINDS.iter().copied().filter(|&k| k != "sum") {
         let mut errs = Default::default();
         let law = law_for(
             &config,
             &sc,
             "/law",
-            connctl::api::law_wire::LawSpec::Name(kind.into()),
+            connctl::control::laws::LawSpec::named(&kind).expect("a law"),
             &mut errs,
         )
         .unwrap();

@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use std::time::Duration;
 
-use connctl::api::graph::{spectrum_response, SpectrumRequest};
+use connctl::app::graph::{spectrum_response, SpectrumRequest};
 use connctl::config::Config;
 use connctl::deadline::Deadline;
 use connctl::graph::{builders, matrices};
@@ -68,7 +68,7 @@ fn small_request(c: &mut Criterion) {
     c.bench_function("spectrum_request_n20_end_to_end", |b| {
         b.iter(|| {
             let req: SpectrumRequest =
-                connctl::api::extract::parse(black_box(body.as_bytes())).unwrap();
+                connctl::app::decode::parse(black_box(body.as_bytes())).unwrap();
             let res = spectrum_response(&config, req, &Deadline::never()).unwrap();
             serde_json::to_vec(&res).unwrap()
         })

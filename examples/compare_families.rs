@@ -24,11 +24,11 @@ fn main() {
         "edge_tension",           // continuous feedback (rendezvous)
         "hybrid_links",           // hybrid
     ];
-    let req: connctl::api::simulate::CompareRequest = serde_json::from_value(
+    let req: connctl::app::simulate::CompareRequest = serde_json::from_value(
         serde_json::json!({"scenario": scenario, "laws": laws, "plot": true}),
     )
     .unwrap();
-    let (sc, names, outs, _) = connctl::api::simulate::compare_runs(
+    let (sc, names, outs, _) = connctl::app::simulate::compare_runs(
         &Config::default(),
         req,
         &Deadline::never(),
@@ -50,7 +50,7 @@ fn main() {
             m.control_effort
         );
     }
-    let plots = connctl::api::simulate::compare_plots(&sc, &names, &outs);
+    let plots = connctl::app::simulate::compare_plots(&sc, &names, &outs);
     support::save("families_trajectories.svg", &plots.trajectories);
     support::save("families_lambda2.svg", &plots.lambda2);
     support::save("families_min_distance.svg", &plots.min_distance);

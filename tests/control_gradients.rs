@@ -2,10 +2,11 @@
 //! function it descends (or ascends).
 
 use connctl::control::ascent;
-use connctl::control::hybrid::{self, HybridLinks};
+use connctl::control::hybrid;
+use connctl::control::laws::{EdgeTension, HybridLinks};
 use connctl::control::potential::value_and_gradient;
 use connctl::control::task;
-use connctl::control::tension::{self, EdgeTension};
+use connctl::control::tension;
 use connctl::control::{disk_graph, PotentialVariant, P2};
 use connctl::deadline::Deadline;
 use connctl::graph::builders::ProximityWeight;
@@ -88,10 +89,10 @@ proptest! {
 
     #[test]
     fn hybrid_links_descend_their_link_potentials(x in team()) {
-        let p = HybridLinks { range: Some(1.0), gain: Some(1.0), ..HybridLinks::default() };
+        let p = HybridLinks { range: Some(1.0), gain: 1.0, ..HybridLinks::default() };
         let links = hybrid::initial_links(&x, 0.98);
         let mut u = vec![[0.0; 2]; x.len()];
-        hybrid::velocity(&p, &x, 1.0, &links, &mut u);
+        hybrid::velocity(p.gain, &x, (1.0, p.add_radius(1.0)), &links, &mut u);
         let neg: Vec<P2> = u.iter().map(|v| [-v[0], -v[1]]).collect();
         close(&neg, &fd(&|y| hybrid::potential(y, 1.0, 0.8, &links), &x, 1e-7), 1e-5);
     }

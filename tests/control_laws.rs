@@ -1,12 +1,12 @@
 //! Every law's defining property, checked by simulating it.
 
-use connctl::control::ascent::{self, Ascent};
-use connctl::control::filter::{Filter, Lambda2Barrier};
-use connctl::control::hybrid::HybridLinks;
-use connctl::control::kim_mesbahi::KimMesbahi;
-use connctl::control::potential::Potential;
-use connctl::control::task::{Consensus, Gain, Goal, Repulsion, TangentCone};
-use connctl::control::tension::EdgeTension;
+use connctl::control::ascent;
+use connctl::control::filter::Filter;
+use connctl::control::laws::{
+    ConnectivityPotential as Potential, Consensus, CyclicPursuit, EdgeTension,
+    FormationDisplacement, FormationDistance, Goal, HybridLinks, Lambda2Ascent as Ascent,
+    Lambda2Barrier, Lambda2Max as KimMesbahi, ObstacleRepulsion as Repulsion, TangentCone,
+};
 use connctl::control::{
     disk_graph, Controller, Event, GoalMode, GraphRule, Law, LawState, PotentialVariant, Scene, P2,
 };
@@ -94,7 +94,7 @@ fn cyclic_pursuit_keeps_the_centroid_and_rendezvous_there() {
     let x0 = random_points(6, 4.0, 1);
     let c0 = centroid(&x0);
     let (xs, end) = run(
-        Law::CyclicPursuit(Consensus::default()),
+        Law::CyclicPursuit(CyclicPursuit::default()),
         Scene::default(),
         &x0,
         0.05,
@@ -120,7 +120,7 @@ fn cyclic_pursuit_keeps_the_centroid_and_rendezvous_there() {
 fn a_square_stays_a_square_under_cyclic_pursuit() {
     let x0 = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
     let (xs, _) = run(
-        Law::CyclicPursuit(Consensus::default()),
+        Law::CyclicPursuit(CyclicPursuit::default()),
         Scene::default(),
         &x0,
         0.05,
@@ -201,7 +201,7 @@ fn displacement_formation_converges_to_the_shape_up_to_translation() {
         ..Scene::default()
     };
     let (xs, _) = run(
-        Law::FormationDisplacement(Gain::default()),
+        Law::FormationDisplacement(FormationDisplacement::default()),
         scene,
         &x0,
         0.05,
@@ -236,7 +236,7 @@ fn distance_formation_on_a_rigid_graph_reaches_the_distances() {
         ..Scene::default()
     };
     let (xs, _) = run(
-        Law::FormationDistance(Gain::default()),
+        Law::FormationDistance(FormationDistance::default()),
         scene,
         &x0,
         0.02,
@@ -257,7 +257,12 @@ fn distance_formation_on_a_flexible_graph_warns_and_names_the_edges() {
         formation: Some(f),
         ..Scene::default()
     };
-    let ctrl = Controller::new(Law::FormationDistance(Gain::default()), scene, 4).unwrap();
+    let ctrl = Controller::new(
+        Law::FormationDistance(FormationDistance::default()),
+        scene,
+        4,
+    )
+    .unwrap();
     let x = vec![[0.0, 0.0], [1.0, 0.1], [1.1, 1.0], [0.0, 0.9]];
     let step = ctrl
         .step(&x, LawState::default(), 0.05, &Deadline::never())
@@ -278,7 +283,7 @@ fn goal_terms_reach_their_targets() {
         goal: Some(g),
         ..Scene::default()
     };
-    let goal = |mode| Law::Goal(Goal { gain: 1.0, mode });
+    let goal = |mode| Law::Goal(Goal::with_mode(1.0, mode));
     let (xs, _) = run(goal(GoalMode::All), scene.clone(), &x0, 0.05, 300, |_| {});
     assert!(xs.last().unwrap().iter().all(|p| dist(*p, g) < 1e-5));
     let (xs, _) = run(
@@ -294,10 +299,7 @@ fn goal_terms_reach_their_targets() {
     // The centroid law translates the team rigidly.
     assert!((dist(last[0], last[1]) - dist(x0[0], x0[1])).abs() < 1e-9);
     // Rate 2 k d*^2 near the circle: k = 4 gives 2.
-    let reach = Law::Goal(Goal {
-        gain: 4.0,
-        mode: GoalMode::Reach(0.5),
-    });
+    let reach = Law::Goal(Goal::with_mode(4.0, GoalMode::Reach(0.5)));
     let (xs, _) = run(reach, scene.clone(), &x0, 0.01, 1000, |_| {});
     assert!(xs
         .last()
@@ -383,7 +385,9 @@ fn tearing_scene(range: f64) -> (Vec<P2>, Scene) {
 }
 
 fn tearing_nominal() -> Box<Law> {
-    Box::new(Law::FormationDisplacement(Gain { gain: 0.5 }))
+    Box::new(Law::FormationDisplacement(FormationDisplacement {
+        gain: 0.5,
+    }))
 }
 
 #[test]
@@ -543,7 +547,7 @@ fn the_estimator_converges_to_lambda2_on_a_static_team() {
         state = step.state;
     }
     let est = state.estimator.unwrap();
-    for l in est.lambda2_estimates(&law.gains) {
+    for l in est.lambda2_estimates(&law.gains()) {
         assert!(
             (l - truth.lambda2).abs() < 0.01 * truth.lambda2,
             "estimate {l} vs {}",
@@ -573,7 +577,9 @@ fn lambda2_ascent_keeps_the_team_connected_against_the_nominal() {
         range: Some(1.0),
         gain: 0.2,
         epsilon: 0.02,
-        nominal: Some(Box::new(Law::FormationDisplacement(Gain { gain: 0.1 }))),
+        nominal: Some(Box::new(Law::FormationDisplacement(
+            FormationDisplacement { gain: 0.1 },
+        ))),
         ..Ascent::default()
     });
     let ctrl = Controller::new(law, scene, 5).unwrap();
@@ -598,7 +604,7 @@ fn lambda2_ascent_keeps_the_team_connected_against_the_nominal() {
         .estimator
         .clone()
         .unwrap()
-        .lambda2_estimates(&Ascent::default().gains);
+        .lambda2_estimates(&Ascent::default().gains());
     assert!(
         warm.iter()
             .all(|e| (e - truth(&x0)).abs() < 0.01 * truth(&x0)),

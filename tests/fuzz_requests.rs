@@ -5,7 +5,7 @@
 
 use std::time::Duration;
 
-use connctl::api::offline::{handle, ENDPOINTS};
+use connctl::app::{endpoints, handle};
 use connctl::config::Config;
 use connctl::deadline::Deadline;
 use proptest::prelude::*;
@@ -189,7 +189,7 @@ fn check(endpoint: &str, body: &[u8]) -> Result<(), TestCaseError> {
     let deadline = Deadline::after(Duration::from_millis(300));
     let out = handle(endpoint, body, &config(), &deadline).expect("a known endpoint");
     if let Err(e) = out {
-        let s = e.status().as_u16();
+        let s = connctl::api::ApiError::from(e.clone()).status().as_u16();
         prop_assert!(
             (400..500).contains(&s) || s == 503 || s == 504,
             "{endpoint}: {s} {e} for {}",
@@ -203,13 +203,13 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
 
     #[test]
-    fn arbitrary_json_is_answered_or_refused(v in json(), e in 0..ENDPOINTS.len()) {
-        check(ENDPOINTS[e], v.to_string().as_bytes())?;
+    fn arbitrary_json_is_answered_or_refused(v in json(), e in 0..9usize) {
+        check(endpoints()[e].path, v.to_string().as_bytes())?;
     }
 
     #[test]
-    fn arbitrary_bytes_are_refused_cleanly(bytes in prop::collection::vec(any::<u8>(), 0..64), e in 0..ENDPOINTS.len()) {
-        check(ENDPOINTS[e], &bytes)?;
+    fn arbitrary_bytes_are_refused_cleanly(bytes in prop::collection::vec(any::<u8>(), 0..64), e in 0..9usize) {
+        check(endpoints()[e].path, &bytes)?;
     }
 
     #[test]

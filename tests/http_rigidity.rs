@@ -90,7 +90,7 @@ async fn rigidity_rejections_name_the_field() {
         r.assert_problem(422);
         assert_eq!(r.pointers(), want, "body {body}");
     }
-    let big = json!({"n": connctl::api::rigidity::MAX_3D_NODES + 1, "dim": 3});
+    let big = json!({"n": connctl::app::rigidity::MAX_3D_NODES + 1, "dim": 3});
     let r = s.post(PATH, &big).await;
     r.assert_problem(422);
     assert_eq!(r.pointers(), ["/n"]);
@@ -101,7 +101,7 @@ async fn rigidity_rejections_name_the_field() {
 #[tokio::test]
 async fn large_graph_without_candidates_skips_only_the_augmentation() {
     let s = Server::start().await;
-    let n = connctl::api::rigidity::MAX_ALL_PAIRS_NODES + 1;
+    let n = connctl::app::rigidity::MAX_ALL_PAIRS_NODES + 1;
     let path: Vec<[usize; 2]> = (0..n - 1).map(|i| [i, i + 1]).collect();
     let r = s.post(PATH, &json!({"n": n, "edges": path})).await;
     assert_eq!(r.status, 200, "{}", r.text);

@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use connctl::api::law_wire::LawSpec;
-use connctl::api::scenario_wire::{law_for, ScenarioWire};
+use connctl::app::scenario_wire::{law_for, ScenarioWire};
 use connctl::config::Config;
+use connctl::control::laws::LawSpec;
 use connctl::deadline::Deadline;
 use connctl::scenario::{run, Outcome, Scenario};
 
@@ -27,7 +27,7 @@ pub fn go(sc: &Scenario, law: Option<&str>) -> Outcome {
             &Config::default(),
             sc,
             "/law",
-            LawSpec::Name(l.into()),
+            LawSpec::named(l).expect("a law"),
             &mut errs,
         )
         .expect("a known law")

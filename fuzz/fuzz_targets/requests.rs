@@ -7,7 +7,7 @@
 
 use std::time::Duration;
 
-use connctl::api::offline::{handle, ENDPOINTS};
+use connctl::app::{endpoints, handle, ServiceError};
 use connctl::config::Config;
 use connctl::deadline::Deadline;
 use libfuzzer_sys::fuzz_target;
@@ -16,7 +16,8 @@ fuzz_target!(|data: &[u8]| {
     let Some((&which, body)) = data.split_first() else {
         return;
     };
-    let endpoint = ENDPOINTS[which as usize % ENDPOINTS.len()];
+    let all = endpoints();
+    let endpoint = all[which as usize % all.len()].path;
     let config = Config {
         max_agents: 64,
         sdp_max_nodes: 24,
@@ -25,6 +26,6 @@ fuzz_target!(|data: &[u8]| {
     };
     let deadline = Deadline::after(Duration::from_millis(200));
     if let Some(Err(e)) = handle(endpoint, body, &config, &deadline) {
-        assert_ne!(e.status().as_u16(), 500, "{endpoint}: {e}");
+        assert!(!matches!(e, ServiceError::Internal(_)), "{endpoint}: {e}");
     }
 });

@@ -11,7 +11,7 @@ use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
 /// Edge-tension rendezvous or formation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct EdgeTension {
     /// Range delta (m).
