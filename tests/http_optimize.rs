@@ -66,7 +66,7 @@ async fn convex_program_rejections_name_the_field() {
         ),
         (
             "/v1/control/safe-velocity",
-            r#"{"positions": [[0, 0]], "nominal": [[0, 0]], "obstacles": [{"center": [0, 0], "radius": 0}]}"#,
+            r#"{"positions": [[0, 0]], "nominal": [[0, 0]], "obstacles": [{"center": [0, 0], "radius": -0.1}]}"#,
             &["/obstacles/0/radius"],
         ),
         (

@@ -520,7 +520,19 @@ fn finish(
             lambda2,
         };
     }
-    let controls: Vec<[f64; 2]> = (0..n).map(|i| [x[2 * i], x[2 * i + 1]]).collect();
+    let mut controls: Vec<[f64; 2]> = (0..n).map(|i| [x[2 * i], x[2 * i + 1]]).collect();
+    // The interior-point answer meets the speed cone only to its tolerance;
+    // the contract never relaxes the limit, so it holds exactly here.
+    match p.speed_norm {
+        SpeedNorm::Euclidean => {
+            crate::control::saturate(&mut controls, p.u_max);
+        }
+        SpeedNorm::Box => {
+            if let Some(m) = p.u_max {
+                controls.iter_mut().flatten().for_each(|v| *v = v.clamp(-m, m));
+            }
+        }
+    }
     let objective = controls
         .iter()
         .zip(&p.nominal)

@@ -153,7 +153,13 @@ pub fn analyze_until(
             .copied()
             .filter(|&[u, v]| !game.add(u, v))
             .collect();
-        let comps = game.rigid_components(edges);
+        let mut comps = game.rigid_components(edges);
+        // A vertex is a rigid set by itself: every vertex lies in a
+        // component, an isolated one in its own (as PyRigi reports it).
+        let mut covered = vec![false; n];
+        comps.iter().flatten().for_each(|&v| covered[v] = true);
+        comps.extend((0..n).filter(|&v| !covered[v]).map(|v| vec![v]));
+        comps.sort_by_key(|c| c.iter().min().copied());
         (game.rank(), redundant, Some(comps), Method::PebbleGame)
     } else {
         let (basis, redundant) = modular::generic_basis(n, d, edges, deadline)?;

@@ -1,0 +1,138 @@
+//! The strict contract: objects are objects, errors name fields (never Rust
+//! types), null reads as absent, the speed limit holds exactly, one obstacle
+//! rule everywhere, every vertex in a rigid component. Run through the
+//! application layer, as every adapter runs it.
+
+use connctl::app::{handle, ServiceError};
+use connctl::config::Config;
+use connctl::deadline::Deadline;
+use serde_json::{json, Value};
+
+fn call(path: &str, body: Value) -> Result<Value, ServiceError> {
+    let deadline = Deadline::after(std::time::Duration::from_secs(10));
+    handle(path, body.to_string().as_bytes(), &Config::default(), &deadline).expect("an endpoint")
+}
+
+/// The one invalid field's pointer and detail.
+fn refused(path: &str, body: Value) -> (String, String) {
+    match call(path, body) {
+        Err(ServiceError::Invalid(e)) => {
+            assert_eq!(e.0.len(), 1, "one error: {e}");
+            (e.0[0].pointer.clone(), e.0[0].detail.clone())
+        }
+        other => panic!("expected a 422, got {other:?}"),
+    }
+}
+
+fn assert_no_type_name(detail: &str) {
+    for word in ["struct", "Wire", "enum ", "Settings", "Workspace", "Obstacle"] {
+        assert!(!detail.contains(word), "internal type name in {detail:?}");
+    }
+}
+
+const SV: &str = "/v1/control/safe-velocity";
+
+#[test]
+fn arrays_in_place_of_objects_are_refused_at_their_pointer() {
+    let base = || json!({"positions": [[0, 0], [1, 0]], "nominal": [[0.1, 0], [0, 0]]});
+    let cases = [
+        ("workspace", json!([[-1.6, -1], [1.6, 1]]), "/workspace"),
+        ("obstacles", json!([[[0.25, 0.3], 0.1]]), "/obstacles/0"),
+        ("settings", json!([1e-8, 1e-8, 200]), "/settings"),
+    ];
+    for (field, value, pointer) in cases {
+        let mut body = base();
+        body[field] = value;
+        let (p, detail) = refused(SV, body);
+        assert_eq!(p, pointer, "{field}: {detail}");
+        assert!(detail.contains("object"), "{detail}");
+        assert_no_type_name(&detail);
+    }
+}
+
+#[test]
+fn nested_law_fields_are_strict_with_full_pointers() {
+    let step = "/v1/control/step";
+    let x = json!([[0, 0], [0.5, 0], [1.0, 0]]);
+    let (p, d) = refused(
+        step,
+        json!({"positions": x, "law": {"kind": "lambda2_max", "range": 1, "settings": [1e-8, 1e-8]}}),
+    );
+    assert_eq!(p, "/law/settings");
+    assert_no_type_name(&d);
+    let (p, d) = refused(
+        step,
+        json!({"positions": x, "law": {"kind": "tangent_cone", "nominal": {"kind": "lambda2_barrier", "workspace": [[0, 0], [1, 1]]}}}),
+    );
+    assert_eq!(p, "/law/nominal/workspace");
+    assert_no_type_name(&d);
+    let (p, _) = refused(
+        step,
+        json!({"positions": x, "law": {"kind": "sum", "terms": ["consensus", {"kind": "goal", "gian": 1}]}}),
+    );
+    assert_eq!(p, "/law/terms/1/gian");
+}
+
+#[test]
+fn null_members_read_as_absent_and_nulls_in_arrays_are_refused() {
+    let ok = call(
+        SV,
+        json!({"positions": [[0, 0]], "nominal": [[0.1, 0]], "u_max": null, "workspace": null}),
+    )
+    .expect("null members are absent");
+    let u = ok["controls"][0][0].as_f64().expect("a control");
+    assert!((u - 0.1).abs() < 1e-6, "{ok}");
+    let (p, _) = refused(SV, json!({"positions": [null], "nominal": [[0, 0]]}));
+    assert_eq!(p, "/positions/0");
+}
+
+#[test]
+fn relaxed_answers_keep_the_speed_limit_exactly() {
+    // The case found by a real simulator: 4e-9 above u_max before.
+    let out = call(
+        SV,
+        json!({"positions": [[1.7, 0], [0, 0]], "nominal": [[0.1, 0], [0, 0]], "u_max": 0.2,
+               "workspace": {"min": [-1.6, -1], "max": [1.6, 1]}}),
+    )
+    .unwrap();
+    assert_eq!(out["status"], "infeasible_relaxed");
+    for u in out["controls"].as_array().unwrap() {
+        let (a, b) = (u[0].as_f64().unwrap(), u[1].as_f64().unwrap());
+        assert!(a.hypot(b) <= 0.2, "{a}, {b}");
+    }
+    // The box norm clamps each component.
+    let out = call(
+        SV,
+        json!({"positions": [[1.7, 0], [0, 0]], "nominal": [[0.5, 0.5], [0, 0]], "u_max": 0.2,
+               "speed_norm": "box", "workspace": {"min": [-1.6, -1], "max": [1.6, 1]}}),
+    )
+    .unwrap();
+    for v in out["controls"].as_array().unwrap().iter().flat_map(|u| u.as_array().unwrap()) {
+        assert!(v.as_f64().unwrap().abs() <= 0.2);
+    }
+}
+
+#[test]
+fn one_obstacle_rule_on_every_endpoint() {
+    let point = json!([{"center": [2, 0], "radius": 0}]);
+    let negative = json!([{"center": [2, 0], "radius": -0.1}]);
+    let sv = |o: &Value| json!({"positions": [[0, 0]], "nominal": [[0.1, 0]], "obstacles": o});
+    let step = |o: &Value| json!({"positions": [[0, 0]], "law": "obstacle_repulsion", "obstacles": o});
+    assert!(call(SV, sv(&point)).is_ok());
+    assert!(call("/v1/control/step", step(&point)).is_ok());
+    assert_eq!(refused(SV, sv(&negative)).0, "/obstacles/0/radius");
+    assert_eq!(refused("/v1/control/step", step(&negative)).0, "/obstacles/0/radius");
+}
+
+#[test]
+fn every_vertex_lies_in_a_rigid_component() {
+    let r = call(
+        "/v1/graph/rigidity",
+        json!({"n": 4, "edges": [[0, 1], [0, 2], [1, 2]], "dim": 2}),
+    )
+    .unwrap();
+    assert_eq!(r["rigid_components"], json!([[0, 1, 2], [3]]));
+    let r = call("/v1/graph/rigidity", json!({"n": 1, "edges": [], "dim": 2})).unwrap();
+    assert_eq!(r["rigid"], json!(true));
+    assert_eq!(r["rigid_components"], json!([[0]]));
+}
