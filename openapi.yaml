@@ -10,7 +10,10 @@ info:
 
     Conventions (see `ARCHITECTURE.md`):
     - JSON field names are snake_case; unknown fields are rejected (422).
-    - Requests never contain `null`: omit an optional field instead (422 otherwise).
+    - `null` as the value of an object member means the member is absent (what
+      generated clients send for unset optional fields); `null` inside an array
+      is a 422. Request objects are objects: an array in an object's place is a
+      422 naming the field.
     - Per-agent vectors and matrices are arrays of rows: `positions` has shape (n, d).
     - Nodes are 0-based. A directed edge `[i, j]` means agent i uses agent j's
       state (i pursues j) and puts `-w` at `L[i][j]`.
@@ -575,10 +578,10 @@ components:
     Weight:
       type: number
       exclusiveMinimum: 0
-      maximum: 1.0e12
+      maximum: 1.0e+12
     Point:
       type: array
-      items: {type: number, minimum: -1.0e9, maximum: 1.0e9}
+      items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}
       minItems: 1
       maxItems: 3
     Proximity:
@@ -594,7 +597,7 @@ components:
           minItems: 1
           items: {$ref: '#/components/schemas/Point'}
           description: n x d, all rows the same length d in 1..3.
-        radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+        radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
         weight: {type: string, enum: [constant, smooth], default: constant}
       additionalProperties: false
     LaplacianRequest:
@@ -605,7 +608,6 @@ components:
         edges:
           type: array
           items: {$ref: '#/components/schemas/Edge'}
-          default: []
           description: No self loops or duplicates ([i, j] and [j, i] are the same undirected edge).
         weights:
           type: array
@@ -622,7 +624,6 @@ components:
         edges:
           type: array
           items: {$ref: '#/components/schemas/Edge'}
-          default: []
         weights:
           type: array
           items: {$ref: '#/components/schemas/Weight'}
@@ -704,7 +705,7 @@ components:
           description: Imaginary parts (directed graphs).
         zero_tolerance: {type: number, minimum: 0}
         zero_multiplicity: {type: ['integer', 'null'], minimum: 0}
-        components: {type: integer, minimum: 1, description: Connected (weak) components, from the edge list.}
+        components: {type: integer, minimum: 1, description: 'Connected (weak) components, from the edge list.'}
         component_labels:
           type: array
           items: {type: integer, minimum: 0}
@@ -740,7 +741,6 @@ components:
         edges:
           type: array
           items: {$ref: '#/components/schemas/Edge'}
-          default: []
         dim: {type: integer, enum: [2, 3], default: 2}
         positions:
           type: array
@@ -750,7 +750,7 @@ components:
           type: array
           items: {$ref: '#/components/schemas/Edge'}
           description: Only these pairs may be suggested (default every non-edge; required above 2000 nodes unless positions and max_length are given).
-        max_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, description: 'Only pairs at most this far apart (needs positions).'}
+        max_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: 'Only pairs at most this far apart (needs positions).'}
       additionalProperties: false
     RigidityResponse:
       type: object
@@ -810,7 +810,7 @@ components:
       maxItems: 2
     Vec2:
       type: array
-      items: {type: number, minimum: -1.0e9, maximum: 1.0e9}
+      items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}
       minItems: 2
       maxItems: 2
     SolveStatus:
@@ -822,8 +822,8 @@ components:
       properties:
         positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
         nominal: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 desired velocities (m/s).}
-        safety_distance: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 0.15, description: Centre-to-centre D_s (m).}
-        gamma: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 100}
+        safety_distance: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.15, description: Centre-to-centre D_s (m).}
+        gamma: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 100}
         barrier: {type: string, enum: [linear, cubic], default: cubic}
         obstacles:
           type: array
@@ -832,20 +832,14 @@ components:
             required: [center, radius]
             properties:
               center: {$ref: '#/components/schemas/Vec2'}
-              radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+              radius: {type: number, minimum: 0, maximum: 1.0e+9, description: 0 for a point obstacle.}
             additionalProperties: false
-        u_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, description: Speed limit (m/s); absent leaves speeds free.}
+        u_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: Speed limit (m/s); absent leaves speeds free.}
         speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
-        workspace:
-          type: object
-          required: [min, max]
-          properties:
-            min: {$ref: '#/components/schemas/Vec2'}
-            max: {$ref: '#/components/schemas/Vec2'}
-          additionalProperties: false
+        workspace: {$ref: '#/components/schemas/Workspace'}
         keep_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Links that must stay within `range`.}
-        range: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, description: Communication range R (m).}
-        min_lambda2: {type: number, minimum: 0, maximum: 1.0e9, description: Keep lambda_2 of the smooth proximity graph above this.}
+        range: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: Communication range R (m).}
+        min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, description: Keep lambda_2 of the smooth proximity graph above this.}
         settings: {$ref: '#/components/schemas/SolverSettings'}
       additionalProperties: false
     Constraint:
@@ -885,8 +879,8 @@ components:
         pairs_considered: {type: integer, minimum: 0, description: Pair rows after pruning.}
         lambda2: {type: ['number', 'null'], description: lambda_2 of the smooth proximity graph (with min_lambda2).}
       additionalProperties: false
-    PositiveNumber: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
-    NonNegativeNumber: {type: number, minimum: 0, maximum: 1.0e9, description: A gain; 0 switches the term off.}
+    PositiveNumber: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+    NonNegativeNumber: {type: number, minimum: 0, maximum: 1.0e+9, description: A gain; 0 switches the term off.}
     LawSpec:
       description: A law object, or a bare kind name (that law with its defaults).
       oneOf:
@@ -944,7 +938,7 @@ components:
       additionalProperties: false
     TangentConeLaw:
       type: object
-      description: Projects `nominal` onto the tangent cone {v . n >= 0} within `band` (m) of each obstacle boundary (n the outward normal).
+      description: 'Projects `nominal` onto the tangent cone {v . n >= 0} within `band` (m) of each obstacle boundary (n the outward normal).'
       required: [kind]
       properties:
         kind: {const: tangent_cone}
@@ -959,14 +953,8 @@ components:
         gamma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 100}
         barrier: {type: string, enum: [linear, cubic], default: cubic}
         speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
-        workspace:
-          type: object
-          required: [min, max]
-          properties:
-            min: {$ref: '#/components/schemas/Vec2'}
-            max: {$ref: '#/components/schemas/Vec2'}
-          additionalProperties: false
-        min_lambda2: {type: number, minimum: 0, maximum: 1.0e9, description: lambda_2 barrier threshold on the smooth proximity graph.}
+        workspace: {$ref: '#/components/schemas/Workspace'}
+        min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, description: lambda_2 barrier threshold on the smooth proximity graph.}
         range: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: 'R (m); default the graph''s communication_radius.'}
         keep_graph_edges: {type: boolean, default: false, description: Keep every graph edge within the range (edge-keeping barriers).}
         settings: {$ref: '#/components/schemas/SolverSettings'}
@@ -982,8 +970,8 @@ components:
         gamma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 5}
         barrier: {type: string, enum: [linear, cubic], default: linear}
         speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
-        workspace: {$ref: '#/components/schemas/Filter/properties/workspace'}
-        min_lambda2: {type: number, minimum: 0, maximum: 1.0e9, default: 0.05}
+        workspace: {$ref: '#/components/schemas/Workspace'}
+        min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, default: 0.05}
         range: {$ref: '#/components/schemas/PositiveNumber'}
         keep_graph_edges: {type: boolean, default: false}
         settings: {$ref: '#/components/schemas/SolverSettings'}
@@ -1008,7 +996,7 @@ components:
         kind: {const: lambda2_ascent}
         range: {$ref: '#/components/schemas/PositiveNumber'}
         sigma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: 'Default range / 3.'}
-        epsilon: {type: number, minimum: 0, maximum: 1.0e9, default: 0.1}
+        epsilon: {type: number, minimum: 0, maximum: 1.0e+9, default: 0.1}
         gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 0.1}
         k1: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 10}
         k2: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 1}
@@ -1073,7 +1061,7 @@ components:
       required: [center, radius]
       properties:
         center: {$ref: '#/components/schemas/Vec2'}
-        radius: {type: number, minimum: 0, maximum: 1.0e9, description: 0 for a point obstacle.}
+        radius: {type: number, minimum: 0, maximum: 1.0e+9, description: 0 for a point obstacle.}
       additionalProperties: false
     LawState:
       type: object
@@ -1100,13 +1088,13 @@ components:
         positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
         law: {$ref: '#/components/schemas/LawSpec'}
         goal: {$ref: '#/components/schemas/Vec2'}
-        formation: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: Target shape, one point per agent.}
+        formation: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: 'Target shape, one point per agent.'}
         obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}}
         graph: {$ref: '#/components/schemas/GraphRule'}
         u_max: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: Speed limit (m/s) every law's output is scaled into.}
         filter: {$ref: '#/components/schemas/Filter'}
         state: {$ref: '#/components/schemas/LawState'}
-        dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e6, default: 0.05, description: Time until the next step (s); the estimator advances by it.}
+        dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 0.05, description: Time until the next step (s); the estimator advances by it.}
       additionalProperties: false
     StepEvent:
       type: object
@@ -1181,7 +1169,7 @@ components:
             min: {$ref: '#/components/schemas/Vec2'}
             max: {$ref: '#/components/schemas/Vec2'}
             seed: {type: integer, minimum: 0, default: 0}
-            min_separation: {type: number, minimum: 0, maximum: 1.0e9, default: 0}
+            min_separation: {type: number, minimum: 0, maximum: 1.0e+9, default: 0}
           additionalProperties: false
         - type: object
           description: Four agents on the corners of a square, counter-clockwise from the lower left.
@@ -1253,20 +1241,34 @@ components:
         estimator_error: {type: ['number', 'null'], minimum: 0, description: 'Mean of max_i |lambda2_hat_i - lambda_2| (lambda2_ascent).'}
         periods: {type: integer, minimum: 0}
       additionalProperties: false
+    Ending:
+      description: How a run ended.
+      type: string
+      enum: [completed, stopped, solver_failed, failed, out_of_time, diverged, step_limit]
+    RunFailure:
+      description: The solve that ended a run (null when none did).
+      type: ['object', 'null']
+      required: [law, status]
+      properties:
+        law: {type: string}
+        status: {type: string}
+      additionalProperties: false
+    Workspace:
+      type: object
+      description: Axis-aligned rectangle (m) the agents' discs stay in; wider than the safety distance on both axes.
+      required: [min, max]
+      properties:
+        min: {$ref: '#/components/schemas/Vec2'}
+        max: {$ref: '#/components/schemas/Vec2'}
+      additionalProperties: false
     RunSummary:
       type: object
       required: [law, ending, truncated, failure, detail, periods, metrics]
       properties:
         law: {type: string}
-        ending: {type: string, enum: [completed, stopped, solver_failed, failed, out_of_time, diverged, step_limit]}
+        ending: {$ref: '#/components/schemas/Ending'}
         truncated: {type: boolean}
-        failure:
-          type: ['object', 'null']
-          required: [law, status]
-          properties:
-            law: {type: string}
-            status: {type: string}
-          additionalProperties: false
+        failure: {$ref: '#/components/schemas/RunFailure'}
         detail: {type: ['string', 'null']}
         periods: {type: integer, minimum: 0}
         metrics: {$ref: '#/components/schemas/Metrics'}
@@ -1277,9 +1279,9 @@ components:
       properties:
         name: {type: string}
         law: {type: string}
-        ending: {$ref: '#/components/schemas/RunSummary/properties/ending'}
+        ending: {$ref: '#/components/schemas/Ending'}
         truncated: {type: boolean}
-        failure: {$ref: '#/components/schemas/RunSummary/properties/failure'}
+        failure: {$ref: '#/components/schemas/RunFailure'}
         detail: {type: ['string', 'null']}
         periods: {type: integer, minimum: 0}
         metrics: {$ref: '#/components/schemas/Metrics'}
@@ -1325,9 +1327,9 @@ components:
       properties:
         n: {type: integer, minimum: 2}
         edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Candidate edges; they must connect the graph.}
-        budget: {type: number, exclusiveMinimum: 0, maximum: 1.0e9, default: 1}
-        costs: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}}
-        max_weight: {type: number, exclusiveMinimum: 0, maximum: 1.0e9}
+        budget: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 1}
+        costs: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
+        max_weight: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
         method:
           type: string
           enum: [interior_point, dual_embedding, supergradient, auto]

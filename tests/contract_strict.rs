@@ -10,7 +10,13 @@ use serde_json::{json, Value};
 
 fn call(path: &str, body: Value) -> Result<Value, ServiceError> {
     let deadline = Deadline::after(std::time::Duration::from_secs(10));
-    handle(path, body.to_string().as_bytes(), &Config::default(), &deadline).expect("an endpoint")
+    handle(
+        path,
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .expect("an endpoint")
 }
 
 /// The one invalid field's pointer and detail.
@@ -25,7 +31,14 @@ fn refused(path: &str, body: Value) -> (String, String) {
 }
 
 fn assert_no_type_name(detail: &str) {
-    for word in ["struct", "Wire", "enum ", "Settings", "Workspace", "Obstacle"] {
+    for word in [
+        "struct",
+        "Wire",
+        "enum ",
+        "Settings",
+        "Workspace",
+        "Obstacle",
+    ] {
         assert!(!detail.contains(word), "internal type name in {detail:?}");
     }
 }
@@ -107,7 +120,12 @@ fn relaxed_answers_keep_the_speed_limit_exactly() {
                "speed_norm": "box", "workspace": {"min": [-1.6, -1], "max": [1.6, 1]}}),
     )
     .unwrap();
-    for v in out["controls"].as_array().unwrap().iter().flat_map(|u| u.as_array().unwrap()) {
+    for v in out["controls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|u| u.as_array().unwrap())
+    {
         assert!(v.as_f64().unwrap().abs() <= 0.2);
     }
 }
@@ -117,11 +135,15 @@ fn one_obstacle_rule_on_every_endpoint() {
     let point = json!([{"center": [2, 0], "radius": 0}]);
     let negative = json!([{"center": [2, 0], "radius": -0.1}]);
     let sv = |o: &Value| json!({"positions": [[0, 0]], "nominal": [[0.1, 0]], "obstacles": o});
-    let step = |o: &Value| json!({"positions": [[0, 0]], "law": "obstacle_repulsion", "obstacles": o});
+    let step =
+        |o: &Value| json!({"positions": [[0, 0]], "law": "obstacle_repulsion", "obstacles": o});
     assert!(call(SV, sv(&point)).is_ok());
     assert!(call("/v1/control/step", step(&point)).is_ok());
     assert_eq!(refused(SV, sv(&negative)).0, "/obstacles/0/radius");
-    assert_eq!(refused("/v1/control/step", step(&negative)).0, "/obstacles/0/radius");
+    assert_eq!(
+        refused("/v1/control/step", step(&negative)).0,
+        "/obstacles/0/radius"
+    );
 }
 
 #[test]

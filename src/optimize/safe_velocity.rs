@@ -529,7 +529,10 @@ fn finish(
         }
         SpeedNorm::Box => {
             if let Some(m) = p.u_max {
-                controls.iter_mut().flatten().for_each(|v| *v = v.clamp(-m, m));
+                controls
+                    .iter_mut()
+                    .flatten()
+                    .for_each(|v| *v = v.clamp(-m, m));
             }
         }
     }

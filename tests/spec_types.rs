@@ -1,0 +1,206 @@
+//! The hand-written contract against the Rust types: every law's schema in
+//! `openapi.yaml`, and the shared parameter schemas, must list the same
+//! properties, the same required fields and the same defaults as the types
+//! that read them (whose schemas schemars derives from the serde attributes
+//! and `Default` impls, where each default is declared once).
+//!
+//! The spec stays hand-written because it carries the formulas, units and
+//! references a reader needs; this test makes drift impossible in the three
+//! places where drift breaks clients.
+
+use std::collections::BTreeSet;
+
+use connctl::control::filter::Filter;
+use connctl::control::laws::Law;
+use connctl::optimize::safe_velocity::{Obstacle, Workspace};
+use connctl::optimize::Settings;
+use schemars::{JsonSchema, SchemaGenerator};
+use serde_json::Value;
+
+fn spec() -> Value {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi.yaml")).unwrap();
+    serde_yaml::from_str(&text).unwrap()
+}
+
+fn spec_schema<'a>(spec: &'a Value, name: &str) -> &'a Value {
+    spec.pointer(&format!("/components/schemas/{name}"))
+        .unwrap_or_else(|| panic!("openapi.yaml has no schema {name}: document it"))
+}
+
+/// The spec schema documenting each law kind.
+fn spec_name(kind: &str) -> String {
+    match kind {
+        "cyclic_pursuit" | "formation_displacement" | "formation_distance" => "ConsensusLaw".into(),
+        k => {
+            let camel: String = k
+                .split('_')
+                .map(|w| {
+                    let mut c = w.chars();
+                    c.next()
+                        .map(|f| f.to_uppercase().chain(c).collect::<String>())
+                        .unwrap_or_default()
+                })
+                .collect();
+            format!("{camel}Law")
+        }
+    }
+}
+
+fn props(schema: &Value) -> BTreeSet<String> {
+    schema["properties"]
+        .as_object()
+        .map(|m| m.keys().filter(|k| *k != "kind").cloned().collect())
+        .unwrap_or_default()
+}
+
+fn required(schema: &Value) -> BTreeSet<String> {
+    schema["required"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str())
+                .filter(|k| *k != "kind")
+                .map(String::from)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A scalar default (objects, such as a default nominal law or the default
+/// settings, are documented in prose and by their own schema).
+fn scalar_default(prop: &Value) -> Option<Value> {
+    let d = prop.get("default")?;
+    (!d.is_object() && !d.is_array()).then(|| d.clone())
+}
+
+fn same(a: &Value, b: &Value) -> bool {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Compares one spec schema with the schema derived from the type.
+fn compare(name: &str, spec: &Value, derived: &Value, problems: &mut Vec<String>) {
+    let (sp, dp) = (props(spec), props(derived));
+    if sp != dp {
+        problems.push(format!(
+            "{name}: properties {sp:?} in the spec, {dp:?} in the type"
+        ));
+    }
+    let (sr, dr) = (required(spec), required(derived));
+    if sr != dr {
+        problems.push(format!(
+            "{name}: required {sr:?} in the spec, {dr:?} in the type"
+        ));
+    }
+    for p in sp.intersection(&dp) {
+        let s = scalar_default(&spec["properties"][p]);
+        let d = scalar_default(&derived["properties"][p]);
+        match (&s, &d) {
+            (Some(a), Some(b)) if same(a, b) => {}
+            (None, None) => {}
+            _ => problems.push(format!(
+                "{name}.{p}: default {s:?} in the spec, {d:?} in the type"
+            )),
+        }
+    }
+}
+
+fn derived<T: JsonSchema>() -> Value {
+    SchemaGenerator::default()
+        .into_root_schema_for::<T>()
+        .to_value()
+}
+
+#[test]
+fn law_schemas_match_the_law_types() {
+    let spec = spec();
+    let mut generator = SchemaGenerator::default();
+    let mut problems = Vec::new();
+    let schemas = Law::schemas(&mut generator);
+    let defs = generator.definitions().clone();
+    for (kind, schema) in schemas {
+        // A law's schema is a $ref into the generator's definitions.
+        let mut derived = schema.to_value();
+        if let Some(r) = derived.get("$ref").and_then(|r| r.as_str()) {
+            let key = r.rsplit('/').next().unwrap();
+            derived = defs[key].clone();
+        }
+        let name = spec_name(kind);
+        let documented = spec_schema(&spec, &name);
+        let kinds = &documented["properties"]["kind"];
+        let listed = kinds["const"].as_str() == Some(kind)
+            || kinds["enum"]
+                .as_array()
+                .is_some_and(|a| a.iter().any(|k| k == kind));
+        if !listed {
+            problems.push(format!("{name} does not list kind {kind}"));
+        }
+        compare(
+            &format!("{name} ({kind})"),
+            documented,
+            &derived,
+            &mut problems,
+        );
+    }
+    assert!(
+        problems.is_empty(),
+        "openapi.yaml drifted from the law types:\n{}",
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn every_law_kind_is_offered_by_name_and_by_object() {
+    let spec = spec();
+    let names: BTreeSet<&str> = spec_schema(&spec, "LawSpec")["oneOf"][0]["enum"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|v| v.as_str())
+        .collect();
+    let kinds: BTreeSet<&str> = connctl::control::KINDS
+        .iter()
+        .copied()
+        .filter(|&k| k != "sum")
+        .collect();
+    assert_eq!(names, kinds, "LawSpec's bare names");
+    let objects: BTreeSet<String> = spec_schema(&spec, "Law")["oneOf"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|v| {
+            v["$ref"]
+                .as_str()
+                .map(|r| r.rsplit('/').next().unwrap().to_string())
+        })
+        .collect();
+    for kind in connctl::control::KINDS {
+        assert!(
+            objects.contains(&spec_name(kind)),
+            "Law.oneOf lacks {}",
+            spec_name(kind)
+        );
+    }
+}
+
+#[test]
+fn shared_parameter_schemas_match_their_types() {
+    let spec = spec();
+    let mut problems = Vec::new();
+    for (name, derived) in [
+        ("Filter", derived::<Filter>()),
+        ("SolverSettings", derived::<Settings>()),
+        ("Workspace", derived::<Workspace>()),
+        ("StepObstacle", derived::<Obstacle>()),
+    ] {
+        compare(name, spec_schema(&spec, name), &derived, &mut problems);
+    }
+    assert!(
+        problems.is_empty(),
+        "openapi.yaml drifted from the types:\n{}",
+        problems.join("\n")
+    );
+}
