@@ -32,10 +32,10 @@ run: build
 
 lint:
 	cargo fmt --all -- --check
-	cargo clippy --release --locked --all-targets -- -D warnings
+	cargo clippy --release --locked --all-targets --features workloads -- -D warnings
 
 unit:
-	cargo test --release --locked
+	cargo test --release --locked --features workloads
 
 contract: venv
 	bash api/check-openapi.sh
@@ -54,7 +54,7 @@ test: setup lint unit contract client schemathesis
 # (installs the peers in benches/peers/.venv and `hey` from Debian).
 bench: system-deps
 	@bash scripts/system-deps.sh hey curl
-	cargo bench --locked
+	cargo bench --locked --features workloads
 	bash scripts/benchmarks.sh
 
 # cargo-fuzz on every endpoint's request path (stable toolchain, no

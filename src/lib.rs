@@ -14,7 +14,8 @@
 //! - [`sim`]: RK4 and Dormand-Prince simulation of a team under a law;
 //! - [`scenario`]: scenarios, runs and the comparison metrics;
 //! - [`plot`]: SVG figures of runs (plotters);
-//! - [`workloads`]: seeded benchmark instances shared with the peer comparison.
+//! - `workloads` (feature `workloads`): seeded benchmark instances shared
+//!   with the peer comparison, outside the library's API.
 //!
 //! Service:
 //! - [`config`]: limits and budgets with documented defaults;
@@ -42,4 +43,5 @@ pub mod sim;
 pub mod spectral;
 pub mod strict;
 pub mod validate;
+#[cfg(any(test, feature = "workloads"))]
 pub mod workloads;

@@ -1,11 +1,9 @@
 //! `/v1/simulate` and `/v1/compare` over HTTP: shapes, plots, time budgets
 //! and errors.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
-use common::{assert_valid, Server};
+use crate::common::{assert_valid, Server};
 use serde_json::{json, Value};
 
 fn scenario(name: &str) -> Value {

@@ -1,10 +1,8 @@
 //! Operational endpoints, metrics, and graceful shutdown.
 
-mod common;
-
 use std::time::Duration;
 
-use common::{assert_valid, Server};
+use crate::common::{assert_valid, Server};
 use connctl::config::Config;
 use serde_json::json;
 

@@ -1,8 +1,6 @@
 //! The graph endpoints over a real socket, every response checked against openapi.yaml.
 
-mod common;
-
-use common::{assert_close, assert_valid, Server};
+use crate::common::{assert_close, assert_valid, Server};
 use serde_json::{json, Value};
 
 const FIG1: &str = r#"{"n": 5, "edges": [[0, 1], [1, 2], [2, 3], [1, 3], [3, 4], [0, 4]]}"#;

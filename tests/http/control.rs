@@ -1,9 +1,7 @@
 //! `POST /v1/control/step` over HTTP: state round trips, events, and the
 //! errors a simulator can provoke.
 
-mod common;
-
-use common::{assert_valid, Server};
+use crate::common::{assert_valid, Server};
 use serde_json::{json, Value};
 
 const STEP: &str = "/v1/control/step";
@@ -235,7 +233,7 @@ async fn the_sdp_law_is_bounded_by_the_sdp_size_limit() {
 async fn a_distance_formation_on_a_flexible_graph_says_which_edge_to_add() {
     let s = Server::start().await;
     let body: Value = serde_json::from_str(include_str!(
-        "../api/examples/step_formation_distance.request.json"
+        "../../api/examples/step_formation_distance.request.json"
     ))
     .unwrap();
     let r = s.post(STEP, &body).await;

@@ -1,10 +1,8 @@
 //! Wrong shapes and bad values are rejected: every error class, as problem+json naming the field.
 
-mod common;
-
 use std::time::Duration;
 
-use common::Server;
+use crate::common::Server;
 use connctl::config::Config;
 use serde_json::json;
 
@@ -216,7 +214,7 @@ async fn exceeding_the_time_budget_is_504() {
     s.post(SPECTRUM, &body).await.assert_problem(504);
 }
 
-async fn futures_join(s: &Server, body: &serde_json::Value, k: usize) -> Vec<common::Reply> {
+async fn futures_join(s: &Server, body: &serde_json::Value, k: usize) -> Vec<crate::common::Reply> {
     let mut set = tokio::task::JoinSet::new();
     for _ in 0..k {
         let (client, url, body) = (s.client.clone(), s.url(SPECTRUM), body.to_string());
@@ -228,7 +226,7 @@ async fn futures_join(s: &Server, body: &serde_json::Value, k: usize) -> Vec<com
                 .send()
                 .await
                 .unwrap();
-            common::Reply::read_pub(res).await
+            crate::common::Reply::read_pub(res).await
         });
     }
     let mut out = Vec::new();

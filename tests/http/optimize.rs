@@ -1,8 +1,6 @@
 //! The convex-program endpoints over a real socket, validated against openapi.yaml.
 
-mod common;
-
-use common::{assert_valid, Server};
+use crate::common::{assert_valid, Server};
 use serde_json::json;
 
 #[tokio::test]

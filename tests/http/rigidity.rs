@@ -1,8 +1,6 @@
 //! `POST /v1/graph/rigidity` over a real socket, and its rejections.
 
-mod common;
-
-use common::{assert_valid, Server};
+use crate::common::{assert_valid, Server};
 use serde_json::json;
 
 const PATH: &str = "/v1/graph/rigidity";

@@ -1,0 +1,14 @@
+//! Every HTTP test in one binary (one build and link instead of seven),
+//! sharing one support module: a real server on a loopback port, a client,
+//! and validation of every response against `openapi.yaml`.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod control;
+mod errors;
+mod graph;
+mod ops;
+mod optimize;
+mod rigidity;
+mod simulate;
