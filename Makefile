@@ -6,11 +6,12 @@ SHELL := /bin/bash
 SYSTEM_PACKAGES := libopenblas-dev pkg-config
 VENV := .venv
 # Python tools the tests use: the OpenAPI validator, the example simulator
-# client's requests + numpy, and schemathesis for contract fuzzing.
-PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5
+# client's requests + numpy, schemathesis for contract fuzzing, and
+# openapi-python-client (a third-party generator the spec must satisfy).
+PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client schemathesis bench fuzz clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis bench fuzz clean
 
 setup: system-deps venv
 
@@ -44,11 +45,16 @@ contract: venv
 client: build venv
 	bash scripts/run-client.sh
 
+# A client generated from openapi.yaml by a third-party generator (no
+# warnings allowed), calling every endpoint against a server on loopback.
+generated-client: build venv
+	bash api/generated-client/run.sh
+
 # Contract fuzzing of the running server against openapi.yaml.
 schemathesis: build venv
 	bash api/schemathesis.sh
 
-test: setup lint unit contract client schemathesis
+test: setup lint unit contract client generated-client schemathesis
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

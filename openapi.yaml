@@ -472,7 +472,7 @@ paths:
           description: The OpenAPI document.
           content:
             application/yaml:
-              schema: {type: object, description: 'This document, as YAML.'}
+              schema: {type: string, description: 'This document, as YAML.'}
 components:
   responses:
     MalformedJson:
