@@ -472,7 +472,7 @@ paths:
           description: The OpenAPI document.
           content:
             application/yaml:
-              schema: {type: string, description: 'This document, as YAML.'}
+              schema: {description: 'This document, as YAML (text; any YAML value when parsed).'}
 components:
   responses:
     MalformedJson:
@@ -598,40 +598,40 @@ components:
           items: {$ref: '#/components/schemas/Point'}
           description: n x d, all rows the same length d in 1..3.
         radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-        weight: {type: string, enum: [constant, smooth], default: constant}
+        weight: {type: [string, 'null'], enum: [constant, smooth, null], default: constant}
       additionalProperties: false
     LaplacianRequest:
       type: object
       description: 'A graph: `n` and `edges` (optional `weights`, `directed`), or `proximity`.'
       properties:
-        n: {type: integer, minimum: 1, description: Node count.}
+        n: {type: [integer, 'null'], minimum: 1, description: Node count.}
         edges:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Edge'}
           description: No self loops or duplicates ([i, j] and [j, i] are the same undirected edge).
         weights:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Weight'}
           description: Parallel to `edges`; default all 1.
-        directed: {type: boolean, default: false}
-        proximity: {$ref: '#/components/schemas/Proximity'}
+        directed: {type: [boolean, 'null'], default: false}
+        proximity: {oneOf: [{$ref: '#/components/schemas/Proximity'}, {type: 'null'}]}
       additionalProperties: false
     SpectrumRequest:
       type: object
       description: 'The graph (as in LaplacianRequest) plus spectrum options.'
       properties:
-        n: {type: integer, minimum: 1}
+        n: {type: [integer, 'null'], minimum: 1}
         edges:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Edge'}
         weights:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Weight'}
-        directed: {type: boolean, default: false}
-        proximity: {$ref: '#/components/schemas/Proximity'}
-        eigenvectors: {type: boolean, default: false, description: Return eigenvectors (dense method only).}
-        method: {type: string, enum: [dense, sparse, auto], default: auto}
-        gradient: {type: boolean, default: false, description: 'Return d lambda_2 / d w (and d lambda_2 / d x for proximity graphs); undirected only.'}
+        directed: {type: [boolean, 'null'], default: false}
+        proximity: {oneOf: [{$ref: '#/components/schemas/Proximity'}, {type: 'null'}]}
+        eigenvectors: {type: [boolean, 'null'], default: false, description: Return eigenvectors (dense method only).}
+        method: {type: [string, 'null'], enum: [dense, sparse, auto, null], default: auto}
+        gradient: {type: [boolean, 'null'], default: false, description: 'Return d lambda_2 / d w (and d lambda_2 / d x for proximity graphs); undirected only.'}
       additionalProperties: false
     Matrix:
       type: array
@@ -739,18 +739,18 @@ components:
       properties:
         n: {type: integer, minimum: 1}
         edges:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Edge'}
-        dim: {type: integer, enum: [2, 3], default: 2}
+        dim: {type: [integer, 'null'], enum: [2, 3, null], default: 2}
         positions:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Point'}
           description: n x dim; endpoints of an edge must not coincide. At most 1000 nodes.
         candidate_edges:
-          type: array
+          type: [array, 'null']
           items: {$ref: '#/components/schemas/Edge'}
           description: Only these pairs may be suggested (default every non-edge; required above 2000 nodes unless positions and max_length are given).
-        max_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: 'Only pairs at most this far apart (needs positions).'}
+        max_length: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, description: 'Only pairs at most this far apart (needs positions).'}
       additionalProperties: false
     RigidityResponse:
       type: object
@@ -797,10 +797,10 @@ components:
       type: object
       description: clarabel settings; absent fields keep the defaults.
       properties:
-        eps_abs: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-8, description: Absolute duality-gap tolerance.}
-        eps_rel: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-8, description: Relative gap and feasibility tolerance.}
-        max_iter: {type: integer, minimum: 1, default: 200}
-        time_limit_ms: {type: integer, minimum: 0, description: Also capped by the request's time budget.}
+        eps_abs: {type: [number, 'null'], exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-8, description: Absolute duality-gap tolerance.}
+        eps_rel: {type: [number, 'null'], exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-8, description: Relative gap and feasibility tolerance.}
+        max_iter: {type: [integer, 'null'], minimum: 1, default: 200}
+        time_limit_ms: {type: [integer, 'null'], minimum: 0, description: Also capped by the request's time budget.}
       additionalProperties: false
     Vec2Out:
       type: array
@@ -822,11 +822,11 @@ components:
       properties:
         positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
         nominal: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 desired velocities (m/s).}
-        safety_distance: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.15, description: Centre-to-centre D_s (m).}
-        gamma: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 100}
-        barrier: {type: string, enum: [linear, cubic], default: cubic}
+        safety_distance: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.15, description: Centre-to-centre D_s (m).}
+        gamma: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 100}
+        barrier: {type: [string, 'null'], enum: [linear, cubic, null], default: cubic}
         obstacles:
-          type: array
+          type: [array, 'null']
           items:
             type: object
             required: [center, radius]
@@ -913,7 +913,7 @@ components:
       required: [kind]
       properties:
         kind: {type: string, enum: [consensus, cyclic_pursuit, formation_displacement, formation_distance]}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 1, description: 'k (1/s; 1/(s m^2) for formation_distance).'}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 1, description: 'k (1/s; 1/(s m^2) for formation_distance).'}
       additionalProperties: false
     GoalLaw:
       type: object
@@ -921,10 +921,10 @@ components:
       required: [kind]
       properties:
         kind: {const: goal}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 1}
-        mode: {type: string, enum: [all, leader, centroid, reach], default: all}
-        leader: {type: integer, minimum: 0, default: 0}
-        distance: {$ref: '#/components/schemas/PositiveNumber'}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 1}
+        mode: {type: [string, 'null'], enum: [all, leader, centroid, reach, null], default: all}
+        leader: {type: [integer, 'null'], minimum: 0, default: 0}
+        distance: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
       additionalProperties: false
     ObstacleRepulsionLaw:
       type: object
@@ -932,9 +932,9 @@ components:
       required: [kind]
       properties:
         kind: {const: obstacle_repulsion}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 1}
-        influence: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.5}
-        falloff: {type: string, enum: [inverse, inverse_square], default: inverse}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 1}
+        influence: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.5}
+        falloff: {type: [string, 'null'], enum: [inverse, inverse_square, null], default: inverse}
       additionalProperties: false
     TangentConeLaw:
       type: object
@@ -942,22 +942,22 @@ components:
       required: [kind]
       properties:
         kind: {const: tangent_cone}
-        nominal: {allOf: [{$ref: '#/components/schemas/LawSpec'}], description: 'Default: the all-agents goal.'}
-        band: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.2}
+        nominal: {anyOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}], description: 'Default: the all-agents goal.'}
+        band: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.2}
       additionalProperties: false
     Filter:
       type: object
       description: Safe-velocity QP parameters (see /v1/control/safe-velocity); `u_max` and `obstacles` come from the request.
       properties:
-        safety_distance: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.15}
-        gamma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 100}
-        barrier: {type: string, enum: [linear, cubic], default: cubic}
-        speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
-        workspace: {$ref: '#/components/schemas/Workspace'}
-        min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, description: lambda_2 barrier threshold on the smooth proximity graph.}
-        range: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: 'R (m); default the graph''s communication_radius.'}
-        keep_graph_edges: {type: boolean, default: false, description: Keep every graph edge within the range (edge-keeping barriers).}
-        settings: {$ref: '#/components/schemas/SolverSettings'}
+        safety_distance: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.15}
+        gamma: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 100}
+        barrier: {type: [string, 'null'], enum: [linear, cubic, null], default: cubic}
+        speed_norm: {type: [string, 'null'], enum: [euclidean, box, null], default: euclidean}
+        workspace: {oneOf: [{$ref: '#/components/schemas/Workspace'}, {type: 'null'}]}
+        min_lambda2: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, description: lambda_2 barrier threshold on the smooth proximity graph.}
+        range: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], description: 'R (m); default the graph''s communication_radius.'}
+        keep_graph_edges: {type: [boolean, 'null'], default: false, description: Keep every graph edge within the range (edge-keeping barriers).}
+        settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2BarrierLaw:
       type: object
@@ -965,16 +965,16 @@ components:
       required: [kind]
       properties:
         kind: {const: lambda2_barrier}
-        nominal: {$ref: '#/components/schemas/LawSpec'}
-        safety_distance: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.15}
-        gamma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 5}
-        barrier: {type: string, enum: [linear, cubic], default: linear}
-        speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
-        workspace: {$ref: '#/components/schemas/Workspace'}
-        min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, default: 0.05}
-        range: {$ref: '#/components/schemas/PositiveNumber'}
-        keep_graph_edges: {type: boolean, default: false}
-        settings: {$ref: '#/components/schemas/SolverSettings'}
+        nominal: {oneOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}]}
+        safety_distance: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.15}
+        gamma: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 5}
+        barrier: {type: [string, 'null'], enum: [linear, cubic, null], default: linear}
+        speed_norm: {type: [string, 'null'], enum: [euclidean, box, null], default: euclidean}
+        workspace: {oneOf: [{$ref: '#/components/schemas/Workspace'}, {type: 'null'}]}
+        min_lambda2: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, default: 0.05}
+        range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        keep_graph_edges: {type: [boolean, 'null'], default: false}
+        settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2MaxLaw:
       type: object
@@ -982,11 +982,11 @@ components:
       required: [kind]
       properties:
         kind: {const: lambda2_max}
-        range: {$ref: '#/components/schemas/PositiveNumber'}
-        trust_region: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.05}
-        min_separation: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.15}
-        tau: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.5}
-        settings: {$ref: '#/components/schemas/SolverSettings'}
+        range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        trust_region: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.05}
+        min_separation: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.15}
+        tau: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.5}
+        settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2AscentLaw:
       type: object
@@ -994,17 +994,17 @@ components:
       required: [kind]
       properties:
         kind: {const: lambda2_ascent}
-        range: {$ref: '#/components/schemas/PositiveNumber'}
-        sigma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: 'Default range / 3.'}
-        epsilon: {type: number, minimum: 0, maximum: 1.0e+9, default: 0.1}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 0.1}
-        k1: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 10}
-        k2: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 1}
-        k3: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 20}
-        gamma: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 25}
-        kp: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 50}
-        ki: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 200}
-        nominal: {$ref: '#/components/schemas/LawSpec'}
+        range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        sigma: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], description: 'Default range / 3.'}
+        epsilon: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, default: 0.1}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 0.1}
+        k1: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 10}
+        k2: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 1}
+        k3: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 20}
+        gamma: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 25}
+        kp: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 50}
+        ki: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 200}
+        nominal: {oneOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}]}
       additionalProperties: false
     EdgeTensionLaw:
       type: object
@@ -1012,10 +1012,10 @@ components:
       required: [kind]
       properties:
         kind: {const: edge_tension}
-        delta: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 1}
-        epsilon: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.1}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 1}
-        formation: {type: boolean, default: false}
+        delta: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 1}
+        epsilon: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.1}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 1}
+        formation: {type: [boolean, 'null'], default: false}
       additionalProperties: false
     ConnectivityPotentialLaw:
       type: object
@@ -1023,10 +1023,10 @@ components:
       required: [kind]
       properties:
         kind: {const: connectivity_potential}
-        variant: {type: string, enum: [determinant, lambda2], default: determinant}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 0.1}
-        range: {$ref: '#/components/schemas/PositiveNumber'}
-        nominal: {$ref: '#/components/schemas/LawSpec'}
+        variant: {type: [string, 'null'], enum: [determinant, lambda2, null], default: determinant}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 0.1}
+        range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        nominal: {oneOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}]}
       additionalProperties: false
     HybridLinksLaw:
       type: object
@@ -1034,10 +1034,10 @@ components:
       required: [kind]
       properties:
         kind: {const: hybrid_links}
-        range: {$ref: '#/components/schemas/PositiveNumber'}
-        add_radius: {$ref: '#/components/schemas/PositiveNumber'}
-        gain: {allOf: [{$ref: '#/components/schemas/NonNegativeNumber'}], default: 1}
-        nominal: {$ref: '#/components/schemas/LawSpec'}
+        range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        add_radius: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        gain: {anyOf: [{$ref: '#/components/schemas/NonNegativeNumber'}, {type: 'null'}], default: 1}
+        nominal: {oneOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}]}
       additionalProperties: false
     SumLaw:
       type: object
@@ -1051,10 +1051,10 @@ components:
       type: object
       description: 'Explicit `edges` (optional `weights`, `directed`), or the disk graph of `communication_radius` (m). Absent: the complete graph.'
       properties:
-        edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
-        weights: {type: array, items: {$ref: '#/components/schemas/Weight'}}
-        directed: {type: boolean, default: false}
-        communication_radius: {$ref: '#/components/schemas/PositiveNumber'}
+        edges: {type: [array, 'null'], items: {$ref: '#/components/schemas/Edge'}}
+        weights: {type: [array, 'null'], items: {$ref: '#/components/schemas/Weight'}}
+        directed: {type: [boolean, 'null'], default: false}
+        communication_radius: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
       additionalProperties: false
     StepObstacle:
       type: object
@@ -1068,9 +1068,9 @@ components:
       description: Opaque to clients; send it back exactly as received.
       required: [digest]
       properties:
-        links: {type: array, items: {$ref: '#/components/schemas/Edge'}}
+        links: {type: [array, 'null'], items: {$ref: '#/components/schemas/Edge'}}
         estimator:
-          type: object
+          type: [object, 'null']
           required: [y, z1, w1, z2, w2]
           properties:
             y: {type: array, items: {type: number}}
@@ -1087,14 +1087,14 @@ components:
       properties:
         positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
         law: {$ref: '#/components/schemas/LawSpec'}
-        goal: {$ref: '#/components/schemas/Vec2'}
-        formation: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: 'Target shape, one point per agent.'}
-        obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}}
-        graph: {$ref: '#/components/schemas/GraphRule'}
-        u_max: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: Speed limit (m/s) every law's output is scaled into.}
-        filter: {$ref: '#/components/schemas/Filter'}
-        state: {$ref: '#/components/schemas/LawState'}
-        dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 0.05, description: Time until the next step (s); the estimator advances by it.}
+        goal: {oneOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}]}
+        formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Target shape, one point per agent.'}
+        obstacles: {type: [array, 'null'], items: {$ref: '#/components/schemas/StepObstacle'}}
+        graph: {oneOf: [{$ref: '#/components/schemas/GraphRule'}, {type: 'null'}]}
+        u_max: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], description: Speed limit (m/s) every law's output is scaled into.}
+        filter: {oneOf: [{$ref: '#/components/schemas/Filter'}, {type: 'null'}]}
+        state: {oneOf: [{$ref: '#/components/schemas/LawState'}, {type: 'null'}]}
+        dt: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+6, default: 0.05, description: Time until the next step (s); the estimator advances by it.}
       additionalProperties: false
     StepEvent:
       type: object
@@ -1168,15 +1168,15 @@ components:
             n: {type: integer, minimum: 1}
             min: {$ref: '#/components/schemas/Vec2'}
             max: {$ref: '#/components/schemas/Vec2'}
-            seed: {type: integer, minimum: 0, default: 0}
-            min_separation: {type: number, minimum: 0, maximum: 1.0e+9, default: 0}
+            seed: {type: [integer, 'null'], minimum: 0, default: 0}
+            min_separation: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, default: 0}
           additionalProperties: false
         - type: object
           description: Four agents on the corners of a square, counter-clockwise from the lower left.
           required: [kind, side]
           properties:
             kind: {const: square}
-            center: {allOf: [{$ref: '#/components/schemas/Vec2'}], default: [0, 0]}
+            center: {anyOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}], default: [0, 0]}
             side: {$ref: '#/components/schemas/PositiveNumber'}
           additionalProperties: false
         - type: object
@@ -1193,31 +1193,31 @@ components:
       description: A team, its world and a law; the files in examples/scenarios/ follow this schema.
       required: [initial, horizon]
       properties:
-        name: {type: string}
-        description: {type: string}
+        name: {type: [string, 'null']}
+        description: {type: [string, 'null']}
         initial: {$ref: '#/components/schemas/Initial'}
-        goal: {$ref: '#/components/schemas/Vec2'}
-        formation: {type: array, items: {$ref: '#/components/schemas/Vec2'}}
-        obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}}
-        graph: {$ref: '#/components/schemas/GraphRule'}
-        u_max: {$ref: '#/components/schemas/PositiveNumber'}
-        law: {allOf: [{$ref: '#/components/schemas/LawSpec'}], description: 'Default: consensus.'}
-        filter: {$ref: '#/components/schemas/Filter'}
+        goal: {oneOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}]}
+        formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}}
+        obstacles: {type: [array, 'null'], items: {$ref: '#/components/schemas/StepObstacle'}}
+        graph: {oneOf: [{$ref: '#/components/schemas/GraphRule'}, {type: 'null'}]}
+        u_max: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
+        law: {anyOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}], description: 'Default: consensus.'}
+        filter: {oneOf: [{$ref: '#/components/schemas/Filter'}, {type: 'null'}]}
         horizon: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], description: Simulated time (s).}
-        dt: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.05, description: Control period (s).}
-        integrator: {type: string, enum: [rk4, dormand_prince], default: rk4}
-        substeps: {type: integer, minimum: 1, maximum: 1000, default: 1, description: RK4 steps per period (more are added when the estimator needs them).}
-        safety_distance: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.1, description: Centre distance counted as a collision (m).}
-        goal_tolerance: {allOf: [{$ref: '#/components/schemas/PositiveNumber'}], default: 0.05, description: Centroid distance counted as at the goal (m).}
+        dt: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.05, description: Control period (s).}
+        integrator: {type: [string, 'null'], enum: [rk4, dormand_prince, null], default: rk4}
+        substeps: {type: [integer, 'null'], minimum: 1, maximum: 1000, default: 1, description: RK4 steps per period (more are added when the estimator needs them).}
+        safety_distance: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.1, description: Centre distance counted as a collision (m).}
+        goal_tolerance: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], default: 0.05, description: Centroid distance counted as at the goal (m).}
       additionalProperties: false
     SimulateRequest:
       type: object
       required: [scenario]
       properties:
         scenario: {$ref: '#/components/schemas/Scenario'}
-        law: {allOf: [{$ref: '#/components/schemas/LawSpec'}], description: Overrides the scenario's law.}
-        sample_every: {type: integer, minimum: 1}
-        plot: {type: boolean, default: false}
+        law: {anyOf: [{$ref: '#/components/schemas/LawSpec'}, {type: 'null'}], description: Overrides the scenario's law.}
+        sample_every: {type: [integer, 'null'], minimum: 1}
+        plot: {type: [boolean, 'null'], default: false}
       additionalProperties: false
     Metrics:
       type: object
@@ -1303,8 +1303,8 @@ components:
       properties:
         scenario: {$ref: '#/components/schemas/Scenario'}
         laws: {type: array, minItems: 1, maxItems: 16, items: {$ref: '#/components/schemas/LawSpec'}}
-        plot: {type: boolean, default: false}
-        sample_every: {type: integer, minimum: 1}
+        plot: {type: [boolean, 'null'], default: false}
+        sample_every: {type: [integer, 'null'], minimum: 1}
       additionalProperties: false
     CompareResponse:
       type: object
@@ -1327,15 +1327,15 @@ components:
       properties:
         n: {type: integer, minimum: 2}
         edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Candidate edges; they must connect the graph.}
-        budget: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 1}
-        costs: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
-        max_weight: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+        budget: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1}
+        costs: {type: [array, 'null'], items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
+        max_weight: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
         method:
-          type: string
+          type: [string, 'null']
           enum: [interior_point, dual_embedding, supergradient, auto]
           default: auto
           description: '`auto`: interior point up to 300 nodes, the dual embedding (certified bracket, stops at 1e-3 relative gap) above. `supergradient`: projected supergradient ascent with the same bracket, a baseline.'
-        settings: {$ref: '#/components/schemas/SolverSettings'}
+        settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     EdgeWeightsResponse:
       type: object
@@ -1359,10 +1359,10 @@ components:
       properties:
         n: {type: integer, minimum: 2}
         edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
-        weights: {type: array, items: {$ref: '#/components/schemas/Weight'}}
+        weights: {type: [array, 'null'], items: {$ref: '#/components/schemas/Weight'}}
         candidate_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Distinct non-edges.}
         k: {type: integer, minimum: 1}
-        settings: {$ref: '#/components/schemas/SolverSettings'}
+        settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     EdgeChoice:
       type: object
