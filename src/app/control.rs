@@ -134,30 +134,6 @@ pub struct StateWire {
     pub digest: String,
 }
 
-fn digest(links: Option<&[[usize; 2]]>, est: Option<&EstimatorState>) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    if let Some(l) = links {
-        eat(b"links");
-        for &[i, j] in l {
-            eat(&(i as u64).to_le_bytes());
-            eat(&(j as u64).to_le_bytes());
-        }
-    }
-    if let Some(e) = est {
-        eat(b"estimator");
-        for v in e.to_vec() {
-            eat(&v.to_bits().to_le_bytes());
-        }
-    }
-    format!("{h:016x}")
-}
-
 impl StateWire {
     pub fn from_state(s: &LawState) -> Self {
         Self {
@@ -169,7 +145,7 @@ impl StateWire {
                 z2: e.z2.clone(),
                 w2: e.w2.clone(),
             }),
-            digest: digest(s.links.as_deref(), s.estimator.as_ref()),
+            digest: s.digest(),
         }
     }
 
@@ -187,16 +163,17 @@ impl StateWire {
                 check_finite(errs, || format!("/state/estimator/{k}"), *v, 1e12);
             }
         }
-        if digest(self.links.as_deref(), estimator.as_ref()) != self.digest {
+        let state = LawState {
+            links: self.links,
+            estimator,
+        };
+        if state.digest() != self.digest {
             errs.push(
                 "/state/digest",
                 "does not match the state: send the state back exactly as the server returned it",
             );
         }
-        LawState {
-            links: self.links,
-            estimator,
-        }
+        state
     }
 }
 

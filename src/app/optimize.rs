@@ -235,17 +235,7 @@ pub struct EdgeWeightsRequest {
     pub settings: Settings,
 }
 
-/// `auto`: the interior-point SDP up to `sdp_max_nodes`, the dual
-/// embedding above.
-#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum EdgeWeightMethod {
-    InteriorPoint,
-    DualEmbedding,
-    Supergradient,
-    #[default]
-    Auto,
-}
+pub use crate::optimize::weights_method::Method as EdgeWeightMethod;
 
 fn one() -> f64 {
     1.0
@@ -274,11 +264,7 @@ pub fn edge_weights_response(
     deadline: &Deadline,
 ) -> Result<EdgeWeightsResponse, ServiceError> {
     let mut errs = Invalids::default();
-    let method = match req.method {
-        EdgeWeightMethod::Auto if req.n <= config.sdp_max_nodes => EdgeWeightMethod::InteriorPoint,
-        EdgeWeightMethod::Auto => EdgeWeightMethod::DualEmbedding,
-        m => m,
-    };
+    let method = req.method.resolve(req.n, config.sdp_max_nodes);
     if method == EdgeWeightMethod::InteriorPoint && req.n > config.sdp_max_nodes {
         errs.push(
             "/method",
@@ -326,47 +312,20 @@ pub fn edge_weights_response(
         costs: req.costs,
         max_weight: req.max_weight,
     };
-    if method != EdgeWeightMethod::InteriorPoint {
-        let start = std::time::Instant::now();
-        let out = if method == EdgeWeightMethod::Supergradient {
-            crate::optimize::supergradient::solve(&p, &Default::default(), deadline)
-        } else {
-            crate::optimize::embedding::solve(&p, &Default::default(), deadline)
-        }
+    let out = crate::optimize::weights_method::solve(method, &p, &settings, deadline)
         .map_err(|e| spectral_error(config, e))?;
-        return Ok(EdgeWeightsResponse {
-            status: out.status.name(),
-            weights: Some(out.weights),
-            lambda2: Some(out.lower_bound),
-            lambda2_check: Some(out.lower_bound),
-            duality_gap: Some((out.upper_bound - out.lower_bound).max(0.0))
-                .filter(|x| x.is_finite()),
-            iterations: out.iterations as u32,
-            solve_time_ms: start.elapsed().as_secs_f64() * 1e3,
-            bandwidth: None,
-            lower_bound: Some(out.lower_bound),
-            upper_bound: Some(out.upper_bound).filter(|x| x.is_finite()),
-            method: if method == EdgeWeightMethod::Supergradient {
-                "supergradient"
-            } else {
-                "dual_embedding"
-            },
-        });
-    }
-    let out = ew::solve(&p, &settings, deadline);
-    let lambda2 = out.lambda2.filter(|x| x.is_finite());
     Ok(EdgeWeightsResponse {
-        status: out.info.status.name(),
+        status: out.status.name(),
         weights: out.weights,
-        lambda2,
-        lambda2_check: out.lambda2_check.filter(|x| x.is_finite()),
-        duality_gap: out.duality_gap.filter(|x| x.is_finite()),
-        iterations: out.info.iterations,
-        solve_time_ms: out.info.solve_time.as_secs_f64() * 1e3,
-        bandwidth: Some(out.bandwidth),
-        lower_bound: out.lambda2_check.filter(|x| x.is_finite()),
-        upper_bound: lambda2,
-        method: "interior_point",
+        lambda2: out.lambda2,
+        lambda2_check: out.lower_bound,
+        duality_gap: out.duality_gap,
+        iterations: out.iterations,
+        solve_time_ms: out.solve_time_ms,
+        bandwidth: out.bandwidth,
+        lower_bound: out.lower_bound,
+        upper_bound: out.upper_bound,
+        method: out.method.name(),
     })
 }
 

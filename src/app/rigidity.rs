@@ -6,7 +6,6 @@ use super::graph_input::{check_positions, edges_of, EdgeWire, MAX_COORD};
 use super::ServiceError;
 use crate::config::Config;
 use crate::deadline::Deadline;
-use crate::graph::builders::grid_pairs;
 use crate::rigidity::{self, augment};
 use crate::validate::{check_finite, Invalids};
 
@@ -63,8 +62,7 @@ pub struct RigidityResponse {
 /// it cubic on dense graphs, so the request deadline bounds it as well.
 pub const MAX_3D_NODES: usize = 5000;
 
-/// Above this many nodes, all non-edges are too many to rank as candidates.
-pub const MAX_ALL_PAIRS_NODES: usize = 2000;
+pub use crate::rigidity::augment::MAX_ALL_PAIRS_NODES;
 
 /// The rigidity endpoint without HTTP (also the CLI's `rigidity`).
 pub fn rigidity_response(
@@ -105,44 +103,15 @@ pub fn rigidity_response(
     }
     let report = rigidity::analyze_until(n, d, &edges, req.positions.as_deref(), deadline)
         .ok_or(ServiceError::Timeout(config.request_timeout))?;
-    let unsearched = |reason: Option<String>| {
-        let aug = augment::Augmentation {
-            added: Vec::new(),
-            complete: report.rigid,
-            rank_after: report.rank,
-            deficit: report.max_rank - report.rank,
-            candidates: 0,
-        };
-        (aug, reason)
+    let cand = augment::Candidates {
+        edges: candidates.as_deref(),
+        positions: req.positions.as_deref(),
+        max_length: req.max_length,
     };
-    let (aug, skipped) = if report.rigid {
-        unsearched(None)
-    } else {
-        // Within range, candidates come from the spatial grid instead of all pairs.
-        let ranged: Option<Vec<[usize; 2]>> = match (&candidates, &req.positions, req.max_length) {
-            (None, Some(p), Some(r)) => Some(
-                grid_pairs(p, r, config.graph.max_edges)?
-                    .into_iter()
-                    .map(|(i, j, _)| [i, j])
-                    .collect(),
-            ),
-            _ => None,
-        };
-        if candidates.is_none() && ranged.is_none() && n > MAX_ALL_PAIRS_NODES {
-            unsearched(Some(format!(
-                "a graph above {MAX_ALL_PAIRS_NODES} nodes has too many non-edges to rank: give `candidate_edges`, or `positions` with `max_length`"
-            )))
-        } else {
-            let cand = augment::Candidates {
-                edges: candidates.as_deref().or(ranged.as_deref()),
-                positions: req.positions.as_deref(),
-                max_length: req.max_length,
-            };
-            let aug = augment::augment_until(n, d, &edges, &cand, deadline)
-                .ok_or(ServiceError::Timeout(config.request_timeout))?;
-            (aug, None)
-        }
-    };
+    let plan = augment::Plan::new(report.rigid, n, cand, config.graph.max_edges)?;
+    let (aug, skipped) = plan
+        .run((n, d, &edges), &report, deadline)
+        .ok_or(ServiceError::Timeout(config.request_timeout))?;
     let at = report.at_positions.as_ref();
     Ok(RigidityResponse {
         n,

@@ -149,6 +149,36 @@ pub struct LawState {
     pub estimator: Option<estimator::EstimatorState>,
 }
 
+impl LawState {
+    /// FNV-1a 64 of the contents, as 16 hex digits: the state protocol's
+    /// check that a state comes back as it went out. It catches edits and
+    /// corruption; it is no security boundary (any replica must be able to
+    /// compute it, so it holds no secret).
+    pub fn digest(&self) -> String {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |bytes: &[u8]| {
+            for &b in bytes {
+                h ^= u64::from(b);
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+        };
+        if let Some(l) = &self.links {
+            eat(b"links");
+            for &[i, j] in l {
+                eat(&(i as u64).to_le_bytes());
+                eat(&(j as u64).to_le_bytes());
+            }
+        }
+        if let Some(e) = &self.estimator {
+            eat(b"estimator");
+            for v in e.to_vec() {
+                eat(&v.to_bits().to_le_bytes());
+            }
+        }
+        format!("{h:016x}")
+    }
+}
+
 /// What a hybrid or hysteresis law did to its links this step.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Event {

@@ -8,6 +8,7 @@
 //! - [`add_edges`]: choosing k edges to add (Ghosh & Boyd 2006): SDP
 //!   relaxation bound, its rounding, and the Fiedler-vector greedy;
 //! - [`laplacian_sdp`]: the banded PSD block both SDPs share;
+//! - [`weights_method`]: which edge-weight method runs, one certified answer;
 //! - [`csc`]: a small column-major builder for clarabel's sparse matrices.
 //!
 //! How a solve ended is data ([`SolveStatus`]), never an error: callers get
@@ -21,6 +22,7 @@ mod feasible;
 pub mod laplacian_sdp;
 pub mod safe_velocity;
 pub mod supergradient;
+pub mod weights_method;
 
 use std::time::Duration;
 

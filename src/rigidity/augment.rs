@@ -124,3 +124,80 @@ pub fn augment_until(
         candidates,
     })
 }
+
+/// Above this many nodes, all non-edges are too many to rank as candidates.
+pub const MAX_ALL_PAIRS_NODES: usize = 2000;
+
+/// The candidate strategy: which pairs to rank for a framework that is not
+/// rigid, or why none are searched (a reason every other answer can stand
+/// beside). `max_pairs` bounds the pairs a ranged search may build.
+pub enum Plan<'a> {
+    /// Already rigid: nothing to add.
+    Rigid,
+    /// Too many non-edges to rank; the reason says what to give instead.
+    Skip(String),
+    /// Rank these candidates.
+    Search(Candidates<'a>, Option<Vec<[usize; 2]>>),
+}
+
+impl<'a> Plan<'a> {
+    /// The plan for `n` nodes: the caller's candidates, else the pairs within
+    /// `max_length` of each other (a spatial grid, not all pairs), else every
+    /// non-edge when there are few enough nodes.
+    pub fn new(
+        rigid: bool,
+        n: usize,
+        cand: Candidates<'a>,
+        max_pairs: usize,
+    ) -> Result<Self, crate::validate::Invalids> {
+        if rigid {
+            return Ok(Self::Rigid);
+        }
+        let ranged = match (cand.edges, cand.positions, cand.max_length) {
+            (None, Some(p), Some(r)) => Some(
+                crate::graph::builders::grid_pairs(p, r, max_pairs)?
+                    .into_iter()
+                    .map(|(i, j, _)| [i, j])
+                    .collect::<Vec<_>>(),
+            ),
+            _ => None,
+        };
+        if cand.edges.is_none() && ranged.is_none() && n > MAX_ALL_PAIRS_NODES {
+            return Ok(Self::Skip(format!(
+                "a graph above {MAX_ALL_PAIRS_NODES} nodes has too many non-edges to rank: give `candidate_edges`, or `positions` with `max_length`"
+            )));
+        }
+        Ok(Self::Search(cand, ranged))
+    }
+
+    /// Runs the plan; `None` when the deadline passed. The reason is `Some`
+    /// when no search was made.
+    pub fn run(
+        self,
+        (n, d, edges): (usize, usize, &[[usize; 2]]),
+        report: &super::Report,
+        deadline: &Deadline,
+    ) -> Option<(Augmentation, Option<String>)> {
+        let unsearched = |reason| {
+            let aug = Augmentation {
+                added: Vec::new(),
+                complete: report.rigid,
+                rank_after: report.rank,
+                deficit: report.max_rank - report.rank,
+                candidates: 0,
+            };
+            Some((aug, reason))
+        };
+        match self {
+            Self::Rigid => unsearched(None),
+            Self::Skip(reason) => unsearched(Some(reason)),
+            Self::Search(cand, ranged) => {
+                let cand = Candidates {
+                    edges: cand.edges.or(ranged.as_deref()),
+                    ..cand
+                };
+                augment_until(n, d, edges, &cand, deadline).map(|a| (a, None))
+            }
+        }
+    }
+}
