@@ -151,7 +151,7 @@ fn simulate_runs(c: &mut Criterion) {
             &config,
             &sc,
             "/law",
-            connctl::control::laws::LawSpec::named(&kind).expect("a law"),
+            connctl::control::laws::LawSpec::named(kind).expect("a law"),
             &mut errs,
         )
         .unwrap();

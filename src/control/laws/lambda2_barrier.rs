@@ -139,7 +139,7 @@ impl Behaviour for Lambda2Barrier {
     }
 
     fn set_nominal(&mut self, nominal: Law) -> bool {
-        self.nominal = Box::new(nominal);
+        *self.nominal = nominal;
         true
     }
 

@@ -43,7 +43,7 @@ impl Behaviour for TangentCone {
     }
 
     fn set_nominal(&mut self, nominal: Law) -> bool {
-        self.nominal = Box::new(nominal);
+        *self.nominal = nominal;
         true
     }
 
