@@ -11,14 +11,17 @@ use std::time::{Duration, Instant};
 pub struct Deadline(Option<Instant>);
 
 impl Deadline {
+    /// No deadline.
     pub fn never() -> Self {
         Self(None)
     }
 
+    /// A deadline `budget` from now.
     pub fn after(budget: Duration) -> Self {
         Self(Instant::now().checked_add(budget))
     }
 
+    /// True once the deadline has passed.
     pub fn expired(&self) -> bool {
         self.0.is_some_and(|t| Instant::now() >= t)
     }

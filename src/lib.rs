@@ -27,6 +27,8 @@
 //! -> validated numerics input (`graph::Graph`) -> numerics on a blocking
 //! thread under the solve budget -> wire response (finite numbers only).
 
+#![warn(missing_docs)]
+
 pub mod api;
 pub mod app;
 pub mod cli;

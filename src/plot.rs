@@ -15,7 +15,9 @@ use crate::optimize::safe_velocity::Obstacle;
 
 /// One panel: a title and the sampled positions (steps x n).
 pub struct Panel<'a> {
+    /// The figure's title.
     pub title: &'a str,
+    /// Positions over time: samples x agents.
     pub positions: &'a [Vec<P2>],
 }
 

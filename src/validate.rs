@@ -17,6 +17,7 @@ pub struct Invalid {
 }
 
 impl Invalid {
+    /// A problem at `pointer`.
     pub fn new(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
         Self {
             pointer: pointer.into(),
@@ -34,20 +35,24 @@ pub struct Invalids(pub Vec<Invalid>);
 pub const MAX_REPORTED: usize = 20;
 
 impl Invalids {
+    /// A list with one problem.
     pub fn one(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
         Self(vec![Invalid::new(pointer, detail)])
     }
 
+    /// Adds a problem (up to [`MAX_REPORTED`]).
     pub fn push(&mut self, pointer: impl Into<String>, detail: impl Into<String>) {
         if self.0.len() < MAX_REPORTED {
             self.0.push(Invalid::new(pointer, detail));
         }
     }
 
+    /// True when nothing was found.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
 
+    /// True once [`MAX_REPORTED`] problems are listed.
     pub fn is_full(&self) -> bool {
         self.0.len() >= MAX_REPORTED
     }

@@ -12,6 +12,7 @@ use tokio::sync::Semaphore;
 use super::error::ApiError;
 use crate::deadline::Deadline;
 
+/// The global solve budget: how many solves run at once and how many may wait.
 #[derive(Debug)]
 pub struct SolveBudget {
     slots: Arc<Semaphore>,
@@ -29,6 +30,7 @@ impl Drop for Admitted<'_> {
 }
 
 impl SolveBudget {
+    /// A budget of `workers` concurrent solves and `max_pending` admitted requests.
     pub fn new(workers: usize, max_pending: usize) -> Self {
         Self {
             slots: Arc::new(Semaphore::new(workers)),

@@ -12,23 +12,31 @@ use serde::Serialize;
 
 use crate::validate::Invalids;
 
+/// The media type of every error body (RFC 9457).
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
 /// Everything that can go wrong in a request, one variant per status.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
+    /// 400: the body is not JSON.
     #[error("{0}")]
     MalformedJson(String),
+    /// 415: the body is not declared as JSON.
     #[error("expected Content-Type: application/json")]
     UnsupportedMediaType,
+    /// 408: the body did not arrive in time.
     #[error("the request body did not arrive within the body timeout")]
     BodyTimeout,
+    /// 422: values that break the contract, with pointers.
     #[error("{0}")]
     Invalid(Invalids),
+    /// 503: the solve budget is full (sent with Retry-After).
     #[error("the solve budget is full; retry shortly")]
     Overloaded,
+    /// 504: the time budget (ms) ran out.
     #[error("the request exceeded its time budget of {0} ms")]
     Timeout(u128),
+    /// 500: a bug.
     #[error("{0}")]
     Internal(String),
 }
@@ -52,10 +60,12 @@ impl From<crate::app::ServiceError> for ApiError {
 }
 
 impl ApiError {
+    /// A 422 for one value.
     pub fn invalid(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
         Self::Invalid(Invalids::one(pointer, detail))
     }
 
+    /// The HTTP status of the error.
     pub fn status(&self) -> StatusCode {
         match self {
             Self::MalformedJson(_) => StatusCode::BAD_REQUEST,
@@ -106,23 +116,31 @@ fn pointer_name(p: &str) -> &str {
 /// One entry of a problem's `errors` member.
 #[derive(Debug, Clone, Serialize)]
 pub struct FieldError {
+    /// RFC 6901 pointer to the value.
     pub pointer: String,
+    /// Why it is refused.
     pub detail: String,
 }
 
 /// An RFC 9457 problem document.
 #[derive(Debug, Clone, Serialize)]
 pub struct Problem {
+    /// A URI reference naming the kind of problem.
     #[serde(rename = "type")]
     pub type_: String,
+    /// The status's reason phrase.
     pub title: String,
+    /// The HTTP status.
     pub status: u16,
+    /// What went wrong, for a person.
     pub detail: String,
+    /// Every invalid value (422 only).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub errors: Vec<FieldError>,
 }
 
 impl Problem {
+    /// The problem document of a status.
     pub fn new(status: StatusCode, detail: String, errors: Vec<FieldError>) -> Self {
         let slug = match status.as_u16() {
             400 => "malformed-json",

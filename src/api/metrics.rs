@@ -13,22 +13,30 @@ use prometheus_client::registry::Registry;
 
 use super::AppState;
 
+/// Labels of the per-request counters.
 #[derive(Debug, Clone, Hash, PartialEq, Eq, EncodeLabelSet)]
 pub struct RouteLabels {
+    /// HTTP method.
     pub method: String,
+    /// Matched route (or `unmatched`).
     pub route: String,
+    /// Response status.
     pub status: u16,
 }
 
+/// Labels of the per-route latency histogram.
 #[derive(Debug, Clone, Hash, PartialEq, Eq, EncodeLabelSet)]
 pub struct RouteOnly {
+    /// Matched route (or `unmatched`).
     pub route: String,
 }
 
+/// The service's Prometheus metrics.
 pub struct Metrics {
     registry: Registry,
     requests: Family<RouteLabels, prometheus_client::metrics::counter::Counter>,
     latency: Family<RouteOnly, Histogram>,
+    /// Requests admitted to the solve budget and not yet answered.
     pub pending: Gauge<i64, std::sync::atomic::AtomicI64>,
 }
 
@@ -66,6 +74,7 @@ impl Default for Metrics {
 }
 
 impl Metrics {
+    /// The metrics in the Prometheus text format.
     pub fn render(&self) -> String {
         let mut out = String::new();
         prometheus_client::encoding::text::encode(&mut out, &self.registry)

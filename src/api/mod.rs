@@ -39,14 +39,18 @@ use crate::config::Config;
 /// Shared, cheaply cloned state of one server.
 #[derive(Clone)]
 pub struct AppState {
+    /// Limits and budgets in force.
     pub config: Arc<Config>,
+    /// The solve budget every use case runs under.
     pub budget: Arc<budget::SolveBudget>,
+    /// Prometheus instrumentation.
     pub metrics: Arc<metrics::Metrics>,
     /// False once shutdown has begun: `/readyz` answers 503.
     pub ready: Arc<AtomicBool>,
 }
 
 impl AppState {
+    /// A fresh server state for `config`.
     pub fn new(config: Config) -> Self {
         Self {
             budget: Arc::new(budget::SolveBudget::new(

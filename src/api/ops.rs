@@ -13,10 +13,12 @@ use super::AppState;
 /// The contract, compiled in so the served copy always matches the binary.
 pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
 
+/// `GET /healthz`: the process answers.
 pub async fn healthz() -> impl IntoResponse {
     Json(json!({"status": "ok"}))
 }
 
+/// `GET /readyz`: 200 while serving, 503 once draining.
 pub async fn readyz(State(state): State<AppState>) -> impl IntoResponse {
     if state.ready.load(Ordering::Acquire) {
         (StatusCode::OK, Json(json!({"status": "ready"}))).into_response()
@@ -25,6 +27,7 @@ pub async fn readyz(State(state): State<AppState>) -> impl IntoResponse {
     }
 }
 
+/// `GET /version`: name, version and the limits in force.
 pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
     let c = &state.config;
     Json(json!({
@@ -48,6 +51,7 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
     }))
 }
 
+/// `GET /metrics`: Prometheus text format.
 pub async fn metrics(State(state): State<AppState>) -> impl IntoResponse {
     (
         [(
@@ -58,6 +62,7 @@ pub async fn metrics(State(state): State<AppState>) -> impl IntoResponse {
     )
 }
 
+/// `GET /openapi.yaml`: the contract.
 pub async fn openapi() -> impl IntoResponse {
     ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI_YAML)
 }

@@ -22,20 +22,29 @@ use crate::validate::{points, MAX_COORD};
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraphRuleWire {
+    /// Explicit edges (directed [i, j]: i uses j).
     pub edges: Option<Vec<EdgeWire>>,
+    /// Edge weights, parallel to `edges` (default 1).
     pub weights: Option<Vec<f64>>,
+    /// Whether `edges` are directed.
     #[serde(default)]
     pub directed: bool,
+    /// The disk graph of this radius (m), rebuilt from positions.
     pub communication_radius: Option<f64>,
 }
 
 /// The scene fields shared by `/v1/control/step` and scenarios.
 #[derive(Debug, Clone, Default)]
 pub struct SceneWire {
+    /// The goal point.
     pub goal: Option<[f64; 2]>,
+    /// The target shape, one point per agent.
     pub formation: Option<Vec<[f64; 2]>>,
+    /// Obstacles (radius 0: points).
     pub obstacles: Vec<Obstacle>,
+    /// The graph the task laws use (absent: complete).
     pub graph: Option<GraphRuleWire>,
+    /// Speed limit (m/s).
     pub u_max: Option<f64>,
 }
 
@@ -114,10 +123,15 @@ impl SceneWire {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct EstimatorWire {
+    /// Fiedler-vector estimate.
     pub y: Vec<f64>,
+    /// PI estimate of Ave(y).
     pub z1: Vec<f64>,
+    /// Integral state of the Ave(y) consensus.
     pub w1: Vec<f64>,
+    /// PI estimate of Ave(y^2).
     pub z2: Vec<f64>,
+    /// Integral state of the Ave(y^2) consensus.
     pub w2: Vec<f64>,
 }
 
@@ -125,8 +139,10 @@ pub struct EstimatorWire {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StateWire {
+    /// The link set (sorted pairs i < j).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub links: Option<Vec<[usize; 2]>>,
+    /// The estimator's variables.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub estimator: Option<EstimatorWire>,
     /// FNV-1a 64 of the contents: catches edits and corruption (not a
@@ -135,6 +151,7 @@ pub struct StateWire {
 }
 
 impl StateWire {
+    /// The wire form of a state, with its digest.
     pub fn from_state(s: &LawState) -> Self {
         Self {
             links: s.links.clone(),
@@ -177,18 +194,28 @@ impl StateWire {
     }
 }
 
+/// The `StepRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StepRequest {
+    /// Agent positions (m), one row per agent.
     pub positions: Vec<[f64; 2]>,
+    /// The law, an object or a bare kind name.
     pub law: LawSpec,
+    /// The goal point.
     pub goal: Option<[f64; 2]>,
+    /// The target shape, one point per agent.
     pub formation: Option<Vec<[f64; 2]>>,
+    /// Obstacles (radius 0: points).
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// The graph the task laws use (absent: complete).
     pub graph: Option<GraphRuleWire>,
+    /// Speed limit (m/s) every output is scaled into.
     pub u_max: Option<f64>,
+    /// A safe-velocity filter run on the law's output.
     pub filter: Option<Filter>,
+    /// The state the previous step returned.
     pub state: Option<StateWire>,
     /// Time until the next step (s): how far the estimator advances.
     #[serde(default = "default_dt")]
@@ -199,45 +226,71 @@ fn default_dt() -> f64 {
     0.05
 }
 
+/// The Kim & Mesbahi SDP's outcome.
 #[derive(Debug, Clone, Serialize)]
 pub struct SdpWire {
+    /// How the SDP ended.
     pub status: &'static str,
+    /// Interior-point iterations.
     pub iterations: u32,
+    /// Solve time (us).
     pub solve_time_us: u64,
+    /// The SDP's t: lambda_2 of the linearised Laplacian at the step.
     pub lambda2_linearized: Option<f64>,
 }
 
+/// The estimator's report (lambda2_ascent).
 #[derive(Debug, Clone, Serialize)]
 pub struct EstimatorDiagWire {
+    /// Each agent's lambda_2 estimate.
     pub lambda2_estimates: Vec<f64>,
+    /// lambda_2 of the graph the estimator runs on.
     pub lambda2_true: Option<f64>,
+    /// Largest |estimate - truth|.
     pub max_error: Option<f64>,
 }
 
+/// The solve that produced no control.
 #[derive(Debug, Clone, Serialize)]
 pub struct FailureWire {
+    /// The law that ran it.
     pub law: &'static str,
+    /// Its solver status.
     pub status: &'static str,
 }
 
+/// What a step reports besides the controls.
 #[derive(Debug, Clone, Serialize)]
 pub struct DiagnosticsWire {
+    /// The last safe-velocity QP solved.
     pub qp: Option<SafeVelocityResponse>,
+    /// The Kim & Mesbahi SDP.
     pub sdp: Option<SdpWire>,
+    /// The estimator's report.
     pub estimator: Option<EstimatorDiagWire>,
+    /// The connectivity potential's value.
     pub potential: Option<f64>,
+    /// Agents whose control the tangent cone projected.
     pub projected: usize,
+    /// Agents whose control the speed limit scaled.
     pub saturated: usize,
+    /// Warnings for the caller.
     pub warnings: Vec<String>,
+    /// Edges that would make a distance formation's graph rigid.
     pub suggested_edges: Vec<[usize; 2]>,
+    /// The solve that produced no control, if any.
     pub failure: Option<FailureWire>,
 }
 
+/// A link event on the wire.
 #[derive(Debug, Clone, Serialize)]
 pub struct EventWire {
+    /// `added`, `deleted`, `denied` or `lost`.
     #[serde(rename = "type")]
     pub kind: &'static str,
+    /// The link.
     pub edge: [usize; 2],
+    /// Why a deletion was denied.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<&'static str>,
 }
@@ -254,33 +307,47 @@ impl From<&Event> for EventWire {
     }
 }
 
+/// The `StepResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct StepResponse {
     /// "ok", or the status of the solve that produced no control.
     pub status: &'static str,
+    /// The controls (m/s), or null when a solve produced none.
     pub controls: Option<Vec<[f64; 2]>>,
+    /// The graph the law used.
     pub edges: Vec<[usize; 2]>,
+    /// Whether `edges` are directed.
     pub directed: bool,
     /// lambda_2 of `edges` (unit weights); null for directed graphs.
     pub lambda2: Option<f64>,
+    /// What the step reports besides the controls.
     pub diagnostics: DiagnosticsWire,
+    /// The discrete update's link events.
     pub events: Vec<EventWire>,
+    /// The state to send back with the next step.
     pub state: StateWire,
 }
 
 /// Validated step input.
 pub struct StepInput {
+    /// The controller of the (filtered) law.
     pub controller: Controller,
+    /// Agent positions.
     pub positions: Vec<P2>,
+    /// The state sent back, checked.
     pub state: LawState,
+    /// Time until the next step (s).
     pub dt: f64,
 }
 
 /// A validated law, the request-level filter to wrap around it, and the
 /// controller of the filtered law in its scene.
 pub struct Parts {
+    /// The validated law, before the filter.
     pub law: Law,
+    /// The request-level filter.
     pub filter: Option<Filter>,
+    /// The controller of the filtered law in its scene.
     pub controller: Controller,
 }
 
@@ -424,6 +491,7 @@ pub fn control_error(config: &Config, e: ControlError) -> ServiceError {
     }
 }
 
+/// The step endpoint without HTTP.
 pub fn step_response(
     config: &Config,
     req: StepRequest,

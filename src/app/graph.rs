@@ -9,55 +9,84 @@ use crate::deadline::Deadline;
 use crate::graph::{matrices, Graph};
 use crate::spectral::{self, gradient, Method, SpectralError, SpectrumOptions};
 
+/// The `LaplacianRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LaplacianRequest {
+    /// Node count.
     pub n: Option<usize>,
+    /// Edges.
     pub edges: Option<Vec<EdgeWire>>,
+    /// Edge weights (default 1).
     pub weights: Option<Vec<f64>>,
+    /// Whether the edges are directed.
     #[serde(default)]
     pub directed: bool,
+    /// A proximity graph over positions instead of `n` and `edges`.
     pub proximity: Option<ProximityInput>,
 }
 
+/// The `LaplacianResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct LaplacianResponse {
+    /// Node count.
     pub n: usize,
+    /// Whether the graph is directed.
     pub directed: bool,
+    /// Edges.
     pub edges: Vec<[usize; 2]>,
+    /// Edge weights.
     pub weights: Vec<f64>,
+    /// Oriented incidence matrix (m x n: +1 tail, -1 head).
     pub incidence: Vec<Vec<f64>>,
+    /// Adjacency matrix.
     pub adjacency: Vec<Vec<f64>>,
+    /// Weighted (out-)degrees.
     pub degree: Vec<f64>,
+    /// The Laplacian.
     pub laplacian: Vec<Vec<f64>>,
 }
 
+/// The eigensolver a request asks for.
 #[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum MethodWire {
+    /// Full dense spectrum.
     Dense,
+    /// Shift-invert Lanczos: lambda_2 and the Fiedler vector.
     Sparse,
+    /// Dense up to the dense limit, sparse above.
     #[default]
     Auto,
 }
 
+/// The `SpectrumRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpectrumRequest {
+    /// Node count.
     pub n: Option<usize>,
+    /// Edges.
     pub edges: Option<Vec<EdgeWire>>,
+    /// Edge weights (default 1).
     pub weights: Option<Vec<f64>>,
+    /// Whether the edges are directed.
     #[serde(default)]
     pub directed: bool,
+    /// A proximity graph over positions instead of `n` and `edges`.
     pub proximity: Option<ProximityInput>,
+    /// Return eigenvectors (dense only).
     #[serde(default)]
     pub eigenvectors: bool,
+    /// Which eigensolver.
     #[serde(default)]
     pub method: MethodWire,
+    /// Return lambda_2 gradients.
     #[serde(default)]
     pub gradient: bool,
 }
 
+/// lambda_2's gradients.
 #[derive(Debug, Clone, Serialize)]
 pub struct Lambda2Gradient {
     /// d lambda_2 / d w per edge (a supergradient when lambda_2 is not simple).
@@ -68,40 +97,67 @@ pub struct Lambda2Gradient {
     pub simple: bool,
 }
 
+/// The `SpectrumResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct SpectrumResponse {
+    /// `solved`, or `numerical_error`.
     pub status: &'static str,
+    /// Why the eigensolver failed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub status_detail: Option<String>,
+    /// Node count.
     pub n: usize,
+    /// Whether the graph is directed.
     pub directed: bool,
+    /// The eigensolver that ran.
     pub method: &'static str,
+    /// False when only the smallest eigenvalues were computed.
     pub complete: bool,
+    /// Real parts, ascending.
     pub eigenvalues: Vec<f64>,
+    /// Imaginary parts in the same order.
     pub eigenvalues_imag: Vec<f64>,
+    /// Eigenvectors' real parts (columns).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub eigenvectors: Option<Vec<Vec<f64>>>,
+    /// Eigenvectors' imaginary parts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub eigenvectors_imag: Option<Vec<Vec<f64>>>,
+    /// Eigenvalues of modulus at most this are zero.
     pub zero_tolerance: f64,
+    /// How many eigenvalues are zero.
     pub zero_multiplicity: Option<usize>,
+    /// Connected (weak) components.
     pub components: usize,
+    /// Component index of each node.
     pub component_labels: Vec<usize>,
+    /// One component.
     pub connected: bool,
+    /// lambda_2 (undirected).
     pub algebraic_connectivity: Option<f64>,
+    /// The unit Fiedler vector.
     pub fiedler_vector: Option<Vec<f64>>,
+    /// Eigenvalues within the zero tolerance of lambda_2.
     pub lambda2_multiplicity: Option<usize>,
+    /// ||L v - lambda_2 v||.
     pub fiedler_residual: Option<f64>,
+    /// Lanczos iterations (sparse).
     pub iterations: usize,
+    /// Smallest nonzero real part: consensus's exponential rate.
     pub convergence_rate: Option<f64>,
+    /// Digraphs: 1^T L = 0.
     pub balanced: Option<bool>,
+    /// Digraphs: a rooted out-branching exists.
     pub rooted_out_branching: Option<bool>,
+    /// Digraphs: its root set.
     pub roots: Option<Vec<usize>>,
     /// The edges and weights built from `proximity`, so gradients can be read.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub edges: Option<Vec<[usize; 2]>>,
+    /// The weights built from `proximity`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub weights: Option<Vec<f64>>,
+    /// lambda_2's gradients (with `gradient`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gradient: Option<Lambda2Gradient>,
 }

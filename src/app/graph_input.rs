@@ -13,11 +13,14 @@ use crate::validate::{check_finite, Invalids};
 
 pub use crate::validate::MAX_COORD;
 
+/// Proximity weights.
 #[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum WeightWire {
+    /// 1 within the radius.
     #[default]
     Constant,
+    /// Smooth, decaying to 0 at the radius.
     Smooth,
 }
 
@@ -30,11 +33,15 @@ impl From<WeightWire> for ProximityWeight {
     }
 }
 
+/// A proximity graph over positions.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProximityInput {
+    /// Positions, n x d.
     pub positions: Vec<Vec<f64>>,
+    /// Radius (m).
     pub radius: f64,
+    /// Weight profile.
     #[serde(default)]
     pub weight: WeightWire,
 }
@@ -43,10 +50,15 @@ pub struct ProximityInput {
 /// because serde cannot combine `flatten` with `deny_unknown_fields`).
 #[derive(Debug, Clone, Default)]
 pub struct GraphFields {
+    /// Node count.
     pub n: Option<usize>,
+    /// Edges.
     pub edges: Option<Vec<[usize; 2]>>,
+    /// Edge weights.
     pub weights: Option<Vec<f64>>,
+    /// Whether the edges are directed.
     pub directed: bool,
+    /// A proximity graph instead.
     pub proximity: Option<ProximityInput>,
 }
 

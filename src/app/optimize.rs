@@ -11,27 +11,41 @@ use crate::optimize::safe_velocity::{self as sv, Barrier, Obstacle, Row, SpeedNo
 use crate::optimize::{edge_weights as ew, RunInfo, Settings};
 use crate::validate::{check_finite, points, Invalids};
 
+/// The `SafeVelocityRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SafeVelocityRequest {
+    /// Agent positions (m).
     pub positions: Vec<[f64; 2]>,
+    /// Desired velocities (m/s).
     pub nominal: Vec<[f64; 2]>,
+    /// Centre-to-centre safety distance D_s (m).
     #[serde(default = "default_ds")]
     pub safety_distance: f64,
+    /// Barrier gain gamma.
     #[serde(default = "default_gamma")]
     pub gamma: f64,
+    /// alpha(h) in the barrier condition.
     #[serde(default)]
     pub barrier: Barrier,
+    /// Obstacles (radius 0: points).
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// Speed limit (m/s); absent leaves speeds free.
     pub u_max: Option<f64>,
+    /// The norm of the speed limit.
     #[serde(default)]
     pub speed_norm: SpeedNorm,
+    /// Rectangle the agents' discs stay in.
     pub workspace: Option<Workspace>,
+    /// Links that must stay within `range`.
     #[serde(default)]
     pub keep_edges: Vec<EdgeWire>,
+    /// Communication range R (m).
     pub range: Option<f64>,
+    /// Keep lambda_2 of the smooth proximity graph above this.
     pub min_lambda2: Option<f64>,
+    /// Solver settings.
     #[serde(default)]
     pub settings: Settings,
 }
@@ -44,33 +58,51 @@ fn default_gamma() -> f64 {
     sv::DEFAULT_GAMMA
 }
 
+/// A barrier row on the wire.
 #[derive(Debug, Clone, Serialize)]
 pub struct ActiveWire {
+    /// `pair`, `obstacle`, `workspace`, `keep_edge`, `lambda2` or `speed`.
     pub kind: &'static str,
+    /// The agents in the row.
     pub agents: Vec<usize>,
+    /// The obstacle's index.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub obstacle: Option<usize>,
+    /// The wall (`x_min`, `x_max`, `y_min`, `y_max`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wall: Option<&'static str>,
 }
 
+/// A relaxed row and its slack.
 #[derive(Debug, Clone, Serialize)]
 pub struct SlackWire {
+    /// The row.
     #[serde(flatten)]
     pub row: ActiveWire,
+    /// By how much it is relaxed.
     pub slack: f64,
 }
 
+/// The `SafeVelocityResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct SafeVelocityResponse {
+    /// How the solve ended.
     pub status: &'static str,
+    /// The safe velocities (m/s), or null.
     pub controls: Option<Vec<[f64; 2]>>,
+    /// ||u - nominal||^2.
     pub objective: Option<f64>,
+    /// Interior-point iterations.
     pub iterations: u32,
+    /// Solve time (us).
     pub solve_time_us: u64,
+    /// Rows that hold with equality.
     pub active_constraints: Vec<ActiveWire>,
+    /// Relaxed rows (status infeasible_relaxed).
     pub slacks: Vec<SlackWire>,
+    /// Pair rows after pruning.
     pub pairs_considered: usize,
+    /// lambda_2 of the smooth proximity graph (with min_lambda2).
     pub lambda2: Option<f64>,
 }
 
@@ -177,6 +209,7 @@ pub fn safe_velocity_problem(
     Ok((problem, settings))
 }
 
+/// The safe-velocity endpoint without HTTP.
 pub fn safe_velocity_response(
     config: &Config,
     req: SafeVelocityRequest,
@@ -220,17 +253,25 @@ pub(crate) fn micros(info: &RunInfo) -> u64 {
     info.solve_time.as_micros().min(u128::from(u64::MAX)) as u64
 }
 
+/// The `EdgeWeightsRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EdgeWeightsRequest {
+    /// Node count.
     pub n: usize,
+    /// Candidate edges; they must connect the graph.
     pub edges: Vec<EdgeWire>,
+    /// Total weight (or cost, with `costs`).
     #[serde(default = "one")]
     pub budget: f64,
+    /// Per-edge costs.
     pub costs: Option<Vec<f64>>,
+    /// Upper bound on each weight.
     pub max_weight: Option<f64>,
+    /// Which method.
     #[serde(default)]
     pub method: EdgeWeightMethod,
+    /// Solver settings (interior point).
     #[serde(default)]
     pub settings: Settings,
 }
@@ -241,23 +282,35 @@ fn one() -> f64 {
     1.0
 }
 
+/// The `EdgeWeightsResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct EdgeWeightsResponse {
+    /// How the solve ended.
     pub status: &'static str,
+    /// The weights, one per candidate edge.
     pub weights: Option<Vec<f64>>,
+    /// The method's lambda_2 value.
     pub lambda2: Option<f64>,
+    /// lambda_2 of L(w) from the spectral module.
     pub lambda2_check: Option<f64>,
+    /// Gap of the certificate.
     pub duality_gap: Option<f64>,
+    /// Iterations.
     pub iterations: u32,
+    /// Solve time (ms).
     pub solve_time_ms: f64,
+    /// Bandwidth of the PSD block (interior point).
     pub bandwidth: Option<usize>,
     /// Certified bracket of the optimum: lambda_2 of the returned weights,
     /// and a bound no weighting exceeds (for interior point, the SDP value).
     pub lower_bound: Option<f64>,
+    /// No weighting within the budget exceeds this.
     pub upper_bound: Option<f64>,
+    /// The method that ran.
     pub method: &'static str,
 }
 
+/// The edge-weights endpoint without HTTP.
 pub fn edge_weights_response(
     config: &Config,
     req: EdgeWeightsRequest,
@@ -338,40 +391,64 @@ fn spectral_error(config: &Config, e: crate::spectral::SpectralError) -> Service
     }
 }
 
+/// The `AddEdgesRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AddEdgesRequest {
+    /// Node count.
     pub n: usize,
+    /// The graph's edges.
     pub edges: Vec<EdgeWire>,
+    /// Their weights (default 1).
     pub weights: Option<Vec<f64>>,
+    /// Distinct non-edges to choose from.
     pub candidate_edges: Vec<EdgeWire>,
+    /// How many to add.
     pub k: usize,
+    /// Solver settings.
     #[serde(default)]
     pub settings: Settings,
 }
 
+/// A choice of edges on the wire.
 #[derive(Debug, Clone, Serialize)]
 pub struct ChoiceWire {
+    /// The added edges.
     pub edges: Vec<[usize; 2]>,
+    /// lambda_2 with them.
     pub lambda2: f64,
 }
 
+/// The `AddEdgesResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct AddEdgesResponse {
+    /// How the SDP ended.
     pub status: &'static str,
+    /// The better choice's edges.
     pub edges: Vec<[usize; 2]>,
+    /// `sdp_rounding` or `greedy`.
     pub chosen_by: &'static str,
+    /// lambda_2 before adding.
     pub lambda2_before: f64,
+    /// lambda_2 after adding the chosen edges.
     pub lambda2_after: f64,
+    /// The relaxation's value: no choice of k exceeds it.
     pub upper_bound: Option<f64>,
+    /// upper_bound - lambda2_after.
     pub gap: Option<f64>,
+    /// The greedy's choice.
     pub greedy: ChoiceWire,
+    /// The rounding's choice.
     pub sdp_rounding: Option<ChoiceWire>,
+    /// The relaxation's edge values.
     pub relaxation: Option<Vec<f64>>,
+    /// Interior-point iterations.
     pub iterations: u32,
+    /// Solve time (ms).
     pub solve_time_ms: f64,
 }
 
+/// The add-edges endpoint without HTTP.
 pub fn add_edges_response(
     config: &Config,
     req: AddEdgesRequest,

@@ -9,16 +9,23 @@ use crate::deadline::Deadline;
 use crate::rigidity::{self, augment};
 use crate::validate::{check_finite, Invalids};
 
+/// The `RigidityRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigidityRequest {
+    /// Node count.
     pub n: usize,
+    /// Edges.
     #[serde(default)]
     pub edges: Vec<EdgeWire>,
+    /// Dimension (2 or 3).
     #[serde(default = "two")]
     pub dim: usize,
+    /// Positions (n x dim) for infinitesimal rigidity.
     pub positions: Option<Vec<Vec<f64>>>,
+    /// Pairs the augmentation may add.
     pub candidate_edges: Option<Vec<EdgeWire>>,
+    /// Only pairs at most this far apart (needs positions).
     pub max_length: Option<f64>,
 }
 
@@ -26,34 +33,53 @@ fn two() -> usize {
     2
 }
 
+/// The augmentation on the wire.
 #[derive(Debug, Clone, Serialize)]
 pub struct AugmentationWire {
     /// True when the graph plus `suggested_edges` is rigid.
     pub complete: bool,
+    /// Generic rank after adding.
     pub rank_after: usize,
     /// How far the rank stays short of `max_rank` after adding.
     pub deficit: usize,
+    /// Candidate pairs ranked.
     pub candidates_considered: usize,
     /// Why no augmentation was searched; None when it was.
     pub skipped: Option<String>,
 }
 
+/// The `RigidityResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct RigidityResponse {
+    /// Node count.
     pub n: usize,
+    /// Dimension.
     pub dim: usize,
+    /// Generic rank of the rigidity matrix.
     pub rank: usize,
+    /// The rank of a rigid framework.
     pub max_rank: usize,
+    /// Generically rigid.
     pub rigid: bool,
+    /// Infinitesimally rigid at `positions`.
     pub infinitesimally_rigid: Option<bool>,
+    /// Numeric rank at `positions`.
     pub positions_rank: Option<usize>,
+    /// Rigid with exactly max_rank edges.
     pub minimally_rigid: bool,
+    /// No redundant edge.
     pub independent: bool,
+    /// Edges dependent on those before them.
     pub redundant_edges: Vec<[usize; 2]>,
+    /// Maximal rigid vertex sets (2-D); every vertex lies in one.
     pub rigid_components: Option<Vec<Vec<usize>>>,
+    /// Rigidity eigenvalue at `positions`.
     pub rigidity_eigenvalue: Option<f64>,
+    /// Fewest edges that make the graph rigid.
     pub suggested_edges: Vec<[usize; 2]>,
+    /// How the suggestion was searched.
     pub augmentation: AugmentationWire,
+    /// How the generic rank was found.
     pub method: &'static str,
 }
 

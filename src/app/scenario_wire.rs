@@ -15,67 +15,102 @@ use crate::sim::{DopriOptions, Ending, Integrator};
 use crate::validate::points;
 use crate::validate::{check_finite, Invalids};
 
+/// Initial positions as scenarios spell them.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InitialWire {
+    /// These positions.
     Explicit {
+        /// One row per agent (m).
         positions: Vec<[f64; 2]>,
     },
+    /// Seeded uniform positions in a box.
     Random {
+        /// Agents.
         n: usize,
+        /// Lower corner.
         min: [f64; 2],
+        /// Upper corner.
         max: [f64; 2],
+        /// Seed (ChaCha8).
         #[serde(default)]
         seed: u64,
+        /// Smallest distance between agents.
         #[serde(default)]
         min_separation: f64,
     },
+    /// Four agents on a square's corners.
     Square {
+        /// Centre.
         #[serde(default)]
         center: [f64; 2],
+        /// Side (m).
         side: f64,
     },
+    /// Agents evenly spaced on a segment.
     Line {
+        /// Agents.
         n: usize,
+        /// First agent.
         start: [f64; 2],
+        /// Last agent.
         end: [f64; 2],
     },
 }
 
+/// The integrator a scenario asks for.
 #[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorWire {
+    /// Fixed-step RK4.
     #[default]
     Rk4,
+    /// Adaptive Dormand-Prince 5(4).
     DormandPrince,
 }
 
+/// The `Scenario` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioWire {
+    /// Name.
     #[serde(default)]
     pub name: String,
+    /// What it shows.
     #[serde(default)]
     pub description: String,
+    /// Initial positions.
     pub initial: InitialWire,
+    /// The goal point.
     pub goal: Option<[f64; 2]>,
+    /// The target shape.
     pub formation: Option<Vec<[f64; 2]>>,
+    /// Obstacles.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// The graph the task laws use.
     pub graph: Option<GraphRuleWire>,
+    /// Speed limit (m/s).
     pub u_max: Option<f64>,
+    /// The scenario's law (default consensus).
     pub law: Option<LawSpec>,
+    /// A filter every law runs through.
     pub filter: Option<Filter>,
     /// Simulated time (s).
     pub horizon: f64,
+    /// Control period (s).
     #[serde(default = "default_dt")]
     pub dt: f64,
+    /// How positions flow within a period.
     #[serde(default)]
     pub integrator: IntegratorWire,
+    /// RK4 steps per period.
     #[serde(default = "one")]
     pub substeps: usize,
+    /// Centre distance (m) that counts as a collision.
     #[serde(default = "default_safety")]
     pub safety_distance: f64,
+    /// Distance (m) at which the centroid is at the goal.
     #[serde(default = "default_tolerance")]
     pub goal_tolerance: f64,
 }
@@ -265,24 +300,42 @@ fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
+/// A run's metrics on the wire (finite values only).
 #[derive(Debug, Clone, Serialize)]
 pub struct MetricsWire {
+    /// Smallest lambda_2.
     pub lambda2_min: Option<f64>,
+    /// Final lambda_2.
     pub lambda2_final: Option<f64>,
+    /// Links of the watched graph that broke.
     pub link_breaks: usize,
+    /// Time (s) the watched graph was disconnected.
     pub time_disconnected: f64,
+    /// Smallest pairwise distance (m).
     pub min_pairwise_distance: Option<f64>,
+    /// Smallest clearance to an obstacle boundary (m).
     pub min_obstacle_clearance: Option<f64>,
+    /// Pairs that came closer than the safety distance.
     pub collisions: usize,
+    /// Mean ||u - u_nominal|| (filtered laws).
     pub invasiveness: Option<f64>,
+    /// Integral of sum ||u||^2 dt.
     pub control_effort: Option<f64>,
+    /// When the centroid reached the goal (s).
     pub time_to_goal: Option<f64>,
+    /// Final formation error.
     pub formation_error: Option<f64>,
+    /// Median solver time (us).
     pub solver_time_us_p50: Option<f64>,
+    /// 95th-percentile solver time (us).
     pub solver_time_us_p95: Option<f64>,
+    /// Longest solver time (us).
     pub solver_time_us_max: Option<f64>,
+    /// Share of periods whose QP was relaxed.
     pub infeasible_rate: Option<f64>,
+    /// Largest final estimator error.
     pub estimator_error: Option<f64>,
+    /// Periods run.
     pub periods: usize,
 }
 

@@ -23,51 +23,75 @@ use crate::validate::Invalids;
 /// Default number of samples a trajectory is thinned to.
 pub const DEFAULT_SAMPLES: usize = 200;
 
+/// The `SimulateRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulateRequest {
+    /// The scenario.
     pub scenario: ScenarioWire,
     /// Overrides the scenario's law.
     pub law: Option<LawSpec>,
     /// Keep every k-th period (default: about 200 samples).
     pub sample_every: Option<usize>,
+    /// Return an SVG of the trajectories.
     #[serde(default)]
     pub plot: bool,
 }
 
+/// The sampled trajectory on the wire.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrajectoryWire {
+    /// Sample times (s).
     pub t: Vec<f64>,
+    /// Positions, samples x n.
     pub positions: Vec<Vec<P2>>,
+    /// Controls, samples x n.
     pub controls: Vec<Vec<P2>>,
+    /// lambda_2 at each sample.
     pub lambda2: Vec<Option<f64>>,
+    /// Smallest pairwise distance at each sample.
     pub min_distance: Vec<f64>,
 }
 
+/// The solve that ended a run.
 #[derive(Debug, Clone, Serialize)]
 pub struct FailureWire {
+    /// The law that ran it.
     pub law: &'static str,
+    /// Its solver status.
     pub status: &'static str,
 }
 
+/// One run's summary.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunSummary {
+    /// The law.
     pub law: String,
+    /// How the run ended.
     pub ending: &'static str,
     /// True when the run stopped before its horizon (see `ending`).
     pub truncated: bool,
+    /// The solve that ended it.
     pub failure: Option<FailureWire>,
+    /// Why it failed.
     pub detail: Option<String>,
+    /// Periods run.
     pub periods: usize,
+    /// Metrics.
     pub metrics: MetricsWire,
 }
 
+/// The `SimulateResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimulateResponse {
+    /// The scenario's name.
     pub name: String,
+    /// The run.
     #[serde(flatten)]
     pub run: RunSummary,
+    /// The sampled trajectory.
     pub trajectory: TrajectoryWire,
+    /// SVG of the trajectories.
     pub plot: Option<String>,
 }
 
@@ -136,6 +160,7 @@ fn prefixed(e: Invalids, at: &str) -> ServiceError {
     ServiceError::Invalid(e.prefixed(at))
 }
 
+/// The simulate endpoint without HTTP.
 pub fn simulate_response(
     config: &Config,
     req: SimulateRequest,
@@ -188,16 +213,22 @@ pub fn simulate_with_progress(
     })
 }
 
+/// The `CompareRequest` document.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CompareRequest {
+    /// The scenario.
     pub scenario: ScenarioWire,
+    /// The laws to compare.
     pub laws: Vec<LawSpec>,
+    /// Return SVG plots.
     #[serde(default)]
     pub plot: bool,
+    /// Keep every k-th period.
     pub sample_every: Option<usize>,
 }
 
+/// The comparison's SVG plots.
 #[derive(Debug, Clone, Serialize)]
 pub struct PlotsWire {
     /// Trajectories side by side, one panel per law.
@@ -208,11 +239,14 @@ pub struct PlotsWire {
     pub min_distance: String,
 }
 
+/// The `CompareResponse` document.
 #[derive(Debug, Clone, Serialize)]
 pub struct CompareResponse {
+    /// The scenario's name.
     pub name: String,
     /// One row per law, in the given order.
     pub table: Vec<RunSummary>,
+    /// The plots (with `plot`).
     pub plots: Option<PlotsWire>,
 }
 
@@ -294,6 +328,7 @@ pub fn compare_plots(sc: &Scenario, names: &[String], outs: &[Outcome]) -> Plots
     }
 }
 
+/// The compare endpoint without HTTP.
 pub fn compare_response(
     config: &Config,
     req: CompareRequest,

@@ -20,11 +20,14 @@ use io::one_shot;
     version,
     about = "Multi-robot connectivity control service"
 )]
+/// Multi-robot connectivity control service.
 pub struct Cli {
+    /// What to do.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the HTTP service.
@@ -34,13 +37,23 @@ pub enum Command {
         bind: Option<std::net::SocketAddr>,
     },
     /// Print the spectrum of the graph in FILE (`-` for stdin), as POST /v1/graph/spectrum.
-    Spectrum { file: PathBuf },
+    Spectrum {
+        /// The graph document (`-` for stdin).
+        file: PathBuf,
+    },
     /// Print the rigidity analysis of the framework in FILE, as POST /v1/graph/rigidity.
-    Rigidity { file: PathBuf },
+    Rigidity {
+        /// The framework document (`-` for stdin).
+        file: PathBuf,
+    },
     /// Print the matrices of the graph in FILE (`-` for stdin), as POST /v1/graph/laplacian.
-    Laplacian { file: PathBuf },
+    Laplacian {
+        /// The graph document (`-` for stdin).
+        file: PathBuf,
+    },
     /// Run the scenario in FILE; print (or write) the POST /v1/simulate answer.
     Simulate {
+        /// The scenario document (`-` for stdin).
         file: PathBuf,
         /// A law kind or a JSON law object, instead of the scenario's own.
         #[arg(long)]
@@ -57,6 +70,7 @@ pub enum Command {
     },
     /// Run the scenario in FILE under several laws; print the comparison table.
     Compare {
+        /// The scenario document (`-` for stdin).
         file: PathBuf,
         /// Comma-separated law kinds (defaults), e.g. `lambda2_barrier,edge_tension,hybrid_links`.
         #[arg(long, value_delimiter = ',', required = true)]

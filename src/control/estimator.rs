@@ -18,11 +18,17 @@ use crate::graph::Graph;
 /// Gains (1/s): defaults k1 = 10, k2 = 1, k3 = 20, gamma = 25, kP = 50, kI = 200.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {
+    /// Weight of the mean-removal term (k1).
     pub k1: f64,
+    /// Weight of the Laplacian term (k2).
     pub k2: f64,
+    /// Weight of the normalisation term (k3).
     pub k3: f64,
+    /// PI-consensus input gain gamma.
     pub gamma: f64,
+    /// PI-consensus proportional gain kP.
     pub kp: f64,
+    /// PI-consensus integral gain kI.
     pub ki: f64,
 }
 
@@ -42,10 +48,15 @@ impl Default for Gains {
 /// The estimator's variables, one entry per agent each.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EstimatorState {
+    /// The Fiedler-vector estimate, one entry per agent.
     pub y: Vec<f64>,
+    /// PI estimate of Ave(y).
     pub z1: Vec<f64>,
+    /// Integral state of the Ave(y) consensus.
     pub w1: Vec<f64>,
+    /// PI estimate of Ave(y^2).
     pub z2: Vec<f64>,
+    /// Integral state of the Ave(y^2) consensus.
     pub w2: Vec<f64>,
 }
 
@@ -77,6 +88,7 @@ impl EstimatorState {
         }
     }
 
+    /// The number of agents.
     pub fn n(&self) -> usize {
         self.y.len()
     }
@@ -89,6 +101,7 @@ impl EstimatorState {
             .collect()
     }
 
+    /// The state from [`EstimatorState::to_vec`]'s layout.
     pub fn from_slice(s: &[f64]) -> Self {
         let n = s.len() / PER_AGENT;
         let part = |k: usize| s[k * n..(k + 1) * n].to_vec();

@@ -35,9 +35,11 @@ pub struct StepSdp {
     pub dx: Option<Vec<P2>>,
     /// lambda_2 of the linearized Laplacian after the step (the SDP's t).
     pub lambda2_linearized: Option<f64>,
+    /// How the SDP ended.
     pub info: RunInfo,
 }
 
+/// Solves one period's SDP at positions x.
 pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepSdp {
     let n = x.len();
     let g = disk_graph(x, range, ProximityWeight::Smooth);

@@ -31,6 +31,7 @@ pub struct Diagnostics {
     pub projected: usize,
     /// Agents whose control the speed limit scaled.
     pub saturated: usize,
+    /// Warnings for the caller (a disconnected potential, a non-rigid formation).
     pub warnings: Vec<String>,
     /// Edges that would make a distance formation's graph rigid.
     pub suggested_edges: Vec<[usize; 2]>,
@@ -43,6 +44,7 @@ pub struct Eval {
     pub u: Option<Vec<P2>>,
     /// d/dt of the estimator state (lambda2_ascent), integrated with x.
     pub d_estimator: Option<EstimatorState>,
+    /// What the evaluation reports besides the controls.
     pub diagnostics: Diagnostics,
     /// (law kind, solver status) of the solve that failed.
     pub failure: Option<(&'static str, &'static str)>,
@@ -51,11 +53,15 @@ pub struct Eval {
 /// One control step: events, controls, and the state to send back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Step {
+    /// The controls and diagnostics.
     pub eval: Eval,
+    /// The discrete update's link events.
     pub events: Vec<Event>,
+    /// The state to send back with the next step.
     pub state: LawState,
     /// The graph the law used (its links, or the scene graph).
     pub edges: Vec<[usize; 2]>,
+    /// True when `edges` are directed (the pursuit cycle, a directed graph).
     pub directed: bool,
 }
 
@@ -119,10 +125,12 @@ impl Controller {
         Ok(Self { law, scene, n })
     }
 
+    /// The validated law.
     pub fn law(&self) -> &Law {
         &self.law
     }
 
+    /// The scene the law runs in.
     pub fn scene(&self) -> &Scene {
         &self.scene
     }

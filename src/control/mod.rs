@@ -58,10 +58,13 @@ pub enum GraphRule {
 /// What the laws may refer to besides positions: the fixed data of a scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// The graph the task laws use.
     pub graph: GraphRule,
+    /// The goal point of the goal laws.
     pub goal: Option<P2>,
     /// Target shape: one point per agent; offsets z*_ij = f_i - f_j.
     pub formation: Option<Vec<P2>>,
+    /// Circular obstacles (radius 0: points).
     pub obstacles: Vec<Obstacle>,
     /// Speed limit (m/s): every law's output is scaled into it, agent by agent.
     pub u_max: Option<f64>,
@@ -182,7 +185,9 @@ impl LawState {
 /// What a hybrid or hysteresis law did to its links this step.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Event {
+    /// A link joined.
     Added([usize; 2]),
+    /// A link was deleted (its removal keeps the graph connected).
     Deleted([usize; 2]),
     /// A deletion request refused, and why.
     Denied([usize; 2], &'static str),
@@ -253,6 +258,7 @@ pub(crate) fn norm2(a: P2) -> f64 {
     a[0] * a[0] + a[1] * a[1]
 }
 
+/// u += k v.
 pub fn axpy(u: &mut P2, k: f64, v: P2) {
     u[0] += k * v[0];
     u[1] += k * v[1];

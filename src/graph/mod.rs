@@ -174,22 +174,27 @@ impl Graph {
         }
     }
 
+    /// The number of nodes.
     pub fn n(&self) -> usize {
         self.n
     }
 
+    /// The number of edges.
     pub fn m(&self) -> usize {
         self.edges.len()
     }
 
+    /// The edges, in input order.
     pub fn edges(&self) -> &[[usize; 2]] {
         &self.edges
     }
 
+    /// The weights, parallel to the edges.
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }
 
+    /// True for a digraph.
     pub fn is_directed(&self) -> bool {
         self.directed
     }

@@ -6,8 +6,11 @@
 /// at most 100 000 steps per call.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DopriOptions {
+    /// Relative error tolerance per step.
     pub rtol: f64,
+    /// Absolute error tolerance per step.
     pub atol: f64,
+    /// Most steps (accepted and rejected) before giving up.
     pub max_steps: usize,
 }
 
@@ -24,7 +27,9 @@ impl Default for DopriOptions {
 /// Accepted and rejected steps of one call.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct DopriStats {
+    /// Steps accepted.
     pub accepted: usize,
+    /// Steps rejected by the error estimate.
     pub rejected: usize,
 }
 

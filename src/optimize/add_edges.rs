@@ -16,34 +16,44 @@ use crate::deadline::Deadline;
 use crate::graph::{ordering, Graph};
 use crate::spectral::{self, SpectralError};
 
+/// Choose `k` of the candidate edges to add to a graph.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
     /// The base graph (undirected, weighted).
     pub base: Graph,
     /// Candidate edges, none already in the base, each with weight 1.
     pub candidates: Vec<[usize; 2]>,
+    /// How many edges to add.
     pub k: usize,
 }
 
+/// A set of added edges and the lambda_2 they give.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Choice {
+    /// The added edges.
     pub edges: Vec<[usize; 2]>,
+    /// lambda_2 of the graph with them.
     pub lambda2: f64,
 }
 
+/// Both choices, the relaxation's bound, and how the SDP ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
+    /// lambda_2 of the graph before adding.
     pub lambda2_before: f64,
     /// The better of `rounded` and `greedy`.
     pub chosen: Choice,
     /// "sdp_rounding" or "greedy".
     pub chosen_by: &'static str,
+    /// The Fiedler-vector greedy's choice.
     pub greedy: Choice,
+    /// The SDP relaxation's top-k rounding, when the SDP solved.
     pub rounded: Option<Choice>,
     /// SDP relaxation value: no choice of k candidates exceeds it.
     pub upper_bound: Option<f64>,
     /// The relaxation's x per candidate.
     pub relaxation: Option<Vec<f64>>,
+    /// How the SDP ended.
     pub info: RunInfo,
 }
 
@@ -66,6 +76,7 @@ fn lambda2(g: &Graph, deadline: &Deadline) -> Result<spectral::Fiedler, Spectral
     spectral::fiedler(g, deadline)
 }
 
+/// Solves the relaxation, rounds it, runs the greedy, and keeps both.
 pub fn solve(
     p: &Problem,
     settings: &Settings,

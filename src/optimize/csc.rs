@@ -11,6 +11,7 @@ pub struct Triplets {
 }
 
 impl Triplets {
+    /// An empty rows x cols matrix.
     pub fn new(rows: usize, cols: usize) -> Self {
         Self {
             rows,
@@ -19,6 +20,7 @@ impl Triplets {
         }
     }
 
+    /// Adds `value` at (row, col); duplicates are summed.
     pub fn push(&mut self, row: usize, col: usize, value: f64) {
         debug_assert!(row < self.rows && col < self.cols);
         if value != 0.0 {
@@ -26,6 +28,7 @@ impl Triplets {
         }
     }
 
+    /// The row count.
     pub fn rows(&self) -> usize {
         self.rows
     }
@@ -35,6 +38,7 @@ impl Triplets {
         self.rows = rows;
     }
 
+    /// The matrix in clarabel's compressed-column form.
     pub fn into_csc(mut self) -> CscMatrix<f64> {
         self.entries.sort_unstable_by_key(|&(r, c, _)| (c, r));
         let mut colptr = vec![0usize; self.cols + 1];

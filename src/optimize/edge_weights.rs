@@ -14,6 +14,7 @@ use crate::deadline::Deadline;
 use crate::graph::{ordering, Graph};
 use crate::spectral;
 
+/// An edge-weight problem: maximise lambda_2 of L(w) under a budget.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
     /// Candidate edges (undirected, validated); weights are chosen for these.
@@ -22,16 +23,20 @@ pub struct Problem {
     pub budget: f64,
     /// Per-edge costs c: then c^T w <= budget instead of 1^T w = budget.
     pub costs: Option<Vec<f64>>,
+    /// Upper bound on each weight (none by default).
     pub max_weight: Option<f64>,
 }
 
+/// The interior-point answer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
+    /// The weights, one per candidate edge, when the SDP solved.
     pub weights: Option<Vec<f64>>,
     /// The SDP's t (lambda_2 certified by the solver).
     pub lambda2: Option<f64>,
     /// lambda_2 of L(w) from the spectral module.
     pub lambda2_check: Option<f64>,
+    /// How the SDP ended.
     pub info: RunInfo,
     /// |primal - dual objective|.
     pub duality_gap: Option<f64>,
@@ -39,6 +44,7 @@ pub struct Outcome {
     pub bandwidth: usize,
 }
 
+/// Solves the SDP on clarabel.
 pub fn solve(p: &Problem, settings: &Settings, deadline: &Deadline) -> Outcome {
     let g = &p.graph;
     let m = g.m();

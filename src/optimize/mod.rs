@@ -112,17 +112,24 @@ impl Settings {
 /// How a solve ended (the API's `status` strings).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SolveStatus {
+    /// Solved to the requested tolerance.
     Solved,
+    /// Solved to a reduced tolerance.
     SolvedInaccurate,
     /// The hard problem is infeasible; the answer solves the slack relaxation.
     InfeasibleRelaxed,
+    /// The problem has no solution (no relaxation applies).
     Infeasible,
+    /// The iteration limit was reached.
     MaxIterations,
+    /// The time limit was reached.
     MaxTime,
+    /// The solver failed numerically.
     NumericalError,
 }
 
 impl SolveStatus {
+    /// The API's status string.
     pub fn name(self) -> &'static str {
         match self {
             Self::Solved => "solved",
@@ -161,10 +168,15 @@ impl SolveStatus {
 /// Facts about one clarabel run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunInfo {
+    /// How the solve ended.
     pub status: SolveStatus,
+    /// Interior-point iterations.
     pub iterations: u32,
+    /// Wall-clock solve time.
     pub solve_time: Duration,
+    /// Primal objective value.
     pub objective: f64,
+    /// Dual objective value.
     pub objective_dual: f64,
 }
 

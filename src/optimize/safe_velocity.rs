@@ -50,6 +50,7 @@ pub enum Barrier {
 }
 
 impl Barrier {
+    /// alpha(h).
     pub fn alpha(self, h: f64) -> f64 {
         match self {
             Self::Linear => h,
@@ -131,17 +132,23 @@ pub fn check_workspace(
 /// the Robotarium's: cubic barrier, gamma = 100, D_s = 0.15 m.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
+    /// Agent positions (m), one row per agent.
     pub positions: Vec<[f64; 2]>,
+    /// Desired velocities (m/s), one row per agent.
     pub nominal: Vec<[f64; 2]>,
     /// Centre-to-centre safety distance D_s (m).
     pub safety_distance: f64,
     /// Barrier gain (1/s for linear; 1/(s m^4) for cubic).
     pub gamma: f64,
+    /// alpha(h) in the barrier condition.
     pub barrier: Barrier,
+    /// Circular obstacles.
     pub obstacles: Vec<Obstacle>,
     /// Speed limit (m/s); `None` leaves speeds free (and disables pruning).
     pub u_max: Option<f64>,
+    /// The norm of the speed limit.
     pub speed_norm: SpeedNorm,
+    /// Rectangle the agents' discs stay in.
     pub workspace: Option<Workspace>,
     /// Edges whose length must stay within `range`.
     pub keep_edges: Vec<[usize; 2]>,
@@ -173,37 +180,51 @@ impl Default for Problem {
 /// What a constraint row protects.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Row {
+    /// Collision avoidance between agents i and j.
     Pair(usize, usize),
+    /// An agent kept off an obstacle.
     Obstacle {
+        /// The agent.
         agent: usize,
+        /// The obstacle's index.
         obstacle: usize,
     },
     /// Wall 0..4: x_min, x_max, y_min, y_max.
     Workspace {
+        /// The agent.
         agent: usize,
+        /// 0..4: x_min, x_max, y_min, y_max.
         wall: usize,
     },
+    /// A kept edge (i, j) within range.
     KeepEdge(usize, usize),
+    /// The lambda_2 barrier.
     Lambda2,
+    /// Agent i's speed limit.
     Speed(usize),
 }
 
 /// Penalties of the relaxed problem (module docs).
 pub const RHO_L1: f64 = 1e4;
+/// Penalty weight of the lambda_2 row's slack in the relaxation.
 pub const RHO_L2: f64 = 1e2;
 /// A row is reported active when its slack is below this (scaled by 1 + |b|).
 pub const ACTIVE_TOL: f64 = 1e-6;
 
+/// The solve: controls (or none), status, active rows and relaxed rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
     /// None when no usable solution was found (see `info.status`).
     pub controls: Option<Vec<[f64; 2]>>,
+    /// How the solve ended.
     pub info: RunInfo,
     /// ||u - u_nom||^2 of the returned controls.
     pub objective: Option<f64>,
+    /// Rows that hold with equality at the answer.
     pub active: Vec<Row>,
     /// Relaxed rows with their slack (only for `InfeasibleRelaxed`).
     pub slacks: Vec<(Row, f64)>,
+    /// Pair rows kept after pruning.
     pub pairs_considered: usize,
     /// lambda_2 of the smooth proximity graph, when the barrier is on.
     pub lambda2: Option<f64>,

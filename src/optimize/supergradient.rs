@@ -34,16 +34,22 @@ impl Default for Options {
     }
 }
 
+/// A first-order answer with its certified bracket.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
+    /// How the method ended (solved: gap within tolerance).
     pub status: SolveStatus,
     /// The best weights found; `lower_bound` is their lambda_2.
     pub weights: Vec<f64>,
+    /// lambda_2 of the weights.
     pub lower_bound: f64,
+    /// No feasible weighting has a larger lambda_2.
     pub upper_bound: f64,
+    /// Iterations run.
     pub iterations: usize,
 }
 
+/// Projected supergradient ascent on lambda_2, with the same bracket.
 pub fn solve(
     p: &edge_weights::Problem,
     opts: &Options,

@@ -24,6 +24,7 @@ pub struct Candidates<'a> {
 /// The augmentation found, and whether it completes rigidity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Augmentation {
+    /// The edges to add, in the order chosen.
     pub added: Vec<[usize; 2]>,
     /// True when graph plus `added` is rigid; false when the candidates
     /// cannot make it rigid (then `added` raises the rank as far as possible).

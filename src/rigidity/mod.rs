@@ -36,11 +36,14 @@ pub fn max_rank(n: usize, d: usize) -> usize {
 /// Which algorithm decided the generic answers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
+    /// The (2,3) pebble game (exact in the plane).
     PebbleGame,
+    /// The rigidity matrix's rank over F_p at random positions.
     GenericRankModP,
 }
 
 impl Method {
+    /// The API name.
     pub fn name(self) -> &'static str {
         match self {
             Self::PebbleGame => "pebble_game",
@@ -52,9 +55,11 @@ impl Method {
 /// Everything the rigidity endpoint reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
+    /// The dimension d.
     pub dim: usize,
     /// Generic rank of the rigidity matrix.
     pub rank: usize,
+    /// The rank of a rigid framework: dn - d(d+1)/2 (fewer for small n).
     pub max_rank: usize,
     /// Generically rigid.
     pub rigid: bool,
@@ -68,14 +73,18 @@ pub struct Report {
     pub rigid_components: Option<Vec<Vec<usize>>>,
     /// At the given positions, if any.
     pub at_positions: Option<AtPositions>,
+    /// How the generic rank was found.
     pub method: Method,
 }
 
 /// Rigidity of the framework at the caller's positions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AtPositions {
+    /// Numeric rank of the rigidity matrix there.
     pub rank: usize,
+    /// True when that rank is the rigid one.
     pub infinitesimally_rigid: bool,
+    /// The smallest nontrivial eigenvalue of R^T R.
     pub rigidity_eigenvalue: f64,
 }
 

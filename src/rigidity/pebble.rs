@@ -40,6 +40,7 @@ pub struct PebbleGame {
 }
 
 impl PebbleGame {
+    /// A game on n vertices with no edges (two pebbles each).
     pub fn new(n: usize) -> Self {
         Self {
             pebbles: vec![2; n],

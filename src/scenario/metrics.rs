@@ -19,12 +19,15 @@ use crate::sim::Record;
 /// Everything a comparison table shows about one run.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Metrics {
+    /// Smallest lambda_2 over the run.
     pub lambda2_min: f64,
+    /// lambda_2 at the end.
     pub lambda2_final: f64,
     /// Communication links (disk graph of R) lost from one period to the next.
     pub link_breaks: usize,
     /// Time (s) the communication graph was disconnected.
     pub time_disconnected: f64,
+    /// Smallest distance between two agents over the run (m).
     pub min_pairwise_distance: f64,
     /// Smallest distance to an obstacle's boundary (negative: inside); None without obstacles.
     pub min_obstacle_clearance: Option<f64>,
@@ -44,6 +47,7 @@ pub struct Metrics {
     pub infeasible_rate: Option<f64>,
     /// Mean over periods of max_i |lambda2_hat_i - lambda_2| (lambda2_ascent).
     pub estimator_error: Option<f64>,
+    /// Control periods run.
     pub periods: usize,
 }
 
@@ -61,10 +65,13 @@ pub fn nominal_of(law: &Law) -> Option<Law> {
 
 /// Per-configuration quantities (also sampled into the trajectory).
 pub struct Sample {
+    /// lambda_2 of the smooth proximity graph.
     pub lambda2: f64,
+    /// Smallest pairwise distance (m).
     pub min_distance: f64,
 }
 
+/// Gathers the metrics period by period.
 pub struct Accumulator<'a> {
     sc: &'a Scenario,
     ctrl: &'a Controller,
@@ -84,6 +91,7 @@ fn dist(a: P2, b: P2) -> f64 {
 }
 
 impl<'a> Accumulator<'a> {
+    /// An accumulator for a run of `ctrl`; `nominal` measures invasiveness.
     pub fn new(sc: &'a Scenario, ctrl: &'a Controller, nominal: Option<Controller>) -> Self {
         Self {
             sc,
@@ -253,6 +261,7 @@ impl<'a> Accumulator<'a> {
         s
     }
 
+    /// The metrics at the final positions x.
     pub fn finish(mut self, x: &[P2]) -> Metrics {
         let sc = self.sc;
         if let Some(f) = &sc.scene.formation {

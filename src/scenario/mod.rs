@@ -14,26 +14,37 @@ pub use metrics::Metrics;
 /// How the initial positions are given or generated.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Initial {
+    /// These positions.
     Explicit(Vec<P2>),
     /// n points uniform in the box [min, max], seeded (ChaCha8), at least
     /// `min_separation` apart (rejection sampling, at most 1000 n draws).
     Random {
+        /// Agents.
         n: usize,
+        /// Lower corner of the box.
         min: P2,
+        /// Upper corner of the box.
         max: P2,
+        /// Seed of the ChaCha8 generator.
         seed: u64,
+        /// Smallest distance between two agents.
         min_separation: f64,
     },
     /// Four agents on the corners of a square, counter-clockwise from the
     /// lower left (the problem set's square).
     Square {
+        /// The square's centre.
         center: P2,
+        /// Its side.
         side: f64,
     },
     /// n agents evenly spaced from `start` to `end`.
     Line {
+        /// Agents.
         n: usize,
+        /// First agent.
         start: P2,
+        /// Last agent.
         end: P2,
     },
 }
@@ -106,8 +117,11 @@ impl Initial {
 /// A validated scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
+    /// The scenario's name.
     pub name: String,
+    /// Initial positions.
     pub x0: Vec<P2>,
+    /// Goal, formation, obstacles, graph and speed limit.
     pub scene: Scene,
     /// The scenario's own law, before the filter.
     pub law: Law,
@@ -115,7 +129,9 @@ pub struct Scenario {
     pub filter: Option<crate::control::filter::Filter>,
     /// Control period (s) and number of periods.
     pub dt: f64,
+    /// Number of control periods.
     pub steps: usize,
+    /// How positions flow within a period.
     pub integrator: Integrator,
     /// Range R (m) of the communication graph the metrics watch: the
     /// scenario's communication radius, else 1 m.
@@ -132,6 +148,7 @@ impl Scenario {
         law.filtered(self.filter.as_ref())
     }
 
+    /// The range the metrics watch: the communication radius, else 1 m.
     pub fn communication_range(scene: &Scene) -> f64 {
         match scene.graph {
             GraphRule::Radius(r) => r,
@@ -143,19 +160,26 @@ impl Scenario {
 /// A sampled trajectory: steps x n x 2 positions and controls.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trajectory {
+    /// Sample times (s).
     pub t: Vec<f64>,
+    /// Positions at each sample.
     pub positions: Vec<Vec<P2>>,
     /// Controls applied from each sample on (the last sample has none: empty).
     pub controls: Vec<Vec<P2>>,
+    /// lambda_2 at each sample.
     pub lambda2: Vec<f64>,
+    /// Smallest pairwise distance at each sample.
     pub min_distance: Vec<f64>,
 }
 
 /// A finished (or truncated) run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
+    /// The sampled trajectory.
     pub trajectory: Trajectory,
+    /// The run's metrics.
     pub metrics: Metrics,
+    /// How the run ended.
     pub ending: Ending,
     /// Periods run.
     pub steps: usize,

@@ -17,7 +17,10 @@ use crate::deadline::Deadline;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
     /// `substeps` RK4 steps per control period.
-    Rk4 { substeps: usize },
+    Rk4 {
+        /// RK4 steps per control period.
+        substeps: usize,
+    },
     /// Adaptive Dormand-Prince 5(4) over each period.
     DormandPrince(DopriOptions),
 }
@@ -32,19 +35,28 @@ impl Default for Integrator {
 /// (RK4 adds substeps when the estimator's rate needs them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimOptions {
+    /// Control period (s).
     pub dt: f64,
+    /// Number of periods.
     pub steps: usize,
+    /// How positions flow within a period.
     pub integrator: Integrator,
 }
 
 /// What the callback sees at the start of each period (and once at the end,
 /// with `eval = None`).
 pub struct Record<'a> {
+    /// Period index.
     pub step: usize,
+    /// Time (s).
     pub t: f64,
+    /// Positions at the period's start.
     pub x: &'a [P2],
+    /// The law's evaluation (none before the first).
     pub eval: Option<&'a Eval>,
+    /// The discrete update's events.
     pub events: &'a [Event],
+    /// The law state after the update.
     pub state: &'a LawState,
 }
 
@@ -76,9 +88,13 @@ impl From<DopriExhausted> for Ending {
 /// Final positions, state, how the run ended, and the number of periods run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
+    /// Final positions.
     pub x: Vec<P2>,
+    /// Final law state.
     pub state: LawState,
+    /// How the run ended.
     pub ending: Ending,
+    /// Periods run.
     pub steps: usize,
 }
 

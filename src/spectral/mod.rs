@@ -71,10 +71,13 @@ impl Default for SpectrumOptions {
 /// Why a spectrum could not be computed. Bad requests are rejected before.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SpectralError {
+    /// The deadline passed.
     #[error("the computation ran out of its time budget")]
     TimedOut,
+    /// The request asks for something this method cannot do.
     #[error("{0}")]
     Unsupported(String),
+    /// The eigensolver did not converge.
     #[error("the eigensolver did not converge: {0}")]
     NoConvergence(String),
 }
@@ -82,6 +85,7 @@ pub enum SpectralError {
 /// Eigenvectors as row-major n x k matrices (column k pairs with eigenvalue k).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eigenvectors {
+    /// Real parts, one column per eigenvalue.
     pub re: Vec<Vec<f64>>,
     /// Imaginary parts; `None` for symmetric Laplacians (real eigenvectors).
     pub im: Option<Vec<Vec<f64>>>,
@@ -98,14 +102,18 @@ pub struct Spectrum {
     pub eigenvalues_imag: Vec<f64>,
     /// False when only the smallest eigenvalues were computed (sparse method).
     pub complete: bool,
+    /// Eigenvectors, when asked for.
     pub eigenvectors: Option<Eigenvectors>,
+    /// Eigenvalues at most this are zero: 1000 n eps ||L||_inf.
     pub zero_tolerance: f64,
     /// Eigenvalues with modulus <= `zero_tolerance` (dense); the component
     /// count, which equals it for undirected graphs (sparse).
     pub zero_multiplicity: usize,
     /// Component count (weak components for digraphs), from the edge list.
     pub components: usize,
+    /// Component index of each node.
     pub component_labels: Vec<usize>,
+    /// One component.
     pub connected: bool,
     /// Undirected only.
     pub fiedler: Option<Fiedler>,
@@ -120,7 +128,9 @@ pub struct Spectrum {
 /// lambda_2 with its unit Fiedler vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fiedler {
+    /// lambda_2.
     pub lambda2: f64,
+    /// Its unit Fiedler vector (first significant entry positive).
     pub vector: Vec<f64>,
     /// How many eigenvalues lie within the zero tolerance of lambda_2 (dense);
     /// 1 means the gradient formulas apply. `None` from the sparse method.

@@ -63,6 +63,7 @@ impl Default for Options {
     }
 }
 
+/// Descends the smoothed dual over low-rank embeddings; returns the certified bracket.
 pub fn solve(
     p: &edge_weights::Problem,
     opts: &Options,
