@@ -19,7 +19,7 @@
 //!    impl Default for MyLaw { fn default() -> Self { Self { gain: 1.0 } } }
 //!    impl LawKind for MyLaw { const KIND: &'static str = "my_law"; }
 //!    impl Behaviour for MyLaw {
-//!        fn validate(&self, at: &str, errs: &mut Invalids) { gain(errs, at, "gain", self.gain) }
+//!        fn validate(&self, at: &str, errs: &mut Invalids) { nonnegative(errs, at, "gain", self.gain) }
 //!        fn accumulate(&self, cx: &Controller, x: &[P2], _: &LawState, u: &mut [P2],
 //!                      _: &mut Eval, _: &Deadline) -> Result<bool, ControlError> { .. }
 //!    }
