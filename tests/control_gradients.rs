@@ -11,6 +11,7 @@ use connctl::control::{disk_graph, PotentialVariant, P2};
 use connctl::deadline::Deadline;
 use connctl::graph::builders::ProximityWeight;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 /// Central differences of f at x, agent by agent and axis by axis.
 fn fd(f: &dyn Fn(&[P2]) -> f64, x: &[P2], h: f64) -> Vec<P2> {
@@ -58,7 +59,7 @@ fn clear_of(x: &[P2], r: f64, margin: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: RngSeed::Fixed(20261216), ..ProptestConfig::default() })]
 
     #[test]
     fn edge_tension_descends_its_potential(x in team()) {

@@ -9,6 +9,7 @@ use connctl::app::{endpoints, handle};
 use connctl::config::Config;
 use connctl::deadline::Deadline;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use serde_json::Value;
 
 /// Small limits keep every generated solve short.
@@ -200,7 +201,7 @@ fn check(endpoint: &str, body: &[u8]) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 160, rng_seed: RngSeed::Fixed(20261216), ..ProptestConfig::default() })]
 
     #[test]
     fn arbitrary_json_is_answered_or_refused(v in json(), e in 0..9usize) {

@@ -6,6 +6,7 @@ use connctl::graph::{Graph, GraphLimits};
 use connctl::spectral::fiedler;
 use connctl::spectral::gradient::{lambda2_position_gradient, lambda2_weight_gradient};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 fn lambda2(g: &Graph) -> f64 {
     fiedler(g, &Deadline::never()).unwrap().lambda2
@@ -15,7 +16,7 @@ fn lambda2(g: &Graph) -> f64 {
 const H: f64 = 1e-6;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: RngSeed::Fixed(20261216), ..ProptestConfig::default() })]
 
     #[test]
     fn weight_gradient_matches_finite_differences(

@@ -5,6 +5,7 @@ use connctl::rigidity::matrix::{generic_positions, numeric_rank, rigidity_matrix
 use connctl::rigidity::modular::generic_rank;
 use connctl::rigidity::{analyze, max_rank, pebble::PebbleGame, Method};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use rand::{Rng, SeedableRng};
 
 /// Edges 12, 23, 34, 24, 45, 15 of the problem set, 0-based.
@@ -306,7 +307,7 @@ fn arb_graph(max_n: usize) -> impl Strategy<Value = (usize, Vec<[usize; 2]>)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(ProptestConfig { cases: 128, rng_seed: RngSeed::Fixed(20261216), ..ProptestConfig::default() })]
 
     #[test]
     fn pebble_game_rank_equals_generic_rank_mod_p((n, e) in arb_graph(9)) {
@@ -317,11 +318,16 @@ proptest! {
     }
 
     #[test]
-    fn generic_rank_3d_never_exceeds_max_rank((n, e) in arb_graph(8)) {
+    fn generic_rank_3d_never_exceeds_max_rank_and_its_basis_is_independent((n, e) in arb_graph(8)) {
         let r = analyze(n, 3, &e, None);
         prop_assert!(r.rank <= r.max_rank);
         prop_assert_eq!(r.rank, generic_rank(n, 3, &e));
-        prop_assert_eq!(r.rank + r.redundant_edges.len(), e.len());
+        // Without the redundant edges what is left is independent, of the same rank.
+        let basis: Vec<[usize; 2]> = e.iter().copied().filter(|x| !r.redundant_edges.contains(x)).collect();
+        let b = analyze(n, 3, &basis, None);
+        prop_assert!(b.independent);
+        prop_assert_eq!(b.rank, r.rank);
+        prop_assert_eq!(b.rank, basis.len());
     }
 
     /// Two independent routes to the generic rank: exact elimination over
@@ -361,7 +367,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+    #![proptest_config(ProptestConfig { cases: 96, rng_seed: RngSeed::Fixed(20261216), ..ProptestConfig::default() })]
 
     /// The rigid component of edge uv is {u, v} and every x whose distances
     /// to u and to v are both implied (adding ux or vx keeps the rank).

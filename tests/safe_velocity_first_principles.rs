@@ -15,9 +15,14 @@ type P2 = [f64; 2];
 
 fn solve(body: Value) -> Value {
     let deadline = Deadline::after(std::time::Duration::from_secs(20));
-    handle("/v1/control/safe-velocity", body.to_string().as_bytes(), &Config::default(), &deadline)
-        .unwrap()
-        .expect("a 200")
+    handle(
+        "/v1/control/safe-velocity",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .unwrap()
+    .expect("a 200")
 }
 
 fn points(v: &Value) -> Vec<P2> {
@@ -60,7 +65,12 @@ fn rows(
             let d = [x[i][0] - x[j][0], x[i][1] - x[j][1]];
             let h = d[0] * d[0] + d[1] * d[1] - ds * ds;
             out.push(Row {
-                a: vec![(2 * i, -2.0 * d[0]), (2 * i + 1, -2.0 * d[1]), (2 * j, 2.0 * d[0]), (2 * j + 1, 2.0 * d[1])],
+                a: vec![
+                    (2 * i, -2.0 * d[0]),
+                    (2 * i + 1, -2.0 * d[1]),
+                    (2 * j, 2.0 * d[0]),
+                    (2 * j + 1, 2.0 * d[1]),
+                ],
                 b: gamma * alpha(cubic, h),
             });
         }
@@ -91,7 +101,12 @@ fn rows(
     for &[i, j] in keep {
         let d = [x[i][0] - x[j][0], x[i][1] - x[j][1]];
         out.push(Row {
-            a: vec![(2 * i, 2.0 * d[0]), (2 * i + 1, 2.0 * d[1]), (2 * j, -2.0 * d[0]), (2 * j + 1, -2.0 * d[1])],
+            a: vec![
+                (2 * i, 2.0 * d[0]),
+                (2 * i + 1, 2.0 * d[1]),
+                (2 * j, -2.0 * d[0]),
+                (2 * j + 1, -2.0 * d[1]),
+            ],
             b: gamma * alpha(cubic, range * range - d[0] * d[0] - d[1] * d[1]),
         });
     }
@@ -113,13 +128,17 @@ fn every_row_holds_and_kkt_holds_on_random_scenes() {
         let mut x: Vec<P2> = Vec::new();
         while x.len() < n {
             let p = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
-            let far = x.iter().all(|q: &P2| (p[0] - q[0]).hypot(p[1] - q[1]) > 0.35);
+            let far = x
+                .iter()
+                .all(|q: &P2| (p[0] - q[0]).hypot(p[1] - q[1]) > 0.35);
             let clear = (p[0] - 0.1).hypot(p[1] + 0.1) > 0.3 + ds;
             if far && clear {
                 x.push(p);
             }
         }
-        let nominal: Vec<P2> = (0..n).map(|_| [rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5)]).collect();
+        let nominal: Vec<P2> = (0..n)
+            .map(|_| [rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5)])
+            .collect();
         let obstacles = [([0.1, -0.1], 0.15)];
         let workspace = ([-1.3, -1.3], [1.3, 1.3]);
         let keep: Vec<[usize; 2]> = (1..n)
@@ -135,13 +154,28 @@ fn every_row_holds_and_kkt_holds_on_random_scenes() {
         }));
         assert_eq!(out["status"], "solved", "seed {seed}: {out}");
         let u: Vec<f64> = points(&out["controls"]).into_iter().flatten().collect();
-        let all = rows(&x, ds, gamma, cubic, &obstacles, Some(workspace), &keep, range);
+        let all = rows(
+            &x,
+            ds,
+            gamma,
+            cubic,
+            &obstacles,
+            Some(workspace),
+            &keep,
+            range,
+        );
         let tol = 1e-6;
         for (k, r) in all.iter().enumerate() {
-            assert!(dot(&r.a, &u) <= r.b + tol * (1.0 + r.b.abs()), "seed {seed}: row {k} violated");
+            assert!(
+                dot(&r.a, &u) <= r.b + tol * (1.0 + r.b.abs()),
+                "seed {seed}: row {k} violated"
+            );
         }
         for i in 0..n {
-            assert!(u[2 * i].hypot(u[2 * i + 1]) <= u_max, "seed {seed}: speed limit");
+            assert!(
+                u[2 * i].hypot(u[2 * i + 1]) <= u_max,
+                "seed {seed}: speed limit"
+            );
         }
         // KKT: u - u_nom = -sum_k mu_k a_k, mu >= 0, over the rows active here
         // (and the speed cones at their limit, normal u_i / ||u_i||).
@@ -170,8 +204,14 @@ fn every_row_holds_and_kkt_holds_on_random_scenes() {
         let a = DMatrix::from_columns(&normals);
         let mu = a.clone().svd(true, true).solve(&r, 1e-12).unwrap();
         let residual = (&a * &mu - &r).norm();
-        assert!(residual < 1e-4 * (1.0 + r.norm()), "seed {seed}: stationarity residual {residual}");
-        assert!(mu.iter().all(|&m| m > -1e-4), "seed {seed}: a negative multiplier {mu}");
+        assert!(
+            residual < 1e-4 * (1.0 + r.norm()),
+            "seed {seed}: stationarity residual {residual}"
+        );
+        assert!(
+            mu.iter().all(|&m| m > -1e-4),
+            "seed {seed}: a negative multiplier {mu}"
+        );
     }
 }
 
@@ -187,7 +227,10 @@ fn head_on_pair_meets_at_the_barrier_in_closed_form() {
     let u = points(&out["controls"]);
     let a = gamma * (d * d - ds * ds) / (4.0 * d);
     assert!(a < v);
-    assert!((u[0][0] - a).abs() < 1e-7 && (u[1][0] + a).abs() < 1e-7, "{u:?} vs {a}");
+    assert!(
+        (u[0][0] - a).abs() < 1e-7 && (u[1][0] + a).abs() < 1e-7,
+        "{u:?} vs {a}"
+    );
     assert!(u[0][1].abs() < 1e-7 && u[1][1].abs() < 1e-7);
     assert_eq!(out["active_constraints"][0]["kind"], "pair");
 }

@@ -51,16 +51,10 @@ pub struct Metrics {
     pub periods: usize,
 }
 
-/// The laws whose nominal task law invasiveness is measured against.
+/// The law's nominal task law, which invasiveness is measured against
+/// (laws that filter or add to one).
 pub fn nominal_of(law: &Law) -> Option<Law> {
-    match law {
-        Law::TangentCone(t) => Some((*t.nominal).clone()),
-        Law::Lambda2Barrier(b) => Some((*b.nominal).clone()),
-        Law::Lambda2Ascent(a) => a.nominal.as_deref().cloned(),
-        Law::ConnectivityPotential(p) => p.nominal.as_deref().cloned(),
-        Law::HybridLinks(h) => h.nominal.as_deref().cloned(),
-        _ => None,
-    }
+    law.behaviour().nominal().cloned()
 }
 
 /// Per-configuration quantities (also sampled into the trajectory).

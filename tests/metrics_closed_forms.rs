@@ -1,0 +1,105 @@
+//! Scenario metrics against values known in closed form: a single agent's
+//! goal effort and time to goal, a receding pair's one link break and its
+//! time disconnected, one collision, and the invasiveness of a tangent cone
+//! that stops an agent dead. Each would move if a metric's definition (the
+//! docs of `scenario::metrics::Metrics`) or its scale changed.
+
+use connctl::app::handle;
+use connctl::config::Config;
+use connctl::deadline::Deadline;
+use serde_json::{json, Value};
+
+fn simulate(scenario: Value) -> Value {
+    let deadline = Deadline::after(std::time::Duration::from_secs(30));
+    let body = json!({"scenario": scenario});
+    let out = handle(
+        "/v1/simulate",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .unwrap()
+    .expect("a 200");
+    assert_eq!(out["ending"], "completed", "{out}");
+    out["metrics"].clone()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("a number, got {v}"))
+}
+
+#[test]
+fn goal_effort_and_time_to_goal_of_one_agent() {
+    // x(t) = g + (x0 - g) e^{-kt}: at the period starts t_m = m dt (RK4 with
+    // many substeps is exact to ~1e-12 here), ||u||^2 = k^2 D^2 e^{-2k t_m}.
+    let (k, dt, steps, d0, tol) = (0.8, 0.1, 60usize, 2.0, 0.37);
+    let m = simulate(json!({
+        "initial": {"kind": "explicit", "positions": [[d0, 0]]},
+        "goal": [0, 0], "law": {"kind": "goal", "gain": k},
+        "dt": dt, "horizon": dt * steps as f64, "substeps": 50, "goal_tolerance": tol,
+    }));
+    let q = (-2.0 * k * dt).exp();
+    let effort = k * k * d0 * d0 * dt * (1.0 - q.powi(steps as i32)) / (1.0 - q);
+    assert!(
+        (f(&m["control_effort"]) - effort).abs() < 1e-8 * effort,
+        "{m}"
+    );
+    // The first sample with D e^{-k t} <= tol.
+    let first = ((d0 / tol).ln() / (k * dt)).ceil();
+    assert!((f(&m["time_to_goal"]) - first * dt).abs() < 1e-9, "{m}");
+    assert_eq!(m["periods"], steps);
+}
+
+#[test]
+fn a_receding_pair_breaks_one_link_and_is_disconnected_until_the_end() {
+    // Agent 1 is pulled to (3, 0) from (0.5, 0), agent 0 stays: the distance
+    // d(t) = 3 - 2.5 e^{-kt} passes the range R = 1 once.
+    let (k, dt, steps, r) = (0.5, 0.05, 80usize, 1.0);
+    let m = simulate(json!({
+        "initial": {"kind": "explicit", "positions": [[0, 0], [0.5, 0]]},
+        "goal": [3, 0], "law": {"kind": "goal", "mode": "leader", "leader": 1, "gain": k},
+        "graph": {"communication_radius": r},
+        "dt": dt, "horizon": dt * steps as f64, "substeps": 20,
+    }));
+    assert_eq!(m["link_breaks"], 1);
+    // The first period start with d > R: 2.5 e^{-kt} < 2.
+    let m_break = ((2.5f64 / 2.0).ln() / (k * dt)).ceil();
+    let expect = (steps as f64 - m_break) * dt;
+    assert!(
+        (f(&m["time_disconnected"]) - expect).abs() < 1e-9,
+        "{m} vs {expect}"
+    );
+    assert_eq!(m["collisions"], 0);
+}
+
+#[test]
+fn two_agents_meeting_collide_once() {
+    let m = simulate(json!({
+        "initial": {"kind": "explicit", "positions": [[-1, 0], [1, 0]]},
+        "goal": [0, 0], "law": {"kind": "goal", "gain": 1.5},
+        "dt": 0.05, "horizon": 4.0, "safety_distance": 0.2,
+    }));
+    assert_eq!(m["collisions"], 1, "{m}");
+    assert!(f(&m["min_pairwise_distance"]) < 0.2);
+}
+
+#[test]
+fn a_tangent_cone_that_stops_the_agent_measures_the_whole_nominal() {
+    // The goal lies straight behind the obstacle and the agent starts inside
+    // the band: the projection removes all of u_nom, so u = 0, the agent
+    // stays, invasiveness = N dt ||u_nom|| and the effort is 0.
+    let (k, dt, steps) = (0.7, 0.05, 40usize);
+    let m = simulate(json!({
+        "initial": {"kind": "explicit", "positions": [[0.6, 0]]},
+        "goal": [-2, 0], "obstacles": [{"center": [0, 0], "radius": 0.5}],
+        "law": {"kind": "tangent_cone", "band": 0.2, "nominal": {"kind": "goal", "gain": k}},
+        "dt": dt, "horizon": dt * steps as f64,
+    }));
+    let expect = steps as f64 * dt * k * 2.6;
+    assert!(
+        (f(&m["invasiveness"]) - expect).abs() < 1e-9,
+        "{m} vs {expect}"
+    );
+    assert!(f(&m["control_effort"]).abs() < 1e-20);
+    assert!((f(&m["min_obstacle_clearance"]) - 0.1).abs() < 1e-12);
+}
