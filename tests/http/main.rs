@@ -12,3 +12,4 @@ mod ops;
 mod optimize;
 mod rigidity;
 mod simulate;
+mod values;
