@@ -621,3 +621,59 @@ fn sum_adds_its_terms() {
         .collect();
     close(&controls(sum, scene, &x), &expect, TOL);
 }
+
+#[test]
+fn lambda2_ascent_is_the_csch2_weighted_supergradient_of_the_estimate() {
+    use connctl::control::estimator::EstimatorState;
+    use connctl::control::laws::Lambda2Ascent;
+    let x: Vec<P2> = vec![[0.0, 0.0], [0.5, 0.1], [0.9, 0.5], [0.2, 0.6]];
+    let (r, sigma, eps, k, k2, k3) = (0.8, 0.3, 0.05, 0.15, 2.0, 4.0);
+    let y = vec![0.6, -0.2, -0.7, 0.3];
+    let z2 = vec![0.8, 0.75, 0.9, 0.7];
+    let n = x.len();
+    let state = LawState {
+        links: None,
+        estimator: Some(EstimatorState {
+            y: y.clone(),
+            z1: vec![0.01; n],
+            w1: vec![0.0; n],
+            z2: z2.clone(),
+            w2: vec![0.0; n],
+        }),
+    };
+    let law = Lambda2Ascent {
+        range: Some(r),
+        sigma: Some(sigma),
+        epsilon: eps,
+        gain: k,
+        k2,
+        k3,
+        ..Lambda2Ascent::default()
+    };
+    let (u, _, _) = step(law, Scene::default(), &x, state);
+    // Agent i: lambda2_hat_i = (k3/k2)(1 - z2_i), v = y / sqrt(n z2_i), and
+    // u_i = k csch^2(lambda2_hat_i - eps) sum_j (d a_ij / d x_i) (v_i - v_j)^2
+    // with a_ij = exp(-d^2 / (2 sigma^2)) within the range.
+    let expect: Vec<P2> = (0..n)
+        .map(|i| {
+            let l2 = k3 / k2 * (1.0 - z2[i]);
+            let csch2 = 1.0 / ((l2 - eps).sinh().powi(2));
+            let mut ui = [0.0; 2];
+            for j in (0..n).filter(|&j| j != i) {
+                let xij = sub(x[i], x[j]);
+                let d = norm(xij);
+                if d > r {
+                    continue;
+                }
+                let a = (-d * d / (2.0 * sigma * sigma)).exp();
+                let dv2 = (y[i] - y[j]).powi(2) / (n as f64 * z2[i]);
+                for c in 0..2 {
+                    ui[c] += k * csch2 * (-a * xij[c] / (sigma * sigma)) * dv2;
+                }
+            }
+            ui
+        })
+        .collect();
+    assert!(expect.iter().any(|v| norm(*v) > 1e-3));
+    close(&u, &expect, 1e-12);
+}
