@@ -94,18 +94,27 @@ impl VisitUseCases for Routes {
 /// Routes plus the middleware stack (outermost first: tracing, metrics,
 /// problem normalisation, panic catching, body timeout, body size limit).
 pub fn router(state: AppState) -> Router {
-    let body_limit = state.config.max_body_bytes;
-    let body_timeout = state.config.body_timeout;
     let mut routes = Routes(Router::new());
     crate::app::visit_use_cases(&mut routes);
-    routes
+    let routes = routes
         .0
         .route("/healthz", get(ops::healthz))
         .route("/readyz", get(ops::readyz))
         .route("/version", get(ops::version))
         .route("/metrics", get(ops::metrics))
         .route("/openapi.yaml", get(ops::openapi))
-        .fallback(|| async { axum::http::StatusCode::NOT_FOUND })
+        .fallback(|| async { axum::http::StatusCode::NOT_FOUND });
+    with_middleware(routes, state)
+}
+
+/// The middleware stack every route runs under (outermost first: tracing,
+/// metrics, problem normalisation, panic catching, body timeout, body size
+/// limit). Public so tests can put a route the service does not have (one
+/// that panics) under exactly the stack the service uses.
+pub fn with_middleware(routes: Router<AppState>, state: AppState) -> Router {
+    let body_limit = state.config.max_body_bytes;
+    let body_timeout = state.config.body_timeout;
+    routes
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(RequestBodyTimeoutLayer::new(body_timeout))
         .layer(CatchPanicLayer::custom(|_| {

@@ -235,3 +235,38 @@ async fn futures_join(s: &Server, body: &serde_json::Value, k: usize) -> Vec<cra
     }
     out
 }
+
+/// The 500 path, once: a handler that panics under the service's own
+/// middleware answers a problem document, and the service keeps answering.
+#[tokio::test]
+async fn a_panicking_handler_is_a_500_problem_and_the_service_goes_on() {
+    use axum::body::Body;
+    use axum::http::Request;
+    use tower::ServiceExt;
+    let state = connctl::api::AppState::new(connctl::config::Config::default());
+    let routes = axum::Router::new()
+        .route(
+            "/boom",
+            axum::routing::get(|| async { panic!("planted") as &'static str }),
+        )
+        .route("/ok", axum::routing::get(|| async { "fine" }));
+    let app = connctl::api::with_middleware(routes, state);
+    let res = app
+        .clone()
+        .oneshot(Request::get("/boom").body(Body::empty()).unwrap())
+        .await
+        .unwrap();
+    assert_eq!(res.status(), 500);
+    assert_eq!(res.headers()["content-type"], "application/problem+json");
+    let body = axum::body::to_bytes(res.into_body(), 1 << 16)
+        .await
+        .unwrap();
+    let problem: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(problem["status"], 500);
+    assert!(problem["detail"].as_str().unwrap().contains("bug"));
+    let res = app
+        .oneshot(Request::get("/ok").body(Body::empty()).unwrap())
+        .await
+        .unwrap();
+    assert_eq!(res.status(), 200);
+}
