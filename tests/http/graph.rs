@@ -124,6 +124,14 @@ async fn sparse_and_dense_agree_over_http() {
     }
 }
 
+/// Every documented example is schema-valid and answered. Where a
+/// `*.response.json` exists the answer must still equal it: that comparison
+/// is a regression snapshot of the documented output, not evidence of
+/// correctness. The values it pins are backed by closed forms elsewhere: the
+/// Fig. 1 spectrum and cyclic-pursuit eigenvalues in
+/// `tests/spectrum_problem_set.rs`, the problem set's incidence rows in
+/// this file's first test, and its rigidity rank 6 < 7 with edge 14 or 25
+/// to add in `tests/rigidity.rs`.
 #[tokio::test]
 async fn shipped_examples_are_valid_and_answered() {
     let s = Server::start().await;
@@ -154,6 +162,7 @@ async fn shipped_examples_are_valid_and_answered() {
         assert_valid(&format!("{schema}Response"), &r.json);
         let expected = path.with_file_name(format!("{stem}.response.json"));
         if expected.exists() {
+            // Regression snapshot (see the test's docs).
             let want: Value =
                 serde_json::from_str(&std::fs::read_to_string(&expected).unwrap()).unwrap();
             assert_valid(&format!("{schema}Response"), &want);
