@@ -11,7 +11,7 @@ VENV := .venv
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis bench fuzz clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis bench fuzz mutants clean
 
 setup: system-deps venv
 
@@ -70,6 +70,17 @@ fuzz:
 	command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 	bash fuzz/seed-corpus.sh
 	cd fuzz && cargo fuzz run --sanitizer none requests corpus/requests -- -max_total_time=$(FUZZ_SECONDS) -timeout=5
+
+# Mutation testing with cargo-mutants over the laws, the safe-velocity QP,
+# the scenario metrics and the integrators (about 1400 mutants: hours on 2
+# cores, so it runs one shard at a time, MUTANTS_SHARD=k/n, and is not part
+# of `make test`). Results go to mutants.out/; docs/mutants.md records them.
+MUTANTS_SHARD ?= 0/1
+mutants:
+	command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
+	cargo mutants --shard $(MUTANTS_SHARD) --profile release --features workloads \
+	  -f 'src/control/**/*.rs' -f src/optimize/safe_velocity.rs \
+	  -f src/scenario/metrics.rs -f 'src/ode/*.rs'
 
 clean:
 	cargo clean

@@ -100,11 +100,10 @@ impl Behaviour for Goal {
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);
         match (self.mode, self.distance) {
-            (GoalModeName::Reach, Some(d)) => positive(errs, at, "distance", d),
+            (_, Some(d)) => positive(errs, at, "distance", d),
             (GoalModeName::Reach, None) => {
                 errs.push(format!("{at}/distance"), "mode \"reach\" needs a distance")
             }
-            (_, Some(d)) => positive(errs, at, "distance", d),
             _ => {}
         }
     }

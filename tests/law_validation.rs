@@ -1,0 +1,129 @@
+//! Every law refuses out-of-range parameters with a 422 at the parameter's
+//! pointer, and accepts its documented defaults (a bare kind name).
+
+use connctl::app::{handle, ServiceError};
+use connctl::config::Config;
+use connctl::deadline::Deadline;
+use serde_json::{json, Value};
+
+fn step(law: Value) -> Result<Value, ServiceError> {
+    let body = json!({
+        "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": law,
+        "goal": [2, 0], "formation": [[0, 0], [0.5, 0], [1, 0]],
+        "graph": {"communication_radius": 1.0},
+    });
+    let deadline = Deadline::after(std::time::Duration::from_secs(10));
+    handle(
+        "/v1/control/step",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .unwrap()
+}
+
+#[test]
+fn out_of_range_parameters_are_refused_at_their_pointer() {
+    let cases = [
+        (json!({"kind": "consensus", "gain": -1}), "/law/gain"),
+        (json!({"kind": "cyclic_pursuit", "gain": -0.5}), "/law/gain"),
+        (
+            json!({"kind": "formation_displacement", "gain": -2}),
+            "/law/gain",
+        ),
+        (
+            json!({"kind": "formation_distance", "gain": -2}),
+            "/law/gain",
+        ),
+        (json!({"kind": "goal", "gain": -1}), "/law/gain"),
+        (json!({"kind": "goal", "mode": "reach"}), "/law/distance"),
+        (
+            json!({"kind": "goal", "mode": "reach", "distance": 0}),
+            "/law/distance",
+        ),
+        (
+            json!({"kind": "goal", "mode": "leader", "leader": 3}),
+            "/law",
+        ),
+        (json!({"kind": "goal", "distance": -1}), "/law/distance"),
+        (
+            json!({"kind": "obstacle_repulsion", "gain": -1}),
+            "/law/gain",
+        ),
+        (
+            json!({"kind": "obstacle_repulsion", "influence": 0}),
+            "/law/influence",
+        ),
+        (json!({"kind": "tangent_cone", "band": -0.1}), "/law/band"),
+        (json!({"kind": "lambda2_barrier", "gamma": 0}), "/law/gamma"),
+        (
+            json!({"kind": "lambda2_barrier", "min_lambda2": -1}),
+            "/law/min_lambda2",
+        ),
+        (
+            json!({"kind": "lambda2_barrier", "safety_distance": -1}),
+            "/law/safety_distance",
+        ),
+        (json!({"kind": "lambda2_max", "tau": 0}), "/law/tau"),
+        (
+            json!({"kind": "lambda2_max", "trust_region": -1}),
+            "/law/trust_region",
+        ),
+        (
+            json!({"kind": "lambda2_max", "settings": {"max_iter": 0}}),
+            "/law/settings/max_iter",
+        ),
+        (json!({"kind": "lambda2_ascent", "k2": 0}), "/law/k2"),
+        (
+            json!({"kind": "lambda2_ascent", "epsilon": -1}),
+            "/law/epsilon",
+        ),
+        (json!({"kind": "lambda2_ascent", "sigma": 0}), "/law/sigma"),
+        (
+            json!({"kind": "edge_tension", "epsilon": 1.5, "delta": 1}),
+            "/law/epsilon",
+        ),
+        (json!({"kind": "edge_tension", "gain": -1}), "/law/gain"),
+        (
+            json!({"kind": "connectivity_potential", "gain": -1}),
+            "/law/gain",
+        ),
+        (
+            json!({"kind": "connectivity_potential", "range": 0}),
+            "/law/range",
+        ),
+        (
+            json!({"kind": "hybrid_links", "range": 1, "add_radius": 1.2}),
+            "/law/add_radius",
+        ),
+        (json!({"kind": "hybrid_links", "gain": -1}), "/law/gain"),
+        (json!({"kind": "sum", "terms": []}), "/law/terms"),
+        (
+            json!({"kind": "sum", "terms": [{"kind": "consensus", "gain": -1}]}),
+            "/law/terms/0/gain",
+        ),
+        (
+            json!({"kind": "tangent_cone", "nominal": {"kind": "goal", "gain": -1}}),
+            "/law/nominal/gain",
+        ),
+    ];
+    for (law, pointer) in cases {
+        match step(law.clone()) {
+            Err(ServiceError::Invalid(e)) => {
+                assert!(e.0.iter().any(|i| i.pointer == pointer), "{law}: {e}");
+            }
+            other => panic!("{law}: expected a 422 at {pointer}, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn every_law_named_bare_takes_its_defaults() {
+    for kind in connctl::control::KINDS.iter().filter(|&&k| k != "sum") {
+        let out = step(json!(kind)).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert!(
+            out["controls"].is_array() || out["status"] != "ok",
+            "{kind}: {out}"
+        );
+    }
+}
