@@ -52,21 +52,7 @@ impl Behaviour for ConnectivityPotential {
         Some(self.range)
     }
 
-    fn children(&self) -> Vec<(String, &Law)> {
-        self.nominal
-            .iter()
-            .map(|l| ("/nominal".into(), &**l))
-            .collect()
-    }
-
-    fn set_nominal(&mut self, nominal: Law) -> bool {
-        self.nominal = Some(Box::new(nominal));
-        true
-    }
-
-    fn nominal(&self) -> Option<&Law> {
-        self.nominal.as_deref()
-    }
+    optional_nominal!();
 
     /// Every step is a dense eigendecomposition of the n × n Laplacian.
     fn agent_limit(&self, config: &Config) -> Option<(&'static str, usize)> {

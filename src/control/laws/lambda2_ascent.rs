@@ -113,21 +113,7 @@ impl Behaviour for Lambda2Ascent {
         Some(self.range)
     }
 
-    fn children(&self) -> Vec<(String, &Law)> {
-        self.nominal
-            .iter()
-            .map(|l| ("/nominal".into(), &**l))
-            .collect()
-    }
-
-    fn set_nominal(&mut self, nominal: Law) -> bool {
-        self.nominal = Some(Box::new(nominal));
-        true
-    }
-
-    fn nominal(&self) -> Option<&Law> {
-        self.nominal.as_deref()
-    }
+    optional_nominal!();
 
     fn estimator(&self) -> Option<&Lambda2Ascent> {
         Some(self)

@@ -134,18 +134,7 @@ impl Behaviour for Lambda2Barrier {
         self.filter.needs_range().then_some(self.filter.range)
     }
 
-    fn children(&self) -> Vec<(String, &Law)> {
-        vec![("/nominal".into(), &self.nominal)]
-    }
-
-    fn set_nominal(&mut self, nominal: Law) -> bool {
-        *self.nominal = nominal;
-        true
-    }
-
-    fn nominal(&self) -> Option<&Law> {
-        Some(&self.nominal)
-    }
+    required_nominal!();
 
     fn accumulate(
         &self,

@@ -30,6 +30,46 @@
 //! `tests/spec_types.rs` asks for its schema in `openapi.yaml` (with the same
 //! properties and defaults as the struct) until the contract documents it.
 
+/// The nominal-law methods of [`Behaviour`] for a law whose task law is the
+/// field `nominal: Option<Box<Law>>` (absent: no task law).
+macro_rules! optional_nominal {
+    () => {
+        fn children(&self) -> Vec<(String, &Law)> {
+            self.nominal
+                .iter()
+                .map(|l| ("/nominal".into(), &**l))
+                .collect()
+        }
+
+        fn set_nominal(&mut self, nominal: Law) -> bool {
+            self.nominal = Some(Box::new(nominal));
+            true
+        }
+
+        fn nominal(&self) -> Option<&Law> {
+            self.nominal.as_deref()
+        }
+    };
+}
+
+/// The same for a law whose task law is the field `nominal: Box<Law>`.
+macro_rules! required_nominal {
+    () => {
+        fn children(&self) -> Vec<(String, &Law)> {
+            vec![("/nominal".into(), &self.nominal)]
+        }
+
+        fn set_nominal(&mut self, nominal: Law) -> bool {
+            *self.nominal = nominal;
+            true
+        }
+
+        fn nominal(&self) -> Option<&Law> {
+            Some(&self.nominal)
+        }
+    };
+}
+
 mod connectivity_potential;
 mod consensus;
 mod cyclic_pursuit;

@@ -38,18 +38,7 @@ impl Behaviour for TangentCone {
         positive(errs, at, "band", self.band);
     }
 
-    fn children(&self) -> Vec<(String, &Law)> {
-        vec![("/nominal".into(), &self.nominal)]
-    }
-
-    fn set_nominal(&mut self, nominal: Law) -> bool {
-        *self.nominal = nominal;
-        true
-    }
-
-    fn nominal(&self) -> Option<&Law> {
-        Some(&self.nominal)
-    }
+    required_nominal!();
 
     fn accumulate(
         &self,
