@@ -11,7 +11,7 @@ VENV := .venv
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis bench fuzz mutants clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis hostile bench fuzz mutants clean
 
 setup: system-deps venv
 
@@ -54,7 +54,13 @@ generated-client: build venv
 schemathesis: build venv
 	bash api/schemathesis.sh
 
-test: setup lint unit contract client generated-client schemathesis
+# The hostile-input suite: plausible large-team requests, two at a time, to
+# one default server (peak RSS, lateness, work left running after a 504,
+# SIGTERM with and without a drain timeout); docs/bounded-work.md.
+hostile: build
+	python3 tests/hostile/suite.py target/release/connctl --markdown target/hostile.md
+
+test: setup lint unit contract client generated-client schemathesis hostile
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

@@ -548,7 +548,8 @@ components:
         limits:
           type: object
           required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_agents, sdp_max_nodes, max_sim_steps, max_body_bytes,
-                     solve_workers, max_pending, request_timeout_ms, body_timeout_ms]
+                     solve_workers, max_pending, request_timeout_ms, body_timeout_ms, drain_delay_ms, drain_timeout_ms,
+                     max_request_memory_bytes, memory_budget_bytes, max_step_ms]
           properties:
             max_nodes: {type: integer, minimum: 1}
             max_edges: {type: integer, minimum: 0}
@@ -563,6 +564,11 @@ components:
             max_pending: {type: integer, minimum: 1}
             request_timeout_ms: {type: integer, minimum: 0}
             body_timeout_ms: {type: integer, minimum: 0}
+            drain_delay_ms: {type: integer, minimum: 0, description: After SIGTERM, how long /readyz answers 503 before the listener closes.}
+            drain_timeout_ms: {type: integer, minimum: 0, description: After SIGTERM, how long in-flight requests may finish before the process exits anyway.}
+            max_request_memory_bytes: {type: integer, minimum: 0, description: "Estimated peak memory of one request's work; a request above it is a 422 naming the field to change."}
+            memory_budget_bytes: {type: integer, minimum: 0, description: Estimated memory of all admitted requests together; a request that does not fit waits, then gets a 503.}
+            max_step_ms: {type: integer, minimum: 0, description: Estimated length of the longest step that cannot poll its deadline (one factorisation, one dense eigensolve); above it a request is a 422.}
           additionalProperties: false
       additionalProperties: false
     Node:
@@ -816,6 +822,13 @@ components:
     SolveStatus:
       type: string
       enum: [solved, solved_inaccurate, infeasible_relaxed, infeasible, max_iterations, max_time, numerical_error]
+      description: >-
+        How a solve ended. `max_time` means the request's time budget ran out inside the solver,
+        which then answered what it had: the safe-velocity QP its last iterate only when it is usable
+        (else `controls` is null); edge weights always a feasible weighting (at least the uniform one
+        projected onto the budget) with `lower_bound` its certified lambda_2 and `upper_bound` the best
+        bound proven so far (null when none). When the budget runs out outside a solver the answer is
+        a 504; simulations stop early and answer the periods done, with `truncated: true`.
     SafeVelocityRequest:
       type: object
       required: [positions, nominal]

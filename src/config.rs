@@ -6,6 +6,7 @@
 use std::net::SocketAddr;
 use std::time::Duration;
 
+use crate::cost::Limits;
 use crate::graph::GraphLimits;
 
 /// Limits and budgets of one server instance.
@@ -44,6 +45,25 @@ pub struct Config {
     /// After SIGTERM, how long `/readyz` reports 503 before the listener
     /// closes, so load balancers stop routing first. Default 0 (`CONNCTL_DRAIN_MS`).
     pub drain_delay: Duration,
+    /// After SIGTERM, how long in-flight requests may run before the process
+    /// exits anyway (logging what it abandoned). Default 20 s
+    /// (`CONNCTL_DRAIN_TIMEOUT_MS`).
+    pub drain_timeout: Duration,
+    /// Estimated peak memory of one request's work; above it a request is a
+    /// 422 naming the field to change. Default 512 MiB
+    /// (`CONNCTL_MAX_REQUEST_MEMORY_MB`).
+    pub max_request_memory: u64,
+    /// Estimated memory of all admitted requests together: a request waits
+    /// (then gets a 503) while its estimate does not fit. Default 768 MiB,
+    /// so the default service stays under about 1 GiB with every worker
+    /// busy: two of the largest requests never run at once
+    /// (`CONNCTL_MEMORY_BUDGET_MB`).
+    pub memory_budget: u64,
+    /// Estimated length of the longest step of a request that cannot poll
+    /// its deadline (one factorisation, one dense eigensolve), at the rates
+    /// of [`crate::cost`]. Default 700 ms, so a worker is free soon after
+    /// a 504 (`CONNCTL_MAX_STEP_MS`).
+    pub max_step: Duration,
 }
 
 impl Default for Config {
@@ -64,11 +84,23 @@ impl Default for Config {
             request_timeout: Duration::from_secs(10),
             body_timeout: Duration::from_secs(10),
             drain_delay: Duration::ZERO,
+            drain_timeout: Duration::from_secs(20),
+            max_request_memory: 512 << 20,
+            memory_budget: 768 << 20,
+            max_step: Duration::from_millis(700),
         }
     }
 }
 
 impl Config {
+    /// What one request may cost.
+    pub fn cost_limits(&self) -> Limits {
+        Limits {
+            request_bytes: self.max_request_memory as f64,
+            step_seconds: self.max_step.as_secs_f64(),
+        }
+    }
+
     /// Defaults overridden by `CONNCTL_*` environment variables; a variable
     /// that does not parse is an error naming it.
     pub fn from_env() -> anyhow::Result<Self> {
@@ -112,6 +144,22 @@ impl Config {
         if let Some(v) = var::<u64>("CONNCTL_DRAIN_MS")? {
             c.drain_delay = Duration::from_millis(v);
         }
+        if let Some(v) = var::<u64>("CONNCTL_DRAIN_TIMEOUT_MS")? {
+            c.drain_timeout = Duration::from_millis(v);
+        }
+        if let Some(v) = var::<u64>("CONNCTL_MAX_REQUEST_MEMORY_MB")? {
+            c.max_request_memory = v << 20;
+        }
+        if let Some(v) = var::<u64>("CONNCTL_MEMORY_BUDGET_MB")? {
+            c.memory_budget = v << 20;
+        }
+        if let Some(v) = var::<u64>("CONNCTL_MAX_STEP_MS")? {
+            c.max_step = Duration::from_millis(v);
+        }
+        anyhow::ensure!(
+            c.max_request_memory <= c.memory_budget,
+            "CONNCTL_MAX_REQUEST_MEMORY_MB must not exceed CONNCTL_MEMORY_BUDGET_MB"
+        );
         anyhow::ensure!(
             c.solve_workers > 0,
             "CONNCTL_SOLVE_WORKERS must be positive"

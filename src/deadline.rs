@@ -26,6 +26,13 @@ impl Deadline {
         self.0.is_some_and(|t| Instant::now() >= t)
     }
 
+    /// True when a step estimated at `seconds` fits in the time left: a
+    /// kernel that cannot poll checks this before it starts, so it never
+    /// runs far past the deadline.
+    pub fn allows(&self, seconds: f64) -> bool {
+        self.remaining().is_none_or(|r| r.as_secs_f64() >= seconds)
+    }
+
     /// Time left (None: unbounded), for solvers that take a time limit.
     pub fn remaining(&self) -> Option<Duration> {
         self.0.map(|t| t.saturating_duration_since(Instant::now()))

@@ -4,6 +4,8 @@
 //! Numerics (no HTTP types anywhere in them):
 //! - [`validate`]: the validation error every numerics input returns, with JSON pointers;
 //! - [`deadline`]: cooperative time budgets polled by iterative solvers;
+//! - [`cost`]: what a request will cost (memory, longest uninterruptible
+//!   step), estimated before it is built, and the limits it is admitted by;
 //! - [`graph`]: the validated [`graph::Graph`], its builders and matrices, and
 //!   combinatorial connectivity;
 //! - [`spectral`]: dense and sparse Laplacian spectra, Fiedler vectors,
@@ -34,6 +36,7 @@ pub mod app;
 pub mod cli;
 pub mod config;
 pub mod control;
+pub mod cost;
 pub mod deadline;
 pub mod graph;
 pub mod ode;

@@ -1,21 +1,34 @@
 //! The global solve budget: CPU-bound work runs on blocking threads, at most
 //! `solve_workers` at once, with at most `max_pending` requests admitted
-//! (running or queued). Past that, requests get an immediate 503 with
-//! `Retry-After` instead of queueing without bound.
+//! (running or queued), and with the estimated memory of everything admitted
+//! within `memory_budget`. Past that, requests wait until their deadline and
+//! then get a 503 with `Retry-After` instead of queueing without bound.
+//!
+//! [`InFlight`] names the requests running now, so a shutdown that gives up
+//! on them can say which.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Arc;
-use std::time::Instant;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use tokio::sync::Semaphore;
 
 use super::error::ApiError;
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 
-/// The global solve budget: how many solves run at once and how many may wait.
+/// How long past its deadline a cooperative solver may take to report its
+/// own timeout (with its partial status) before the request answers 504.
+pub const GRACE: Duration = Duration::from_millis(250);
+
+/// The global solve budget: how many solves run at once, how many may wait,
+/// and how much estimated memory they may hold together.
 #[derive(Debug)]
 pub struct SolveBudget {
     slots: Arc<Semaphore>,
+    memory: Arc<Semaphore>,
+    memory_mib: u32,
     pending: AtomicUsize,
     max_pending: usize,
 }
@@ -30,10 +43,14 @@ impl Drop for Admitted<'_> {
 }
 
 impl SolveBudget {
-    /// A budget of `workers` concurrent solves and `max_pending` admitted requests.
-    pub fn new(workers: usize, max_pending: usize) -> Self {
+    /// A budget of `workers` concurrent solves, `max_pending` admitted
+    /// requests and `memory_bytes` of estimated memory.
+    pub fn new(workers: usize, max_pending: usize, memory_bytes: u64) -> Self {
+        let memory_mib = (memory_bytes >> 20).clamp(1, u32::MAX as u64) as u32;
         Self {
             slots: Arc::new(Semaphore::new(workers)),
+            memory: Arc::new(Semaphore::new(memory_mib as usize)),
+            memory_mib,
             pending: AtomicUsize::new(0),
             max_pending: max_pending.max(workers),
         }
@@ -44,10 +61,16 @@ impl SolveBudget {
         self.pending.load(Ordering::Acquire)
     }
 
-    /// Runs `work` on a blocking thread within `budget`. The closure gets the
-    /// request's [`Deadline`] and must poll it in long loops; if it still
-    /// overruns, the request answers 504 and the result is discarded.
-    pub async fn run<T, F>(&self, budget: std::time::Duration, work: F) -> Result<T, ApiError>
+    /// MiB of estimated memory not taken by admitted requests.
+    pub fn memory_free_mib(&self) -> usize {
+        self.memory.available_permits()
+    }
+
+    /// Runs `work` on a blocking thread within `budget`, holding `cost`'s
+    /// memory in the memory budget. The closure gets the request's
+    /// [`Deadline`] and must poll it in long loops; if it still overruns by
+    /// more than [`GRACE`], the request answers 504 and the result is discarded.
+    pub async fn run<T, F>(&self, budget: Duration, cost: Cost, work: F) -> Result<T, ApiError>
     where
         T: Send + 'static,
         F: FnOnce(Deadline) -> Result<T, ApiError> + Send + 'static,
@@ -59,22 +82,70 @@ impl SolveBudget {
         }
         let start = Instant::now();
         let end = tokio::time::Instant::from_std(start + budget);
+        // Admission bounds one request's estimate by the per-request limit,
+        // which the configuration keeps within the whole budget.
+        let mib = cost.mebibytes().min(self.memory_mib);
+        let memory = tokio::time::timeout_at(end, self.memory.clone().acquire_many_owned(mib))
+            .await
+            .map_err(|_| ApiError::Overloaded)?
+            .map_err(|_| ApiError::Internal("memory budget closed".into()))?;
         let permit = tokio::time::timeout_at(end, self.slots.clone().acquire_owned())
             .await
             .map_err(|_| ApiError::Overloaded)?
             .map_err(|_| ApiError::Internal("solve budget closed".into()))?;
         let deadline = Deadline::after(budget.saturating_sub(start.elapsed()));
         let handle = tokio::task::spawn_blocking(move || {
-            let _permit = permit;
+            let _held = (permit, memory);
             work(deadline)
         });
-        // A little grace past the deadline lets a cooperative solver report
-        // its own timeout (with its partial status) before we give up on it.
-        let grace = end + std::time::Duration::from_millis(250);
-        match tokio::time::timeout_at(grace, handle).await {
+        match tokio::time::timeout_at(end + GRACE, handle).await {
             Ok(Ok(result)) => result,
             Ok(Err(join)) => Err(ApiError::Internal(format!("solver task failed: {join}"))),
             Err(_) => Err(ApiError::Timeout(budget.as_millis())),
         }
+    }
+}
+
+/// The requests running now, by path and start time.
+#[derive(Debug, Default)]
+pub struct InFlight {
+    next: AtomicU64,
+    running: Mutex<HashMap<u64, (&'static str, Instant)>>,
+}
+
+/// Removes its request from [`InFlight`] when dropped.
+pub struct Entered<'a> {
+    registry: &'a InFlight,
+    id: u64,
+}
+
+impl Drop for Entered<'_> {
+    fn drop(&mut self) {
+        if let Ok(mut m) = self.registry.running.lock() {
+            m.remove(&self.id);
+        }
+    }
+}
+
+impl InFlight {
+    /// Registers a request at `path` until the returned guard drops.
+    pub fn enter(&self, path: &'static str) -> Entered<'_> {
+        let id = self.next.fetch_add(1, Ordering::Relaxed);
+        if let Ok(mut m) = self.running.lock() {
+            m.insert(id, (path, Instant::now()));
+        }
+        Entered { registry: self, id }
+    }
+
+    /// The running requests as `path (running N ms)`, oldest first.
+    pub fn describe(&self) -> Vec<String> {
+        let Ok(m) = self.running.lock() else {
+            return Vec::new();
+        };
+        let mut v: Vec<_> = m.values().copied().collect();
+        v.sort_by_key(|&(_, t)| t);
+        v.into_iter()
+            .map(|(p, t)| format!("{p} (running {} ms)", t.elapsed().as_millis()))
+            .collect()
     }
 }

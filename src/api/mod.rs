@@ -47,6 +47,8 @@ pub struct AppState {
     pub metrics: Arc<metrics::Metrics>,
     /// False once shutdown has begun: `/readyz` answers 503.
     pub ready: Arc<AtomicBool>,
+    /// The requests running now (named when a shutdown abandons them).
+    pub in_flight: Arc<budget::InFlight>,
 }
 
 impl AppState {
@@ -56,10 +58,12 @@ impl AppState {
             budget: Arc::new(budget::SolveBudget::new(
                 config.solve_workers,
                 config.max_pending,
+                config.memory_budget,
             )),
             config: Arc::new(config),
             metrics: Arc::new(metrics::Metrics::default()),
             ready: Arc::new(AtomicBool::new(true)),
+            in_flight: Arc::new(budget::InFlight::default()),
         }
     }
 }
@@ -67,19 +71,33 @@ impl AppState {
 /// The handler of every POST endpoint: the body is parsed on the async
 /// thread (a malformed request never takes a solve slot), then the use case
 /// runs on the solve budget with the request's time budget as its deadline.
+///
+/// The request is admitted by its estimated cost first (a 422 when it can
+/// never fit, a wait or a 503 while the memory budget is taken), and the
+/// answer is encoded on the blocking thread, inside the budget that counted
+/// its memory.
 pub async fn endpoint<U: UseCase>(
     State(state): State<AppState>,
     extract::JsonBody(req): extract::JsonBody<U::Request>,
-) -> Result<axum::Json<U::Response>, ApiError> {
+) -> Result<impl axum::response::IntoResponse, ApiError> {
     let config = state.config.clone();
-    let budget = config.request_timeout;
-    let res = state
+    let cost = U::cost(&config, &req)?;
+    let timeout = config.request_timeout;
+    let _running = state.in_flight.enter(U::PATH);
+    let body = state
         .budget
-        .run(budget, move |d| {
-            U::run(&config, req, &d).map_err(ApiError::from)
+        .run(timeout, cost, move |d| {
+            let res = U::run(&config, req, &d)?;
+            serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()))
         })
         .await?;
-    Ok(axum::Json(res))
+    Ok((
+        [(
+            axum::http::header::CONTENT_TYPE,
+            axum::http::HeaderValue::from_static("application/json"),
+        )],
+        body,
+    ))
 }
 
 struct Routes(Router<AppState>);
@@ -132,7 +150,11 @@ pub fn with_middleware(routes: Router<AppState>, state: AppState) -> Router {
 }
 
 /// Serves until `shutdown` resolves, then marks the server unready, waits
-/// the configured drain delay, stops accepting, and lets in-flight requests finish.
+/// the configured drain delay, stops accepting, and lets in-flight requests
+/// finish for at most the drain timeout. Past it, the requests still running
+/// are logged as abandoned and `serve` returns anyway; the caller must not
+/// wait for their blocking threads (see [`crate::cli`]: the runtime is shut
+/// down in the background).
 pub async fn serve(
     listener: TcpListener,
     config: Config,
@@ -140,17 +162,36 @@ pub async fn serve(
 ) -> std::io::Result<()> {
     let state = AppState::new(config);
     let ready = state.ready.clone();
-    let drain = state.config.drain_delay;
+    let in_flight = state.in_flight.clone();
+    let (drain, drain_timeout) = (state.config.drain_delay, state.config.drain_timeout);
     let app = router(state);
+    let stopping = Arc::new(tokio::sync::Notify::new());
+    let signalled = stopping.clone();
     tracing::info!(addr = %listener.local_addr()?, "connctl listening");
-    axum::serve(listener, app)
-        .with_graceful_shutdown(async move {
-            shutdown.await;
-            ready.store(false, Ordering::Release);
-            tracing::info!("shutting down: readiness is false, draining");
-            tokio::time::sleep(drain).await;
-        })
-        .await
+    let server = axum::serve(listener, app).with_graceful_shutdown(async move {
+        shutdown.await;
+        ready.store(false, Ordering::Release);
+        tracing::info!("shutting down: readiness is false, draining");
+        tokio::time::sleep(drain).await;
+        signalled.notify_one();
+    });
+    let give_up = async {
+        stopping.notified().await;
+        tokio::time::sleep(drain_timeout).await;
+    };
+    tokio::select! {
+        r = server => r,
+        () = give_up => {
+            let abandoned = in_flight.describe();
+            tracing::warn!(
+                count = abandoned.len(),
+                requests = %abandoned.join(", "),
+                "drain timeout of {} ms passed: exiting, abandoned the requests still running",
+                drain_timeout.as_millis()
+            );
+            Ok(())
+        }
+    }
 }
 
 /// Resolves on SIGINT or SIGTERM.

@@ -47,6 +47,11 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
             "max_pending": c.max_pending,
             "request_timeout_ms": c.request_timeout.as_millis() as u64,
             "body_timeout_ms": c.body_timeout.as_millis() as u64,
+            "drain_delay_ms": c.drain_delay.as_millis() as u64,
+            "drain_timeout_ms": c.drain_timeout.as_millis() as u64,
+            "max_request_memory_bytes": c.max_request_memory,
+            "memory_budget_bytes": c.memory_budget,
+            "max_step_ms": c.max_step.as_millis() as u64,
         }
     }))
 }

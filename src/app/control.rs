@@ -9,10 +9,12 @@ use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;
 use crate::control::filter::Filter;
-use crate::control::laws::LawSpec;
+use crate::control::laws::{CostScene, LawSpec};
 use crate::control::StepError;
 use crate::control::{ControlError, Controller, Event, GraphRule, Law, LawState, Scene, P2};
+use crate::cost::{human_count, Cost};
 use crate::deadline::Deadline;
+use crate::graph::crowding::Crowding;
 use crate::graph::{Graph, GraphLimits};
 use crate::optimize::safe_velocity::Obstacle;
 use crate::validate::{check_finite, Invalids};
@@ -392,6 +394,51 @@ pub fn check_law(
     }
 }
 
+/// Bytes per edge of a task graph rebuilt each step (edge list, weights,
+/// adjacency in both directions).
+const GRAPH_EDGE_BYTES: f64 = 64.0;
+
+/// Edges of the task graph at `x` under the wire rule (absent: complete).
+pub fn task_graph_edges(x: &[P2], rule: Option<&GraphRuleWire>) -> f64 {
+    match rule {
+        Some(GraphRuleWire { edges: Some(e), .. }) => e.len() as f64,
+        Some(GraphRuleWire {
+            communication_radius: Some(r),
+            ..
+        }) => Crowding::of(x, *r).pairs,
+        _ => Crowding::all(x.len()).pairs,
+    }
+}
+
+/// What one step of `law` costs at `x`, with a task graph of `graph_edges`
+/// edges, admitted against the configured limits (a 422 at `/positions`
+/// that names the law and how to make the step smaller).
+pub fn admit_step(
+    config: &Config,
+    x: &[P2],
+    law: &Law,
+    scene: &CostScene,
+    graph_edges: f64,
+    extra: Cost,
+) -> Result<Cost, ServiceError> {
+    let cost = law
+        .cost(x, scene, config)
+        .and(Cost::memory(GRAPH_EDGE_BYTES * graph_edges))
+        .and(extra);
+    super::admit(
+        config,
+        cost,
+        "/positions",
+        format!(
+            "one step of {} over {} agents and a task graph of {} edges",
+            law.kind(),
+            x.len(),
+            human_count(graph_edges)
+        ),
+        "give fewer agents, a smaller communication radius, or a u_max that lets distant pairs be pruned",
+    )
+}
+
 /// Validates the agents, the law, the request-level filter and the scene.
 pub fn controller_parts(
     config: &Config,
@@ -565,6 +612,21 @@ pub fn step_response(
 pub struct Step;
 
 impl super::UseCase for Step {
+    fn cost(config: &Config, req: &StepRequest) -> Result<Cost, ServiceError> {
+        if req.positions.len() > config.max_agents {
+            // Validation names the agent limit before anything is built.
+            return Ok(Cost::default());
+        }
+        let scene = CostScene {
+            range: req.graph.as_ref().and_then(|g| g.communication_radius),
+            u_max: req.u_max,
+            obstacles: req.obstacles.len(),
+        };
+        let law = req.law.law.clone().filtered(req.filter.as_ref());
+        let edges = task_graph_edges(&req.positions, req.graph.as_ref());
+        admit_step(config, &req.positions, &law, &scene, edges, Cost::default())
+    }
+
     const PATH: &'static str = "/v1/control/step";
     type Request = StepRequest;
     type Response = StepResponse;

@@ -2,9 +2,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::graph_input::GraphSize;
 use super::graph_input::{edges_of, EdgeWire, GraphFields, ProximityInput};
 use super::ServiceError;
 use crate::config::Config;
+use crate::cost::{human_count, Cost};
 use crate::deadline::Deadline;
 use crate::graph::{matrices, Graph};
 use crate::spectral::{self, gradient, Method, SpectralError, SpectrumOptions};
@@ -354,6 +356,35 @@ impl super::UseCase for Laplacian {
     type Request = LaplacianRequest;
     type Response = LaplacianResponse;
 
+    fn cost(config: &Config, req: &LaplacianRequest) -> Result<Cost, ServiceError> {
+        let g = GraphSize::of(
+            req.n,
+            req.edges.as_ref().map(Vec::len),
+            req.directed,
+            req.proximity.as_ref(),
+        );
+        // The incidence matrix is n x m, adjacency and Laplacian n x n.
+        let (n, m) = (g.n as f64, g.edges);
+        let numbers = n * m + 2.0 * n * n;
+        let pointer = if req.proximity.is_some() {
+            "/proximity"
+        } else {
+            "/edges"
+        };
+        super::admit(
+            config,
+            crate::cost::json_numbers(numbers).and(Cost::memory(8.0 * numbers)),
+            pointer,
+            format!(
+                "{} nodes and {} edges mean dense matrices of {} numbers",
+                g.n,
+                human_count(m),
+                human_count(numbers)
+            ),
+            "give fewer edges, or ask /v1/graph/spectrum, which needs no dense matrices",
+        )
+    }
+
     fn run(
         config: &Config,
         req: LaplacianRequest,
@@ -370,6 +401,46 @@ impl super::UseCase for Spectrum {
     const PATH: &'static str = "/v1/graph/spectrum";
     type Request = SpectrumRequest;
     type Response = SpectrumResponse;
+
+    fn cost(config: &Config, req: &SpectrumRequest) -> Result<Cost, ServiceError> {
+        let g = GraphSize::of(
+            req.n,
+            req.edges.as_ref().map(Vec::len),
+            req.directed,
+            req.proximity.as_ref(),
+        );
+        let dense = match req.method {
+            MethodWire::Dense => true,
+            MethodWire::Sparse => false,
+            MethodWire::Auto => g.n <= config.dense_max_nodes || g.directed,
+        };
+        let n = g.n as f64;
+        let out = if req.eigenvectors { n * n } else { 2.0 * n };
+        let cost = spectral::cost::spectrum(&spectral::cost::Shape {
+            n: g.n,
+            edges: g.edges,
+            directed: g.directed,
+            dense,
+            eigenvectors: req.eigenvectors,
+        })
+        .and(crate::cost::json_numbers(out));
+        super::admit(
+            config,
+            cost,
+            if req.proximity.is_some() {
+                "/proximity"
+            } else {
+                "/n"
+            },
+            format!(
+                "the {} eigensolve of {} nodes and {} edges",
+                if dense { "dense" } else { "sparse" },
+                g.n,
+                human_count(g.edges)
+            ),
+            "give a smaller graph, or leave `eigenvectors` off",
+        )
+    }
 
     fn run(
         config: &Config,

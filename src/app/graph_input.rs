@@ -204,3 +204,39 @@ impl<'de> Deserialize<'de> for EdgeWire {
 pub fn edges_of(e: Option<Vec<EdgeWire>>) -> Option<Vec<[usize; 2]>> {
     e.map(|v| v.into_iter().map(|EdgeWire(p)| p).collect())
 }
+
+/// A graph's size from its wire form, before it is built: nodes, an upper
+/// estimate of the edges, and for proximity graphs the crowding of the
+/// positions at the radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GraphSize {
+    /// Nodes.
+    pub n: usize,
+    /// Edges (the given ones, or an upper estimate of the proximity pairs).
+    pub edges: f64,
+    /// Whether edges are directed.
+    pub directed: bool,
+}
+
+impl GraphSize {
+    /// The size of the graph these wire fields describe.
+    pub fn of(
+        n: Option<usize>,
+        edges: Option<usize>,
+        directed: bool,
+        proximity: Option<&ProximityInput>,
+    ) -> Self {
+        match proximity {
+            Some(p) => Self {
+                n: p.positions.len(),
+                edges: crate::graph::crowding::Crowding::of(&p.positions, p.radius).pairs,
+                directed: false,
+            },
+            None => Self {
+                n: n.unwrap_or(0),
+                edges: edges.unwrap_or(0) as f64,
+                directed,
+            },
+        }
+    }
+}

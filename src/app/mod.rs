@@ -29,6 +29,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 use crate::config::Config;
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -70,6 +71,15 @@ pub trait UseCase: 'static {
     type Request: DeserializeOwned + Send + 'static;
     /// The response document.
     type Response: Serialize + Send + 'static;
+    /// What the request will cost, estimated from its size in O(n) or
+    /// O(edges) before anything large is built; a request over
+    /// [`Config::cost_limits`] is an `Invalid` naming the field to change
+    /// (see [`admit`]). The default is for use cases whose work is linear in
+    /// the request and already bounded by its body size.
+    fn cost(config: &Config, req: &Self::Request) -> Result<Cost, ServiceError> {
+        let _ = (config, req);
+        Ok(Cost::default())
+    }
     /// Validates, computes and encodes.
     fn run(
         config: &Config,
@@ -78,13 +88,31 @@ pub trait UseCase: 'static {
     ) -> Result<Self::Response, ServiceError>;
 }
 
-/// Parses `body`, runs the use case, and encodes its answer as JSON.
+/// `cost` if it fits the configured limits; else a 422 at `pointer` that
+/// says what the request would build (`what`, for example "5000 agents with
+/// no u_max means 12.5M pair rows"), what that costs, and `advice` on how
+/// to change it.
+pub fn admit(
+    config: &Config,
+    cost: Cost,
+    pointer: &str,
+    what: impl std::fmt::Display,
+    advice: &str,
+) -> Result<Cost, ServiceError> {
+    config
+        .cost_limits()
+        .admit(cost)
+        .map_err(|e| ServiceError::invalid(pointer, format!("{what}, which needs {e}; {advice}")))
+}
+
+/// Parses `body`, admits it by cost, runs the use case, and encodes its answer as JSON.
 pub fn run_json<U: UseCase>(
     config: &Config,
     body: &[u8],
     deadline: &Deadline,
 ) -> Result<Value, ServiceError> {
     let req = decode::parse::<U::Request>(body)?;
+    U::cost(config, &req)?;
     let res = U::run(config, req, deadline)?;
     serde_json::to_value(res).map_err(|e| ServiceError::Internal(e.to_string()))
 }

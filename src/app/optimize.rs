@@ -5,8 +5,11 @@ use serde::{Deserialize, Serialize};
 use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
 use super::ServiceError;
 use crate::config::Config;
+use crate::cost::Cost;
 use crate::deadline::Deadline;
+use crate::graph::crowding::Crowding;
 use crate::graph::Graph;
+use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::safe_velocity::{self as sv, Barrier, Obstacle, Row, SpeedNorm, Workspace};
 use crate::optimize::{edge_weights as ew, RunInfo, Settings};
 use crate::validate::{check_finite, points, Invalids};
@@ -542,6 +545,45 @@ pub fn add_edges_response(
 pub struct SafeVelocity;
 
 impl super::UseCase for SafeVelocity {
+    fn cost(config: &Config, req: &SafeVelocityRequest) -> Result<Cost, ServiceError> {
+        if req.positions.len() > config.max_agents {
+            // Validation names the agent limit before anything is built.
+            return Ok(Cost::default());
+        }
+        let shape = QpShape {
+            safety_distance: req.safety_distance,
+            gamma: req.gamma,
+            barrier: req.barrier,
+            u_max: req.u_max,
+            speed_norm: req.speed_norm,
+            obstacles: req.obstacles.len(),
+            workspace: req.workspace.is_some(),
+            keep_edges: req.keep_edges.len(),
+        };
+        let size = QpSize::of(&req.positions, &shape);
+        let mut cost = size.cost();
+        if let (Some(_), Some(r)) = (req.min_lambda2, req.range) {
+            let edges = Crowding::of(&req.positions, r).pairs;
+            cost = cost.and(crate::spectral::cost::fiedler(
+                req.positions.len(),
+                edges,
+                config.dense_max_nodes,
+            ));
+        }
+        let (pointer, advice) = if req.u_max.is_none() {
+            (
+                "/u_max",
+                "give u_max so distant pairs can be pruned, or send fewer agents",
+            )
+        } else {
+            (
+                "/positions",
+                "a smaller u_max prunes more pairs; or send fewer or less crowded agents",
+            )
+        };
+        super::admit(config, cost, pointer, size.describe(), advice)
+    }
+
     const PATH: &'static str = "/v1/control/safe-velocity";
     type Request = SafeVelocityRequest;
     type Response = SafeVelocityResponse;
@@ -562,6 +604,36 @@ impl super::UseCase for EdgeWeights {
     const PATH: &'static str = "/v1/optimize/edge-weights";
     type Request = EdgeWeightsRequest;
     type Response = EdgeWeightsResponse;
+
+    /// The interior point's PSD block at the candidate graph's bandwidth;
+    /// the first-order methods hold a few vectors per edge, the graphs they
+    /// certify, and the sparse Laplacian (about 250 bytes per edge measured
+    /// on K2000, allocator included).
+    fn cost(config: &Config, req: &EdgeWeightsRequest) -> Result<Cost, ServiceError> {
+        let m = req.edges.len() as f64;
+        let linear = Cost::memory(250.0 * m + 64.0 * req.n as f64);
+        let method = req.method.resolve(req.n, config.sdp_max_nodes);
+        if method != EdgeWeightMethod::InteriorPoint || req.n > config.sdp_max_nodes || req.n < 2 {
+            return Ok(linear);
+        }
+        let edges = req.edges.iter().map(|e| e.0).collect();
+        let Ok(g) = Graph::new(req.n, edges, None, false, &config.graph) else {
+            return Ok(linear);
+        };
+        let pos = crate::graph::ordering::reverse_cuthill_mckee(&g);
+        let b = crate::graph::ordering::bandwidth(&g, &pos);
+        let cost = crate::optimize::laplacian_sdp::cost(req.n - 1, b, g.m() + 1).and(linear);
+        super::admit(
+            config,
+            cost,
+            "/method",
+            format!(
+                "the interior-point SDP over {} nodes at bandwidth {b}",
+                req.n
+            ),
+            "use \"dual_embedding\", which holds a few vectors per edge",
+        )
+    }
 
     fn run(
         config: &Config,

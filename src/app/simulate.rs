@@ -9,12 +9,16 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
+use super::control::admit_step;
 use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
 use super::ServiceError;
 use crate::config::Config;
+use crate::control::laws::CostScene;
 use crate::control::laws::LawSpec;
-use crate::control::{Law, P2};
+use crate::control::{GraphRule, Law, P2};
+use crate::cost::Cost;
 use crate::deadline::Deadline;
+use crate::graph::crowding::Crowding;
 use crate::plot::{self, Panel};
 use crate::scenario::{self, Outcome, Scenario};
 use crate::sim::Ending;
@@ -107,6 +111,79 @@ fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceErr
         Some(0) => Err(ServiceError::invalid("/sample_every", "must be at least 1")),
         Some(k) => Ok(k),
         None => Ok(sc.steps.div_ceil(DEFAULT_SAMPLES).max(1)),
+    }
+}
+
+/// What runs of `laws` over the scenario cost, one after the other, each
+/// keeping its sampled trajectory until the response is written. `None`
+/// when the scenario is invalid: the run reports that.
+fn runs_cost(
+    config: &Config,
+    scenario: &ScenarioWire,
+    laws: &[&Law],
+    sample_every: Option<usize>,
+) -> Result<Cost, ServiceError> {
+    let Ok(sc) = scenario.clone().build(config) else {
+        return Ok(Cost::default());
+    };
+    let every = sample_every
+        .unwrap_or_else(|| sc.steps.div_ceil(DEFAULT_SAMPLES))
+        .max(1);
+    let samples = (sc.steps / every + 2) as f64;
+    let n = sc.x0.len() as f64;
+    // Positions and controls per sample, plus lambda_2 and the distance.
+    let trajectory = crate::cost::json_numbers(samples * (4.0 * n + 3.0));
+    let scene = CostScene {
+        range: match sc.scene.graph {
+            GraphRule::Radius(r) => Some(r),
+            _ => None,
+        },
+        u_max: sc.scene.u_max,
+        obstacles: sc.scene.obstacles.len(),
+    };
+    let edges = match &sc.scene.graph {
+        GraphRule::Edges(g) => g.m() as f64,
+        GraphRule::Radius(r) => Crowding::of(&sc.x0, *r).pairs,
+        GraphRule::Complete => Crowding::all(sc.x0.len()).pairs,
+    };
+    let mut total = Cost::default();
+    let mut kept = Cost::default();
+    for law in laws
+        .iter()
+        .copied()
+        .chain(laws.is_empty().then_some(&sc.law))
+    {
+        let law = sc.wrap(law.clone());
+        // Each run's trajectory stays until the response is written.
+        kept = kept.and(trajectory);
+        let step = admit_step(config, &sc.x0, &law, &scene, edges, Cost::default())
+            .map_err(|e| prefixed_error(e, "/scenario/initial"))?;
+        total = total.then(step.and(kept));
+    }
+    super::admit(
+        config,
+        total,
+        "/sample_every",
+        format!(
+            "{} samples of {} agents per run",
+            crate::cost::human_count(samples),
+            sc.x0.len()
+        ),
+        "sample less often (a larger sample_every), or simulate fewer agents or a shorter horizon",
+    )
+}
+
+fn prefixed_error(e: ServiceError, at: &str) -> ServiceError {
+    match e {
+        ServiceError::Invalid(i) => ServiceError::Invalid(Invalids(
+            i.0.into_iter()
+                .map(|mut one| {
+                    one.pointer = format!("{at}{}", one.pointer.trim_start_matches("/positions"));
+                    one
+                })
+                .collect(),
+        )),
+        other => other,
     }
 }
 
@@ -361,6 +438,11 @@ pub fn compare_answer(
 pub struct Simulate;
 
 impl super::UseCase for Simulate {
+    fn cost(config: &Config, req: &SimulateRequest) -> Result<Cost, ServiceError> {
+        let law = req.law.as_ref().map(|l| &l.law);
+        runs_cost(config, &req.scenario, law.as_slice(), req.sample_every)
+    }
+
     const PATH: &'static str = "/v1/simulate";
     type Request = SimulateRequest;
     type Response = SimulateResponse;
@@ -378,6 +460,11 @@ impl super::UseCase for Simulate {
 pub struct Compare;
 
 impl super::UseCase for Compare {
+    fn cost(config: &Config, req: &CompareRequest) -> Result<Cost, ServiceError> {
+        let laws: Vec<&Law> = req.laws.iter().take(MAX_LAWS).map(|l| &l.law).collect();
+        runs_cost(config, &req.scenario, &laws, req.sample_every)
+    }
+
     const PATH: &'static str = "/v1/compare";
     type Request = CompareRequest;
     type Response = CompareResponse;

@@ -95,10 +95,14 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             let rt = tokio::runtime::Builder::new_multi_thread()
                 .enable_all()
                 .build()?;
-            rt.block_on(async move {
+            let served = rt.block_on(async move {
                 let listener = tokio::net::TcpListener::bind(config.bind).await?;
                 api::serve(listener, config, api::shutdown_signal()).await
-            })?;
+            });
+            // Blocking threads still computing for abandoned requests must
+            // not hold the process: dropping the runtime would wait for them.
+            rt.shutdown_background();
+            served?;
             Ok(0)
         }
         Command::Spectrum { file } => endpoint::<graph::Spectrum>(&config, &file),

@@ -86,6 +86,37 @@ impl Filter {
         self.min_lambda2.is_some() || self.keep_graph_edges
     }
 
+    /// What one filtered step costs at `x` (see [`crate::cost`]): the QP,
+    /// and the Fiedler vector of the proximity graph for the lambda_2 row.
+    pub fn cost(
+        &self,
+        x: &[P2],
+        scene: &crate::control::laws::CostScene,
+        dense_max_nodes: usize,
+    ) -> crate::cost::Cost {
+        let shape = crate::optimize::qp_cost::QpShape {
+            safety_distance: self.safety_distance,
+            gamma: self.gamma,
+            barrier: self.barrier,
+            u_max: scene.u_max,
+            speed_norm: self.speed_norm,
+            obstacles: scene.obstacles,
+            workspace: self.workspace.is_some(),
+            keep_edges: 0,
+        };
+        let qp = crate::optimize::qp_cost::QpSize::of(x, &shape);
+        let mut cost = qp.cost();
+        if let (Some(_), Some(r)) = (self.min_lambda2, scene.range) {
+            let edges = crate::graph::crowding::Crowding::of(x, r).pairs;
+            cost = cost.and(crate::spectral::cost::fiedler(
+                x.len(),
+                edges,
+                dense_max_nodes,
+            ));
+        }
+        cost
+    }
+
     /// The QP instance for nominal `u` at `x`.
     pub fn problem(&self, scene: &Scene, x: &[P2], u: &[P2], range: Option<f64>) -> sv::Problem {
         let keep_edges = match (self.keep_graph_edges, range) {

@@ -39,6 +39,18 @@ pub struct StepSdp {
     pub info: RunInfo,
 }
 
+/// What one period's SDP costs at positions x (see [`crate::cost`]): the
+/// PSD block of order n - 1 at the bandwidth of the smooth proximity graph.
+pub fn cost(x: &[P2], range: f64) -> crate::cost::Cost {
+    let n = x.len();
+    if n < 2 {
+        return crate::cost::Cost::default();
+    }
+    let g = disk_graph(x, range, ProximityWeight::Smooth);
+    let pos = ordering::reverse_cuthill_mckee(&g);
+    laplacian_sdp::cost(n - 1, ordering::bandwidth(&g, &pos), 2 * n + 1)
+}
+
 /// Solves one period's SDP at positions x.
 pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepSdp {
     let n = x.len();

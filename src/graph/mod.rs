@@ -12,6 +12,7 @@
 
 pub mod builders;
 pub mod components;
+pub mod crowding;
 pub mod matrices;
 pub mod ordering;
 

@@ -18,6 +18,15 @@ impl<'a> Feasible<'a> {
         }
     }
 
+    /// The uniform weights over `m` edges, projected onto W: the start of
+    /// the large-scale methods and the answer of a solve out of time.
+    pub fn uniform(&self, m: usize) -> Vec<f64> {
+        let mut w = vec![0.0; m];
+        let mut nu = f64::NAN;
+        self.project(&vec![self.budget / m.max(1) as f64; m], &mut nu, &mut w);
+        w
+    }
+
     fn c(&self, k: usize) -> f64 {
         self.costs.map_or(1.0, |c| c[k])
     }

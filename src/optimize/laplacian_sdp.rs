@@ -139,3 +139,23 @@ pub fn maximize_t_regularized(
     info.objective_dual = -info.objective_dual;
     (info, sol.x.clone())
 }
+
+/// What the PSD block of order `d` with RCM bandwidth `bandwidth` costs in
+/// clarabel, with `vars` variables coupled through it (see
+/// [`crate::cost`]). Chordal decomposition splits the banded block into
+/// `d - b` cliques of order `b + 1` and merges overlapping ones; the
+/// estimate is the cheaper of the split and the fully merged block (the
+/// merge picks the cheaper too): KKT entries of svec(clique)^2 each, and a
+/// factorisation of svec(clique)^3 / 3 flops per clique.
+pub fn cost(d: usize, bandwidth: usize, vars: usize) -> crate::cost::Cost {
+    let df = d as f64;
+    let k = (bandwidth as f64 + 1.0).min(df);
+    let sv = |m: f64| m * (m + 1.0) / 2.0;
+    let cliques = (df - k + 1.0).max(1.0);
+    let split = (cliques * sv(k).powi(2), cliques * sv(k).powi(3) / 3.0);
+    let merged = (sv(df).powi(2), sv(df).powi(3) / 3.0);
+    let (entries, flops) = if split.0 < merged.0 { split } else { merged };
+    let v = vars as f64;
+    // KKT block and its factor; every svec row of the block exists in A.
+    crate::cost::Cost::sparse(16.0 * entries + 256.0 * sv(df) + 16.0 * v * v, flops)
+}

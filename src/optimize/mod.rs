@@ -20,6 +20,7 @@ pub mod edge_weights;
 pub mod embedding;
 mod feasible;
 pub mod laplacian_sdp;
+pub mod qp_cost;
 pub mod safe_velocity;
 pub mod supergradient;
 pub mod weights_method;

@@ -255,11 +255,16 @@ fn relative_speed(u_max: f64, norm: SpeedNorm) -> f64 {
 /// Distance beyond which a pair row cannot bind: the root d > D of
 /// gamma alpha(d^2 - D^2) = 2 d v (the left side is convex, the right linear).
 pub fn pruning_radius(p: &Problem, u_max: f64) -> f64 {
-    let v = relative_speed(u_max, p.speed_norm);
-    let d0 = p.safety_distance;
-    let f = |d: f64| p.gamma * p.barrier.alpha(d * d - d0 * d0) - 2.0 * d * v;
+    cutoff(p.safety_distance, p.gamma, p.barrier, u_max, p.speed_norm)
+}
+
+/// [`pruning_radius`] from the parameters alone (the cost model needs it
+/// before a problem exists).
+pub fn cutoff(d0: f64, gamma: f64, barrier: Barrier, u_max: f64, norm: SpeedNorm) -> f64 {
+    let v = relative_speed(u_max, norm);
+    let f = |d: f64| gamma * barrier.alpha(d * d - d0 * d0) - 2.0 * d * v;
     let (mut lo, mut hi) = (d0, d0.max(1e-9) * 2.0);
-    while f(hi) < 0.0 {
+    while f(hi) < 0.0 && hi.is_finite() {
         lo = hi;
         hi *= 2.0;
     }

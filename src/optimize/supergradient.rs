@@ -59,8 +59,7 @@ pub fn solve(
     let m = g.m();
     let set = Feasible::of(p);
     let mut nu = f64::NAN;
-    let mut w = vec![0.0; m];
-    set.project(&vec![p.budget / m as f64; m], &mut nu, &mut w);
+    let mut w = set.uniform(m);
     let (mut best_w, mut lower, mut upper) = (w.clone(), 0.0f64, f64::INFINITY);
     let mut iterations = 0;
     while iterations < opts.max_iter {
@@ -70,6 +69,16 @@ pub fn solve(
             .map_err(|e| SpectralError::NoConvergence(e.to_string()))?;
         let f = match spectral::fiedler(&gw, deadline) {
             Ok(f) => f,
+            // Out of time after a certified iterate: answer the best one.
+            Err(SpectralError::TimedOut) if lower > 0.0 => {
+                return Ok(Outcome {
+                    status: SolveStatus::MaxTime,
+                    weights: best_w,
+                    lower_bound: lower,
+                    upper_bound: upper,
+                    iterations,
+                });
+            }
             Err(SpectralError::TimedOut) => return Err(SpectralError::TimedOut),
             // The eigensolver failed on these weights: say so, with the
             // bracket certified so far.

@@ -79,6 +79,33 @@ fn finite(x: Option<f64>) -> Option<f64> {
     x.filter(|v| v.is_finite())
 }
 
+/// The answer of an interior-point solve that ran out of time without a
+/// usable iterate: the uniform weights (projected onto the feasible set),
+/// feasible by construction, with their lambda_2 as the certified lower
+/// bound and no upper bound. The graph is small (the interior point's node
+/// limit), so certifying them takes no budget worth counting.
+fn uniform_answer(p: &edge_weights::Problem, out: &edge_weights::Outcome) -> Certified {
+    let w = super::feasible::Feasible::of(p).uniform(p.graph.m());
+    let lower = p
+        .graph
+        .with_weights(w.iter().map(|x| x.max(f64::MIN_POSITIVE)).collect())
+        .ok()
+        .and_then(|g| crate::spectral::lambda2(&g, &Deadline::never()).ok())
+        .filter(|l| l.is_finite());
+    Certified {
+        status: SolveStatus::MaxTime,
+        weights: Some(w),
+        lambda2: lower,
+        lower_bound: lower,
+        upper_bound: None,
+        duality_gap: None,
+        iterations: out.info.iterations,
+        solve_time_ms: out.info.solve_time.as_secs_f64() * 1e3,
+        bandwidth: Some(out.bandwidth),
+        method: Method::InteriorPoint,
+    }
+}
+
 /// Solves `p` by the resolved `method`.
 pub fn solve(
     method: Method,
@@ -88,6 +115,9 @@ pub fn solve(
 ) -> Result<Certified, SpectralError> {
     if method == Method::InteriorPoint || method == Method::Auto {
         let out = edge_weights::solve(p, settings, deadline);
+        if out.info.status == SolveStatus::MaxTime && out.weights.is_none() {
+            return Ok(uniform_answer(p, &out));
+        }
         let lambda2 = finite(out.lambda2);
         return Ok(Certified {
             status: out.info.status,

@@ -16,6 +16,11 @@ pub fn spectrum(
     want_vectors: bool,
     deadline: &Deadline,
 ) -> Result<Spectrum, SpectralError> {
+    let full = want_vectors || g.n() <= FULL_BELOW;
+    let seconds = crate::cost::dense_eigen_seconds(g.n(), full, g.is_directed());
+    if !deadline.allows(seconds) {
+        return Err(SpectralError::TimedOut);
+    }
     let l = matrices::laplacian(g);
     let tol = zero_tolerance(g);
     let comb = combinatorial(g);

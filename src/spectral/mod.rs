@@ -23,6 +23,7 @@
 //! vector is the canonical one from the components: proportional to the
 //! indicator of component 0 minus its mean, identical in both methods.
 
+pub mod cost;
 pub mod dense;
 pub mod gradient;
 pub mod sparse;

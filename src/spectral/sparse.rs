@@ -23,6 +23,8 @@ use crate::graph::{matrices, Graph};
 
 /// Krylov basis size before an explicit restart.
 const BASIS: usize = 48;
+/// Krylov basis size (for the cost model).
+pub const BASIS_SIZE: usize = BASIS;
 /// Total Lanczos steps before giving up.
 const MAX_STEPS: usize = 1200;
 /// Accepted ||L v - lambda v|| relative to ||L||_inf.

@@ -5,9 +5,10 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{nonnegative, positive_opt, Behaviour, Law, LawKind};
+use super::{nonnegative, positive_opt, Behaviour, CostScene, Law, LawKind};
 use crate::config::Config;
 use crate::control::{potential, ControlError, Controller, Eval, LawState, PotentialVariant, P2};
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -43,6 +44,14 @@ impl LawKind for ConnectivityPotential {
 }
 
 impl Behaviour for ConnectivityPotential {
+    /// The Fiedler vector of the proximity graph, every evaluation.
+    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+        let edges = scene
+            .range
+            .map_or(0.0, |r| crate::graph::crowding::Crowding::of(x, r).pairs);
+        crate::spectral::cost::fiedler(x.len(), edges, config.dense_max_nodes)
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);
         positive_opt(errs, at, "range", self.range);

@@ -6,9 +6,11 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{nonnegative, positive, positive_opt, Behaviour, Law, LawKind};
+use super::{nonnegative, positive, positive_opt, Behaviour, CostScene, Law, LawKind};
+use crate::config::Config;
 use crate::control::estimator::{self, Gains};
 use crate::control::{ascent, ControlError, Controller, Eval, LawState, P2};
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
 
@@ -86,6 +88,14 @@ impl LawKind for Lambda2Ascent {
 }
 
 impl Behaviour for Lambda2Ascent {
+    /// The Fiedler vector of the proximity graph, every evaluation.
+    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+        let edges = scene
+            .range
+            .map_or(0.0, |r| crate::graph::crowding::Crowding::of(x, r).pairs);
+        crate::spectral::cost::fiedler(x.len(), edges, config.dense_max_nodes)
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         for (name, v) in [
             ("k1", self.k1),

@@ -13,9 +13,11 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::{nested_error, Behaviour, Goal, Law, LawKind};
+use super::{nested_error, Behaviour, CostScene, Goal, Law, LawKind};
+use crate::config::Config;
 use crate::control::filter::Filter;
 use crate::control::{ControlError, Controller, Eval, LawState, P2};
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::optimize::safe_velocity::Barrier;
 use crate::validate::Invalids;
@@ -135,6 +137,10 @@ impl Behaviour for Lambda2Barrier {
     }
 
     required_nominal!();
+
+    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+        self.filter.cost(x, scene, config.dense_max_nodes)
+    }
 
     fn accumulate(
         &self,

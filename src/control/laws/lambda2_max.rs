@@ -6,9 +6,10 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{positive, positive_opt, Behaviour, LawKind};
+use super::{positive, positive_opt, Behaviour, CostScene, LawKind};
 use crate::config::Config;
 use crate::control::{axpy, kim_mesbahi, ControlError, Controller, Eval, LawState, P2};
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::optimize::Settings;
 use crate::validate::Invalids;
@@ -57,6 +58,17 @@ impl Behaviour for Lambda2Max {
 
     fn range(&self) -> Option<Option<f64>> {
         Some(self.range)
+    }
+
+    /// Above the agent limit validation answers; below it, the PSD block
+    /// at the bandwidth of the proximity graph decides.
+    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+        match scene.range {
+            Some(r) if x.len() <= config.sdp_max_nodes && r.is_finite() && r > 0.0 => {
+                kim_mesbahi::cost(x, r)
+            }
+            _ => Cost::default(),
+        }
     }
 
     /// The SDP's PSD block is n − 1 square: its KKT system grows like n⁴.

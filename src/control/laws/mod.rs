@@ -92,6 +92,7 @@ use serde_json::Value;
 
 use super::{ControlError, Controller, Eval, Event, LawState, Scene, P2};
 use crate::config::Config;
+use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::Graph;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
@@ -119,6 +120,13 @@ pub trait Behaviour {
     /// `range`, or `None` to take the scene's `communication_radius`.
     fn range(&self) -> Option<Option<f64>> {
         None
+    }
+
+    /// What one evaluation of this law alone (not its nested laws) costs at
+    /// `x` in `scene` (see [`crate::cost`]); called before validation, so it
+    /// must not assume valid values. Default: linear work.
+    fn cost(&self, _x: &[P2], _scene: &CostScene, _config: &Config) -> Cost {
+        Cost::default()
     }
 
     /// The nested laws and the pointer suffix of each (`/nominal`, `/terms/0`).
@@ -239,6 +247,17 @@ fn tagged<T: Serialize>(kind: &str, params: &T) -> Result<Value, serde_json::Err
     Ok(v)
 }
 
+/// What a law's cost depends on besides positions.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CostScene {
+    /// The communication range the law would use.
+    pub range: Option<f64>,
+    /// The scene's speed limit.
+    pub u_max: Option<f64>,
+    /// The scene's obstacles.
+    pub obstacles: usize,
+}
+
 macro_rules! laws {
     ($($module:ident :: $name:ident),+ $(,)?) => {
         $(pub use $module::$name;)+
@@ -348,6 +367,22 @@ impl Law {
             Some(f) => Lambda2Barrier::new(self, f.clone()).into(),
             None => self,
         }
+    }
+
+    /// What one evaluation of the law and its nested laws costs at `x` in
+    /// `scene` (whose `range` is the scene's communication radius; each law
+    /// sees its own range if it has one).
+    pub fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+        let mut total = Cost::default();
+        self.visit(&mut |l: &Law| {
+            let b = l.behaviour();
+            let own = CostScene {
+                range: b.range().flatten().or(scene.range),
+                ..*scene
+            };
+            total = total.and(b.cost(x, &own, config));
+        });
+        total
     }
 
     /// Visits this law and every law nested in it.

@@ -86,7 +86,12 @@ pub fn solve(
     let mut trial = Point::new(m, n * r);
     let mut ty = vec![0.0; n * r];
     let mut memory = Lbfgs::default();
+    // The uniform weights (projected onto W) are feasible and certified
+    // first: a solve that runs out of time still answers them, with their
+    // lambda_2 as the lower bound, never zeros.
     let (mut lower, mut best_w) = (0.0f64, vec![0.0; m]);
+    let uniform = set.uniform(m);
+    certify(g, &[&uniform], &mut lower, &mut best_w, deadline)?;
     // Ergodic average of the primal iterates of the current smoothing stage:
     // single iterates w_mu(Y) are 1/mu-sensitive to Y, their average is not.
     let (mut avg, mut avg_count) = (vec![0.0; m], 0usize);
@@ -157,13 +162,16 @@ pub fn solve(
                 .iter()
                 .map(|k| at.weights_at(&set, k * mu))
                 .collect();
-            certify(
+            match certify(
                 g,
                 &[&at.w, &mean, &coarse[0], &coarse[1]],
                 &mut lower,
                 &mut best_w,
                 deadline,
-            )?;
+            ) {
+                Err(SpectralError::TimedOut) => break SolveStatus::MaxTime,
+                r => r?,
+            }
             if upper - lower <= opts.rel_tol * upper {
                 break SolveStatus::Solved;
             }
@@ -181,8 +189,8 @@ pub fn solve(
             }
         }
     };
-    if lower == 0.0 {
-        // Stopped before any check: certify the last iterate.
+    if status != SolveStatus::MaxTime && iterations < opts.check_every {
+        // Stopped before any check: certify the last iterate too.
         certify(g, &[&at.w], &mut lower, &mut best_w, deadline)?;
     }
     Ok(supergradient::Outcome {

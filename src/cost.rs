@@ -1,0 +1,223 @@
+//! What a request will cost, estimated from its size before anything large
+//! is built: the peak memory of its work, and the longest step that cannot
+//! poll a deadline (one factorisation, one dense eigensolve).
+//!
+//! Admission compares a [`Cost`] with [`Limits`] (configuration) before any
+//! allocation, so a request that would hold gigabytes or run a step of
+//! minutes gets a 422 naming the field to change, instead of a 504 after the
+//! damage. The models are upper estimates in the order of magnitude that
+//! matters, calibrated on the hostile-input suite (`tests/hostile/`); the
+//! rates below are declared once, for a single modern core.
+
+use std::fmt;
+
+/// Dense BLAS-3 style kernels (faer's eigensolvers, LAPACK): floating-point
+/// operations per second on one core (faer's `self_adjoint_eigen` reaches
+/// about twice this on the 2-core CI machine).
+pub const DENSE_FLOPS: f64 = 1.5e10;
+/// Sparse LDL^T factorisation (clarabel's QDLDL) and other scalar loops.
+pub const SPARSE_FLOPS: f64 = 8e8;
+/// Bytes a JSON number takes in a response (shortest round-trip digits).
+pub const JSON_NUMBER_BYTES: f64 = 24.0;
+
+/// The estimated cost of one request's work.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Cost {
+    /// Peak memory (bytes) beyond the parsed request.
+    pub bytes: f64,
+    /// Seconds of the longest step that cannot observe its deadline.
+    pub step_seconds: f64,
+}
+
+impl Cost {
+    /// Memory only.
+    pub fn memory(bytes: f64) -> Self {
+        Self {
+            bytes,
+            step_seconds: 0.0,
+        }
+    }
+
+    /// A sparse factorisation of `flops` holding `bytes`.
+    pub fn sparse(bytes: f64, flops: f64) -> Self {
+        Self {
+            bytes,
+            step_seconds: flops / SPARSE_FLOPS,
+        }
+    }
+
+    /// Both at once: memory adds, the longest step is the longer one.
+    pub fn and(self, o: Self) -> Self {
+        Self {
+            bytes: self.bytes + o.bytes,
+            step_seconds: self.step_seconds.max(o.step_seconds),
+        }
+    }
+
+    /// One after the other: the larger of each.
+    pub fn then(self, o: Self) -> Self {
+        Self {
+            bytes: self.bytes.max(o.bytes),
+            step_seconds: self.step_seconds.max(o.step_seconds),
+        }
+    }
+
+    /// Memory in whole MiB, rounded up (at least 1): the unit of the budget.
+    pub fn mebibytes(&self) -> u32 {
+        (self.bytes / MIB).ceil().clamp(1.0, u32::MAX as f64) as u32
+    }
+}
+
+const MIB: f64 = (1u64 << 20) as f64;
+
+/// How much one request may cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Peak memory of one request's work (bytes).
+    pub request_bytes: f64,
+    /// Longest step that cannot observe its deadline (seconds).
+    pub step_seconds: f64,
+}
+
+/// Why a request costs too much: what it would take, against the limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverBudget {
+    /// The estimate.
+    pub cost: Cost,
+    /// The limits it breaks.
+    pub limits: Limits,
+}
+
+impl fmt::Display for OverBudget {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut parts = Vec::new();
+        if self.cost.bytes > self.limits.request_bytes {
+            parts.push(format!(
+                "about {} of memory (limit {})",
+                human_bytes(self.cost.bytes),
+                human_bytes(self.limits.request_bytes)
+            ));
+        }
+        if self.cost.step_seconds > self.limits.step_seconds {
+            parts.push(format!(
+                "one uninterruptible step of about {} (limit {})",
+                human_seconds(self.cost.step_seconds),
+                human_seconds(self.limits.step_seconds)
+            ));
+        }
+        write!(f, "{}", parts.join(" and "))
+    }
+}
+
+impl Limits {
+    /// `Ok` when `cost` fits, else what it breaks.
+    pub fn admit(&self, cost: Cost) -> Result<Cost, OverBudget> {
+        if cost.bytes <= self.request_bytes && cost.step_seconds <= self.step_seconds {
+            Ok(cost)
+        } else {
+            Err(OverBudget {
+                cost,
+                limits: *self,
+            })
+        }
+    }
+}
+
+/// `1.5 GiB`, `12 MiB`, `512 KiB`.
+pub fn human_bytes(b: f64) -> String {
+    const UNITS: [&str; 4] = ["B", "KiB", "MiB", "GiB"];
+    let mut v = b.max(0.0);
+    let mut u = 0;
+    while v >= 1024.0 && u + 1 < UNITS.len() {
+        v /= 1024.0;
+        u += 1;
+    }
+    if v >= 100.0 || u == 0 {
+        format!("{v:.0} {}", UNITS[u])
+    } else {
+        format!("{v:.1} {}", UNITS[u])
+    }
+}
+
+/// `850 ms`, `12 s`, `3.2 h`.
+pub fn human_seconds(s: f64) -> String {
+    if s < 1.0 {
+        format!("{:.0} ms", s * 1e3)
+    } else if s < 3600.0 {
+        format!("{s:.0} s")
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
+/// `12.5M`, `40k`, `950`: counts in messages.
+pub fn human_count(x: f64) -> String {
+    if x >= 1e6 {
+        format!("{:.1}M", x / 1e6)
+    } else if x >= 1e4 {
+        format!("{:.0}k", x / 1e3)
+    } else {
+        format!("{x:.0}")
+    }
+}
+
+/// A dense symmetric eigensolve of order `n`: the matrix, the workspace,
+/// and the eigenvectors when asked. Memory only: a dense solve checks that
+/// its [`dense_eigen_seconds`] fit in the time left before it starts, so it
+/// is not an uninterruptible step.
+pub fn dense_eigen(n: usize, vectors: bool) -> Cost {
+    let n = n as f64;
+    Cost::memory(if vectors { 3.0 } else { 2.0 } * 8.0 * n * n)
+}
+
+/// Seconds of a dense eigensolve of order `n` (Golub & Van Loan: about
+/// 4/3 n^3 flops for the values, 9 n^3 with vectors; a nonsymmetric one
+/// about 25 n^3).
+pub fn dense_eigen_seconds(n: usize, vectors: bool, nonsymmetric: bool) -> f64 {
+    let n = n as f64;
+    let per = match (nonsymmetric, vectors) {
+        (true, _) => 25.0,
+        (false, true) => 9.0,
+        (false, false) => 4.0 / 3.0,
+    };
+    per * n * n * n / DENSE_FLOPS
+}
+
+/// A JSON response of `numbers` numbers: the typed answer and its text.
+pub fn json_numbers(numbers: f64) -> Cost {
+    Cost::memory(numbers * (8.0 + JSON_NUMBER_BYTES))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn admission_names_what_is_exceeded() {
+        let limits = Limits {
+            request_bytes: 100.0 * MIB,
+            step_seconds: 0.5,
+        };
+        assert!(limits.admit(Cost::sparse(10.0 * MIB, 1e8)).is_ok());
+        let e = limits.admit(Cost::sparse(200.0 * MIB, 1e8)).unwrap_err();
+        assert_eq!(e.to_string(), "about 200 MiB of memory (limit 100 MiB)");
+        let e = limits
+            .admit(Cost::sparse(10.0 * MIB, 10.0 * SPARSE_FLOPS))
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "one uninterruptible step of about 10 s (limit 500 ms)"
+        );
+    }
+
+    #[test]
+    fn memory_adds_in_parallel_and_not_in_sequence() {
+        let a = Cost::sparse(3.0, 1.0 * SPARSE_FLOPS);
+        let b = Cost::sparse(5.0, 2.0 * SPARSE_FLOPS);
+        assert_eq!(a.and(b).bytes, 8.0);
+        assert_eq!(a.then(b).bytes, 5.0);
+        assert_eq!(a.and(b).step_seconds, 2.0);
+        assert_eq!(Cost::memory(1.5 * MIB).mebibytes(), 2);
+        assert_eq!(Cost::memory(0.0).mebibytes(), 1);
+    }
+}

@@ -1,0 +1,146 @@
+//! The safe-velocity QP's size and cost before it is built (see
+//! [`crate::cost`]): pair rows from the crowding at the pruning radius, the
+//! other rows by count, and the dense front of the KKT factorisation from
+//! the fullest strip of agents (agents coupled by pair rows across a strip
+//! of the pruning width form a separator that the elimination cannot avoid;
+//! without a speed limit every pair couples and the front is the whole team).
+
+use super::safe_velocity::{cutoff, Barrier, SpeedNorm};
+use crate::cost::{self, Cost};
+use crate::graph::crowding::Crowding;
+
+/// Bytes per constraint row across the row list, the triplets, the CSC
+/// matrix, clarabel's copies, its KKT system and iterate vectors, for the
+/// hard solve and its slack relaxation (calibrated on the hostile suite).
+pub const ROW_BYTES: f64 = 1500.0;
+
+/// The QP's shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpSize {
+    /// Agents.
+    pub agents: usize,
+    /// Pair rows after pruning (an upper estimate).
+    pub pair_rows: f64,
+    /// Every barrier row plus the speed limits.
+    pub rows: f64,
+    /// Variables in the dense front of the factorisation.
+    pub front: f64,
+    /// The pruning radius (infinite without a speed limit).
+    pub cutoff: f64,
+}
+
+/// The parameters that shape the QP.
+#[derive(Debug, Clone, Copy)]
+pub struct QpShape {
+    /// Safety distance D_s.
+    pub safety_distance: f64,
+    /// Barrier gain.
+    pub gamma: f64,
+    /// Barrier function.
+    pub barrier: Barrier,
+    /// Speed limit, if any.
+    pub u_max: Option<f64>,
+    /// Its norm.
+    pub speed_norm: SpeedNorm,
+    /// Obstacles.
+    pub obstacles: usize,
+    /// Whether walls bound the agents.
+    pub workspace: bool,
+    /// Kept edges.
+    pub keep_edges: usize,
+}
+
+impl QpSize {
+    /// The size of the QP over `positions` shaped by `shape`.
+    pub fn of<P: AsRef<[f64]>>(positions: &[P], shape: &QpShape) -> Self {
+        let n = positions.len();
+        let radius = shape.u_max.map_or(f64::INFINITY, |u| {
+            cutoff(
+                shape.safety_distance,
+                shape.gamma,
+                shape.barrier,
+                u,
+                shape.speed_norm,
+            )
+        });
+        let crowd = Crowding::of(positions, radius);
+        let nf = n as f64;
+        let others = nf * (shape.obstacles as f64 + if shape.workspace { 4.0 } else { 0.0 })
+            + shape.keep_edges as f64
+            + if shape.u_max.is_some() { nf } else { 0.0 }
+            + 1.0;
+        Self {
+            agents: n,
+            pair_rows: crowd.pairs,
+            rows: crowd.pairs + others,
+            front: 2.0 * crowd.strip,
+            cutoff: radius,
+        }
+    }
+
+    /// Memory and the longest factorisation of the solve.
+    pub fn cost(&self) -> Cost {
+        let f = self.front;
+        let vectors = 64.0 * 8.0 * (2.0 * self.agents as f64);
+        Cost::sparse(
+            self.rows * ROW_BYTES + 8.0 * f * f + vectors,
+            f * f * f / 3.0 + 50.0 * self.rows,
+        )
+    }
+
+    /// "5000 agents with no u_max means 12.5M pair rows" (for messages).
+    pub fn describe(&self) -> String {
+        let limit = if self.cutoff.is_finite() {
+            format!("pruned at {:.3} m", self.cutoff)
+        } else {
+            "with no u_max".to_string()
+        };
+        format!(
+            "{} agents {limit} means {} pair rows and a {} variable dense front",
+            self.agents,
+            cost::human_count(self.pair_rows),
+            cost::human_count(self.front)
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shape(u_max: Option<f64>) -> QpShape {
+        QpShape {
+            safety_distance: 0.1,
+            gamma: 1.0,
+            barrier: Barrier::Linear,
+            u_max,
+            speed_norm: SpeedNorm::Euclidean,
+            obstacles: 2,
+            workspace: true,
+            keep_edges: 3,
+        }
+    }
+
+    #[test]
+    fn without_a_speed_limit_every_pair_is_a_row_and_the_front_is_the_team() {
+        let pts: Vec<[f64; 2]> = (0..100).map(|i| [i as f64, 0.0]).collect();
+        let s = QpSize::of(&pts, &shape(None));
+        assert_eq!(s.pair_rows, 4950.0);
+        // pairs + 2 obstacle rows and 4 walls per agent + 3 kept edges + the lambda_2 row
+        assert_eq!(s.rows, 4950.0 + 600.0 + 3.0 + 1.0);
+        assert_eq!(s.front, 200.0);
+    }
+
+    #[test]
+    fn a_speed_limit_prunes_distant_pairs() {
+        // Linear barrier: gamma (d^2 - D^2) = 2 d (2 u) has root
+        // d = 2u + sqrt(4u^2 + D^2) for gamma = 1.
+        let (u, d0) = (0.2f64, 0.1f64);
+        let root = 2.0 * u + (4.0 * u * u + d0 * d0).sqrt();
+        let pts: Vec<[f64; 2]> = (0..100).map(|i| [10.0 * i as f64, 0.0]).collect();
+        let s = QpSize::of(&pts, &shape(Some(u)));
+        assert!((s.cutoff - root).abs() < 1e-9 * root, "{}", s.cutoff);
+        assert_eq!(s.pair_rows, 0.0);
+        assert_eq!(s.front, 2.0);
+    }
+}

@@ -1,0 +1,52 @@
+//! What a spectral computation costs before it runs (see [`crate::cost`]),
+//! by the method [`super::spectrum`] would choose.
+
+use super::sparse;
+use crate::cost::{dense_eigen, Cost};
+
+/// Bytes per stored edge of the sparse Laplacian (row, column, value, both
+/// triangles) and its symbolic structures.
+const EDGE_BYTES: f64 = 40.0;
+
+/// The shape of a spectral request.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    /// Nodes.
+    pub n: usize,
+    /// Edges (an upper estimate).
+    pub edges: f64,
+    /// Whether edges are directed (the dense nonsymmetric solver).
+    pub directed: bool,
+    /// Whether the dense solver runs (else shift-invert Lanczos).
+    pub dense: bool,
+    /// Whether every eigenvector is wanted.
+    pub eigenvectors: bool,
+}
+
+/// Memory and the longest step of the eigensolve.
+pub fn spectrum(s: &Shape) -> Cost {
+    let graph = Cost::memory(EDGE_BYTES * s.edges);
+    if s.dense {
+        // The Fiedler vector comes out of a full decomposition today
+        // (values and vectors); a nonsymmetric one costs about twice that.
+        let eig = dense_eigen(s.n, true);
+        let eig = if s.directed { eig.and(eig) } else { eig };
+        graph.and(eig)
+    } else {
+        let basis = Cost::memory(8.0 * s.n as f64 * (2 * sparse::BASIS_SIZE) as f64);
+        graph
+            .and(basis)
+            .and(Cost::memory(4.0 * EDGE_BYTES * s.edges))
+    }
+}
+
+/// The Fiedler vector of an undirected graph as connectivity laws ask for it.
+pub fn fiedler(n: usize, edges: f64, dense_max_nodes: usize) -> Cost {
+    spectrum(&Shape {
+        n,
+        edges,
+        directed: false,
+        dense: n <= dense_max_nodes,
+        eigenvectors: false,
+    })
+}

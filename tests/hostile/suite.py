@@ -1,0 +1,361 @@
+#!/usr/bin/env python3
+"""The hostile-input suite: plausible requests for a large team, two at a time.
+
+Starts one connctl server with the default configuration on a free loopback
+port and sends each class of request twice concurrently. For each class it
+records the statuses, the slowest answer, the server's peak RSS (VmHWM,
+reset before each class through /proc/PID/clear_refs), whether the server's
+CPU time stops growing once the answers are in (no work left running after
+a 504), and how long a small request sent right after takes.
+
+It fails when the server dies, answers a 5xx other than 503/504, answers
+later than the request timeout plus 1 s, stays busy after answering, peaks
+above 1 GiB, or keeps a small request waiting more than 1 s. Then it checks
+that SIGTERM ends the server within its drain time while heavy work runs.
+
+Usage: suite.py BINARY [--markdown FILE]
+"""
+
+import http.client
+import json
+import os
+import random
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+GIB = 1 << 30
+TIMEOUT_S = 10.0  # the default request timeout
+DRAIN_S = 20.0  # the default drain time
+CLK = os.sysconf("SC_CLK_TCK")
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def proc_status(pid, key):
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith(key + ":"):
+                return int(line.split()[1]) * 1024
+    raise KeyError(key)
+
+
+def cpu_seconds(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK
+
+
+def post(port, path, body, timeout):
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
+    t0 = time.monotonic()
+    try:
+        conn.request("POST", path, body, {"content-type": "application/json"})
+        r = conn.getresponse()
+        data = r.read()
+        return r.status, time.monotonic() - t0, data
+    except (OSError, http.client.HTTPException) as e:
+        return f"error: {e.__class__.__name__}", time.monotonic() - t0, b""
+    finally:
+        conn.close()
+
+
+def uniform(rng, n, side, dim=2):
+    return [[rng.uniform(0, side) for _ in range(dim)] for _ in range(n)]
+
+
+def complete_edges(n):
+    return [[i, j] for i in range(n) for j in range(i + 1, n)]
+
+
+def classes():
+    rng = random.Random(20261216)
+    k2000 = complete_edges(2000)
+    yield "crowd QP: 5000 agents in 3 m x 3 m, no u_max", "/v1/control/safe-velocity", {
+        "positions": uniform(rng, 5000, 3.0),
+        "nominal": [[0.1, 0.0]] * 5000,
+    }
+    yield "crowd QP at the admission edge: 560 agents, no u_max", "/v1/control/safe-velocity", {
+        "positions": uniform(rng, 560, 3.0),
+        "nominal": [[0.1, 0.0]] * 560,
+    }
+    yield "lambda2_max: 200 agents, radius 1 m in 5 m", "/v1/control/step", {
+        "positions": uniform(rng, 200, 5.0),
+        "law": "lambda2_max",
+        "graph": {"communication_radius": 1.0},
+    }
+    yield "edge weights of K2000 (2M edges)", "/v1/optimize/edge-weights", {
+        "n": 2000,
+        "edges": k2000,
+    }
+    yield "eigenvectors of K2000 (largest dense graph)", "/v1/graph/spectrum", {
+        "n": 2000,
+        "edges": k2000,
+        "eigenvectors": True,
+    }
+    yield "Laplacian matrices of K1000", "/v1/graph/laplacian", {
+        "n": 1000,
+        "edges": complete_edges(1000),
+    }
+    pos3 = uniform(rng, 1000, 10.0, 3)
+    yield "3-D rigidity at the dense cap (1000 nodes, positions)", "/v1/graph/rigidity", {
+        "n": 1000,
+        "dim": 3,
+        "positions": pos3,
+        "edges": [[i, i + 1] for i in range(999)],
+        "max_length": 2.0,
+    }
+    yield "generic rigidity, 2000-node path (all-pairs cap)", "/v1/graph/rigidity", {
+        "n": 2000,
+        "edges": [[i, i + 1] for i in range(1999)],
+    }
+    yield "heaviest law at the agent limit (lambda2_barrier, 5000)", "/v1/control/step", {
+        "positions": uniform(rng, 5000, 50.0),
+        "law": "lambda2_barrier",
+        "goal": [60.0, 60.0],
+        "graph": {"communication_radius": 2.0},
+    }
+    yield "connectivity_potential at its cap (2000 agents)", "/v1/control/step", {
+        "positions": uniform(rng, 2000, 20.0),
+        "law": "connectivity_potential",
+        "graph": {"communication_radius": 1.5},
+    }
+    yield "simulation: 5000 agents, 100000 periods", "/v1/simulate", {
+        "scenario": {
+            "initial": {"kind": "random", "n": 5000, "min": [0, 0], "max": [50, 50]},
+            "law": "consensus",
+            "graph": {"communication_radius": 2.0},
+            "horizon": 5000.0,
+            "dt": 0.05,
+        }
+    }
+    yield "compare: 1000 agents, 4 laws, long horizon", "/v1/compare", {
+        "scenario": {
+            "initial": {"kind": "random", "n": 1000, "min": [0, 0], "max": [30, 30]},
+            "graph": {"communication_radius": 2.0},
+            "goal": [40, 40],
+            "horizon": 500.0,
+            "dt": 0.05,
+        },
+        "laws": ["consensus", "goal", "hybrid_links", "lambda2_barrier"],
+    }
+
+
+SMALL = json.dumps({"positions": [[0, 0], [1, 0]], "nominal": [[0.1, 0], [-0.1, 0]]})
+
+
+def small_request(port):
+    status, dt, _ = post(port, "/v1/control/safe-velocity", SMALL, 5.0)
+    return status, dt
+
+
+def wait_ready(port, proc):
+    for _ in range(200):
+        if proc.poll() is not None:
+            sys.exit("the server exited at start-up")
+        try:
+            c = http.client.HTTPConnection("127.0.0.1", port, timeout=1)
+            c.request("GET", "/readyz")
+            if c.getresponse().status == 200:
+                return
+        except OSError:
+            time.sleep(0.05)
+    sys.exit("the server did not become ready")
+
+
+def start(binary, extra=None):
+    port = free_port()
+    env = {k: v for k, v in os.environ.items() if not k.startswith("CONNCTL_")}
+    env.update(extra or {})
+    env["RUST_LOG"] = env.get("RUST_LOG", "warn")
+    proc = subprocess.Popen(
+        [binary, "serve", "--bind", f"127.0.0.1:{port}"],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    wait_ready(port, proc)
+    return proc, port
+
+
+def settled_cpu(pid):
+    """CPU seconds the server burns over 0.5 s, sampled 1 s after the answers."""
+    time.sleep(1.0)
+    c0 = cpu_seconds(pid)
+    time.sleep(0.5)
+    return cpu_seconds(pid) - c0
+
+
+def run_class(proc, port, name, path, body):
+    data = json.dumps(body, separators=(",", ":"))
+    with open(f"/proc/{proc.pid}/clear_refs", "w") as f:
+        f.write("5")
+    results = [None, None]
+
+    def one(i):
+        results[i] = post(port, path, data, TIMEOUT_S + 30)
+
+    threads = [threading.Thread(target=one, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    alive = proc.poll() is None
+    peak = proc_status(proc.pid, "VmHWM") if alive else None
+    busy = settled_cpu(proc.pid) if alive else None
+    nxt = small_request(port) if alive else ("dead", None)
+    detail = ""
+    for status, _, payload in results:
+        if status != 200 and payload:
+            try:
+                detail = json.loads(payload).get("detail", "")[:140]
+            except ValueError:
+                detail = payload[:140].decode(errors="replace")
+    row = {
+        "class": name,
+        "status": [r[0] for r in results],
+        "time_s": max(r[1] for r in results),
+        "peak_mib": None if peak is None else peak / (1 << 20),
+        "cpu_after_s": busy,
+        "next_status": nxt[0],
+        "next_s": nxt[1],
+        "request_mib": len(data) / (1 << 20),
+        "detail": detail,
+    }
+    failures = []
+    if not alive:
+        failures.append("the server died")
+    for status, t, _ in results:
+        if isinstance(status, str) or (status >= 500 and status not in (503, 504)):
+            failures.append(f"status {status}")
+        if t > TIMEOUT_S + 1.0:
+            failures.append(f"answered after {t:.1f} s")
+    if peak is not None and peak > GIB:
+        failures.append(f"peak RSS {peak / (1 << 20):.0f} MiB")
+    if busy is not None and busy > 0.25:
+        failures.append(f"still busy: {busy:.2f} CPU s in 0.5 s")
+    if nxt[0] != 200 or nxt[1] is None or nxt[1] > 1.0:
+        failures.append(f"next small request: {nxt}")
+    for status, _, payload in results:
+        if status == 200 and path == "/v1/optimize/edge-weights":
+            doc = json.loads(payload)
+            if not (doc.get("weights") and max(doc["weights"]) > 0 and (doc.get("lower_bound") or 0) > 0):
+                failures.append(f"edge weights {doc.get('status')} without certified weights")
+            row["detail"] = f"status {doc.get('status')}, lower bound {doc.get('lower_bound')}"
+    row["failures"] = failures
+    return row
+
+
+LONG_RUN = json.dumps({
+    "scenario": {
+        "initial": {"kind": "random", "n": 2000, "min": [0, 0], "max": [40, 40]},
+        "law": "hybrid_links",
+        "graph": {"communication_radius": 2.0},
+        "horizon": 2000.0,
+    }
+})
+
+
+def sigterm_check(binary, env=None):
+    """SIGTERM while a long simulation runs: seconds to exit, and the log."""
+    proc, port = start(binary, env)
+    t = threading.Thread(target=post, args=(port, "/v1/simulate", LONG_RUN, 60), daemon=True)
+    t.start()
+    time.sleep(1.0)
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.wait(timeout=DRAIN_S + 5)
+        took = time.monotonic() - t0
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        took = None
+    err = proc.stderr.read() if proc.stderr else ""
+    return took, err
+
+
+def fmt(v, spec):
+    return "-" if v is None else format(v, spec)
+
+
+def main():
+    binary = sys.argv[1]
+    md = sys.argv[sys.argv.index("--markdown") + 1] if "--markdown" in sys.argv else None
+    only = int(sys.argv[sys.argv.index("--only") + 1]) if "--only" in sys.argv else None
+    proc, port = start(binary)
+    rows = []
+    try:
+        for k, (name, path, body) in enumerate(classes()):
+            if only is not None and k != only:
+                continue
+            row = run_class(proc, port, name, path, body)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+            if proc.poll() is not None:
+                break
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait()
+    took, log = sigterm_check(binary) if only is None else (0.0, "")
+    # A drain timeout shorter than the work: the process exits anyway and
+    # names what it abandoned.
+    short = {"CONNCTL_DRAIN_TIMEOUT_MS": "1000", "RUST_LOG": "connctl=info"}
+    cut, cut_log = sigterm_check(binary, short) if only is None else (0.0, "abandoned")
+    lines = [
+        "| class | statuses | slowest (s) | peak RSS (MiB) | CPU after (s / 0.5 s) | next request |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        nxt = f"{r['next_status']} in {fmt(r['next_s'], '.3f')} s"
+        lines.append(
+            f"| {r['class']} | {' '.join(map(str, r['status']))} | {r['time_s']:.2f} | "
+            f"{fmt(r['peak_mib'], '.0f')} | {fmt(r['cpu_after_s'], '.2f')} | {nxt} |"
+        )
+    peak = max((r["peak_mib"] or 0) for r in rows)
+    lines.append("")
+    lines.append(f"Peak RSS across the suite: {peak:.0f} MiB (limit 1024).")
+    lines.append(
+        "SIGTERM during a long simulation: "
+        + ("did not exit" if took is None else f"exited after {took:.2f} s")
+        + f" (drain limit {DRAIN_S:.0f} s)."
+    )
+    lines.append(
+        "SIGTERM with a 1 s drain timeout: "
+        + ("did not exit" if cut is None else f"exited after {cut:.2f} s")
+        + (", logging the abandoned request." if "abandoned" in cut_log else ", without naming what it abandoned.")
+    )
+    table = "\n".join(lines)
+    print(table)
+    for r in rows:
+        if r["detail"]:
+            print(f"  {r['class']}: {r['detail']}")
+    abandoned = [l for l in cut_log.splitlines() if "abandon" in l]
+    for l in abandoned:
+        print("  log:", l[:200])
+    if md:
+        with open(md, "w") as f:
+            f.write(table + "\n")
+    failed = [(r["class"], r["failures"]) for r in rows if r["failures"]]
+    if took is None or took > DRAIN_S + 2:
+        failed.append(("SIGTERM", [f"exit after {took}"]))
+    if cut is None or cut > 3.0 or "abandoned" not in cut_log:
+        failed.append(("SIGTERM, 1 s drain timeout", [f"exit after {cut}", "log names the abandoned" if "abandoned" in cut_log else "no abandoned log line"]))
+    if failed:
+        for name, why in failed:
+            print(f"FAIL {name}: {'; '.join(why)}")
+        sys.exit(1)
+    print("hostile suite: every class bounded")
+
+
+if __name__ == "__main__":
+    main()
