@@ -509,7 +509,10 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     Timeout:
-      description: The computation exceeded the request's time budget and was stopped.
+      description: >-
+        The computation exceeded the request's time budget outside a solver that could answer
+        what it had (see SolveStatus for `max_time` answers), and was stopped; the worker is free
+        again within the grace of 250 ms plus at most one uninterruptible step (`max_step_ms`).
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

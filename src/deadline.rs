@@ -33,6 +33,15 @@ impl Deadline {
         self.remaining().is_none_or(|r| r.as_secs_f64() >= seconds)
     }
 
+    /// A deadline at `fraction` of the time left: what a computation gets
+    /// when the caller must still encode a partial answer after it stops.
+    pub fn early(&self, fraction: f64) -> Self {
+        match self.remaining() {
+            Some(r) => Self::after(r.mul_f64(fraction.clamp(0.0, 1.0))),
+            None => Self::never(),
+        }
+    }
+
     /// Time left (None: unbounded), for solvers that take a time limit.
     pub fn remaining(&self) -> Option<Duration> {
         self.0.map(|t| t.saturating_duration_since(Instant::now()))

@@ -1,8 +1,9 @@
 //! The global solve budget: CPU-bound work runs on blocking threads, at most
 //! `solve_workers` at once, with at most `max_pending` requests admitted
 //! (running or queued), and with the estimated memory of everything admitted
-//! within `memory_budget`. Past that, requests wait until their deadline and
-//! then get a 503 with `Retry-After` instead of queueing without bound.
+//! within `memory_budget`. Past that, requests wait up to half their time
+//! budget and then get a 503 with `Retry-After` instead of queueing without
+//! bound or starting with no time left.
 //!
 //! [`InFlight`] names the requests running now, so a shutdown that gives up
 //! on them can say which.
@@ -82,14 +83,17 @@ impl SolveBudget {
         }
         let start = Instant::now();
         let end = tokio::time::Instant::from_std(start + budget);
+        // A request waits for memory and a worker at most half its budget:
+        // one admitted with a sliver of time left would only overrun it.
+        let wait_end = tokio::time::Instant::from_std(start + budget / 2);
         // Admission bounds one request's estimate by the per-request limit,
         // which the configuration keeps within the whole budget.
         let mib = cost.mebibytes().min(self.memory_mib);
-        let memory = tokio::time::timeout_at(end, self.memory.clone().acquire_many_owned(mib))
+        let memory = tokio::time::timeout_at(wait_end, self.memory.clone().acquire_many_owned(mib))
             .await
             .map_err(|_| ApiError::Overloaded)?
             .map_err(|_| ApiError::Internal("memory budget closed".into()))?;
-        let permit = tokio::time::timeout_at(end, self.slots.clone().acquire_owned())
+        let permit = tokio::time::timeout_at(wait_end, self.slots.clone().acquire_owned())
             .await
             .map_err(|_| ApiError::Overloaded)?
             .map_err(|_| ApiError::Internal("solve budget closed".into()))?;
@@ -147,5 +151,78 @@ impl InFlight {
         v.into_iter()
             .map(|(p, t)| format!("{p} (running {} ms)", t.elapsed().as_millis()))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicUsize;
+
+    /// Work that counts how many copies of it run at once.
+    fn work(
+        running: Arc<AtomicUsize>,
+        most: Arc<AtomicUsize>,
+    ) -> impl FnOnce(Deadline) -> Result<(), ApiError> + Send + 'static {
+        move |_| {
+            let now = running.fetch_add(1, Ordering::SeqCst) + 1;
+            most.fetch_max(now, Ordering::SeqCst);
+            std::thread::sleep(Duration::from_millis(150));
+            running.fetch_sub(1, Ordering::SeqCst);
+            Ok(())
+        }
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn two_requests_that_do_not_fit_together_run_one_after_the_other() {
+        // Four workers, but 100 MiB: two 60 MiB requests cannot overlap,
+        // two 40 MiB ones can.
+        let budget = Arc::new(SolveBudget::new(4, 16, 100 << 20));
+        for (mib, expected) in [(60.0, 1), (40.0, 2)] {
+            let (running, most) = (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+            let cost = Cost::memory(mib * MIB);
+            let runs: Vec<_> = (0..2)
+                .map(|_| {
+                    let (b, w) = (budget.clone(), work(running.clone(), most.clone()));
+                    tokio::spawn(async move { b.run(Duration::from_secs(5), cost, w).await })
+                })
+                .collect();
+            for r in futures_join(runs.into_iter()).await {
+                r.expect("both answered");
+            }
+            assert_eq!(most.load(Ordering::SeqCst), expected, "{mib} MiB each");
+        }
+        assert_eq!(budget.memory_free_mib(), 100);
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn a_request_that_cannot_get_memory_in_half_its_budget_is_a_503() {
+        let budget = Arc::new(SolveBudget::new(2, 16, 100 << 20));
+        let (running, most) = (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+        let hold = {
+            let (b, w) = (budget.clone(), work(running.clone(), most.clone()));
+            tokio::spawn(async move {
+                b.run(Duration::from_secs(5), Cost::memory(90.0 * MIB), w)
+                    .await
+            })
+        };
+        tokio::time::sleep(Duration::from_millis(30)).await;
+        let late = budget
+            .run(Duration::from_millis(100), Cost::memory(20.0 * MIB), |_| {
+                Ok(())
+            })
+            .await;
+        assert!(matches!(late, Err(ApiError::Overloaded)), "{late:?}");
+        hold.await.unwrap().unwrap();
+    }
+
+    const MIB: f64 = (1u64 << 20) as f64;
+
+    async fn futures_join<T>(handles: impl Iterator<Item = tokio::task::JoinHandle<T>>) -> Vec<T> {
+        let mut out = Vec::new();
+        for h in handles {
+            out.push(h.await.expect("task"));
+        }
+        out
     }
 }

@@ -81,7 +81,15 @@ pub async fn endpoint<U: UseCase>(
     extract::JsonBody(req): extract::JsonBody<U::Request>,
 ) -> Result<impl axum::response::IntoResponse, ApiError> {
     let config = state.config.clone();
-    let cost = U::cost(&config, &req)?;
+    // Estimating is O(edges) but can take a second on a large graph (a
+    // symbolic factorisation): off the async threads, outside the budget.
+    let (cost, req) = {
+        let config = config.clone();
+        tokio::task::spawn_blocking(move || (U::cost(&config, &req), req))
+            .await
+            .map_err(|e| ApiError::Internal(format!("cost estimate failed: {e}")))?
+    };
+    let cost = cost?;
     let timeout = config.request_timeout;
     let _running = state.in_flight.enter(U::PATH);
     let body = state

@@ -424,6 +424,30 @@ impl super::UseCase for Spectrum {
             eigenvectors: req.eigenvectors,
         })
         .and(crate::cost::json_numbers(out));
+        // An explicit graph's fill is read off faer's symbolic analysis
+        // (proximity graphs have geometric separators and little fill).
+        let fill = match (&req.edges, dense, g.directed) {
+            (Some(e), false, false) if req.proximity.is_none() => {
+                let edges = e.iter().map(|e| e.0).collect();
+                Graph::new(g.n, edges, None, false, &config.graph)
+                    .ok()
+                    .and_then(|gr| spectral::sparse::factor_nonzeros(&gr))
+            }
+            _ => None,
+        };
+        if let Some(z) = fill {
+            super::admit(
+                config,
+                cost.and(spectral::cost::sparse_factor(z)),
+                "/edges",
+                format!(
+                    "the sparse Cholesky factor of this {}-node graph holds {} nonzeros",
+                    g.n,
+                    human_count(z as f64)
+                ),
+                "graphs without local structure (random graphs, expanders) fill in almost densely: give a smaller graph, or at most the dense limit's nodes with method dense",
+            )?;
+        }
         super::admit(
             config,
             cost,

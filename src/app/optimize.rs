@@ -368,7 +368,9 @@ pub fn edge_weights_response(
         costs: req.costs,
         max_weight: req.max_weight,
     };
-    let out = crate::optimize::weights_method::solve(method, &p, &settings, deadline)
+    // A tenth of the time is kept for certifying and encoding the answer of
+    // a solve that runs out of time (millions of weights for a large graph).
+    let out = crate::optimize::weights_method::solve(method, &p, &settings, &deadline.early(0.9))
         .map_err(|e| spectral_error(config, e))?;
     Ok(EdgeWeightsResponse {
         status: out.status.name(),

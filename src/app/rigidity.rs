@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::graph_input::{check_positions, edges_of, EdgeWire, MAX_COORD};
 use super::ServiceError;
 use crate::config::Config;
+use crate::cost::{human_count, Cost};
 use crate::deadline::Deadline;
 use crate::rigidity::{self, augment};
 use crate::validate::{check_finite, Invalids};
@@ -215,6 +216,28 @@ impl super::UseCase for Rigidity {
     const PATH: &'static str = "/v1/graph/rigidity";
     type Request = RigidityRequest;
     type Response = RigidityResponse;
+
+    /// The dense rigidity matrix at the given positions and its SVD.
+    fn cost(config: &Config, req: &RigidityRequest) -> Result<Cost, ServiceError> {
+        if req.positions.is_none() {
+            return Ok(Cost::default());
+        }
+        let m = req.edges.len();
+        super::admit(
+            config,
+            rigidity::matrix::cost(m, req.n, req.dim),
+            "/edges",
+            format!(
+                "the rigidity matrix of {} edges over {} nodes in {}-D is {} x {} dense",
+                human_count(m as f64),
+                req.n,
+                req.dim,
+                m,
+                req.dim * req.n
+            ),
+            "give fewer edges at positions, or leave positions out for the generic answer",
+        )
+    }
 
     fn run(
         config: &Config,

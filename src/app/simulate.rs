@@ -5,8 +5,6 @@
 //! `truncated` (with everything simulated so far), so a long run is never a
 //! hang and rarely a 504.
 
-use std::time::Duration;
-
 use serde::{Deserialize, Serialize};
 
 use super::control::admit_step;
@@ -100,10 +98,8 @@ pub struct SimulateResponse {
 }
 
 fn budget(deadline: &Deadline) -> Deadline {
-    match deadline.remaining() {
-        Some(r) => Deadline::after(Duration::from_secs_f64(r.as_secs_f64() * 0.9)),
-        None => Deadline::never(),
-    }
+    // A tenth of the time is kept for encoding the periods done.
+    deadline.early(0.9)
 }
 
 fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceError> {

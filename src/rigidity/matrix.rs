@@ -39,6 +39,36 @@ pub fn numeric_rank(r: &Mat<f64>) -> usize {
     s.iter().filter(|&&x| x > tol).count()
 }
 
+/// Numeric rank and rigidity eigenvalue from one SVD (see [`numeric_rank`]
+/// and [`rigidity_eigenvalue`]).
+pub fn rank_and_eigenvalue(r: &Mat<f64>, max_rank: usize) -> (usize, f64) {
+    if r.nrows() == 0 || r.ncols() == 0 {
+        return (0, 0.0);
+    }
+    let s = singular_values(r);
+    let tol = rank_tolerance(r.nrows(), r.ncols(), s.first().copied().unwrap_or(0.0));
+    let rank = s.iter().filter(|&&x| x > tol).count();
+    let eig = match max_rank {
+        0 => 0.0,
+        k => s.get(k - 1).map_or(0.0, |x| x * x),
+    };
+    (rank, eig)
+}
+
+/// Memory of the dense rigidity matrix of `m` edges in dimension `d` over
+/// `n` nodes and its SVD workspace (see [`crate::cost`]).
+pub fn cost(m: usize, n: usize, d: usize) -> crate::cost::Cost {
+    crate::cost::Cost::memory(2.0 * 8.0 * m as f64 * (d * n) as f64)
+}
+
+/// Seconds of the singular values of an m x dn rigidity matrix
+/// (bidiagonalisation, about 4 m k^2 flops with k the smaller side).
+pub fn svd_seconds(m: usize, n: usize, d: usize) -> f64 {
+    let (a, b) = (m as f64, (d * n) as f64);
+    let (long, short) = if a >= b { (a, b) } else { (b, a) };
+    4.0 * long * short * short / crate::cost::DENSE_FLOPS
+}
+
 /// Singular values, descending. Computed on the smaller Gram side's
 /// dimension by taking the SVD of R or R^T, whichever is wide.
 pub fn singular_values(r: &Mat<f64>) -> Vec<f64> {

@@ -174,13 +174,17 @@ pub fn analyze_until(
         let (basis, redundant) = modular::generic_basis(n, d, edges, deadline)?;
         (basis.rank(), redundant, None, Method::GenericRankModP)
     };
+    // The SVD cannot poll the deadline: it starts only if it fits.
+    if positions.is_some() && !deadline.allows(matrix::svd_seconds(edges.len(), n, d)) {
+        return None;
+    }
     let at_positions = positions.map(|p| {
         let r = matrix::rigidity_matrix(p, edges);
-        let rank = matrix::numeric_rank(&r);
+        let (rank, rigidity_eigenvalue) = matrix::rank_and_eigenvalue(&r, max);
         AtPositions {
             rank,
             infinitesimally_rigid: rank == max,
-            rigidity_eigenvalue: matrix::rigidity_eigenvalue(&r, max),
+            rigidity_eigenvalue,
         }
     });
     let rigid = rank == max;

@@ -50,3 +50,15 @@ pub fn fiedler(n: usize, edges: f64, dense_max_nodes: usize) -> Cost {
         eigenvectors: false,
     })
 }
+
+/// The numeric sparse Cholesky factorisation with `nonzeros` in its factor:
+/// the factor's values and indices, and its flops, at most those of a dense
+/// factor of the same size ((2 nnz)^1.5 / 3), on the dense rate (faer's
+/// supernodal kernels are BLAS-3).
+pub fn sparse_factor(nonzeros: usize) -> Cost {
+    let z = nonzeros as f64;
+    Cost {
+        bytes: 16.0 * z,
+        step_seconds: (2.0 * z).powf(1.5) / 3.0 / crate::cost::DENSE_FLOPS,
+    }
+}

@@ -64,6 +64,23 @@ pub fn spectrum(g: &Graph, deadline: &Deadline) -> Result<Spectrum, SpectralErro
     })
 }
 
+/// Nonzeros of the sparse Cholesky factor shift-invert Lanczos would
+/// compute for `g` (faer's symbolic analysis with its fill-reducing
+/// ordering: O(edges) work, no numeric values), for the cost model. Graphs
+/// without local structure (random graphs, expanders) fill in almost
+/// densely, which the edge count alone does not show.
+pub fn factor_nonzeros(g: &Graph) -> Option<usize> {
+    let a = matrices::laplacian_sparse(g, 1.0);
+    faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
+        a.symbolic(),
+        Side::Lower,
+        Default::default(),
+        Default::default(),
+    )
+    .ok()
+    .map(|s| s.len_val())
+}
+
 /// Shift-invert Lanczos for a connected undirected graph with n >= 2.
 pub fn lanczos_fiedler(g: &Graph, deadline: &Deadline) -> Result<Fiedler, SpectralError> {
     let n = g.n();

@@ -112,6 +112,27 @@ def classes():
         "edges": [[i, i + 1] for i in range(999)],
         "max_length": 2.0,
     }
+    # A random graph: a sparse Cholesky factor of it fills in almost densely.
+    er = {(i, i + 1) for i in range(49_999)}
+    while len(er) < 150_000:
+        i, j = rng.randrange(50_000), rng.randrange(50_000)
+        if i != j:
+            er.add((min(i, j), max(i, j)))
+    yield "sparse spectrum of a 50k-node random graph", "/v1/graph/spectrum", {
+        "n": 50_000,
+        "edges": sorted(er),
+    }
+    yield "3-D generic rigidity at its cap (5000 nodes, 60k edges)", "/v1/graph/rigidity", {
+        "n": 5000,
+        "dim": 3,
+        "edges": [[i, (i + k) % 5000] for i in range(5000) for k in range(1, 13)],
+    }
+    yield "3-D rigidity of K1000 at positions (500k edges)", "/v1/graph/rigidity", {
+        "n": 1000,
+        "dim": 3,
+        "positions": pos3,
+        "edges": complete_edges(1000),
+    }
     yield "generic rigidity, 2000-node path (all-pairs cap)", "/v1/graph/rigidity", {
         "n": 2000,
         "edges": [[i, i + 1] for i in range(1999)],

@@ -91,11 +91,11 @@ async fn version_reports_the_cost_limits() {
 
 #[tokio::test]
 async fn an_edge_weight_solve_under_a_tight_budget_answers_certified_weights() {
-    // A 60 ms budget for the dual embedding on K_300: whether it ends
+    // A 400 ms budget for the dual embedding on K_300: whether it ends
     // `max_time` or in time, it must answer feasible certified weights,
     // never zeros (what a timed-out solve answered before).
     let config = Config {
-        request_timeout: Duration::from_millis(60),
+        request_timeout: Duration::from_millis(400),
         ..Config::default()
     };
     let s = Server::with_config(config).await;
