@@ -81,13 +81,15 @@ pub async fn endpoint<U: UseCase>(
     extract::JsonBody(req): extract::JsonBody<U::Request>,
 ) -> Result<impl axum::response::IntoResponse, ApiError> {
     let config = state.config.clone();
-    // Estimating is O(edges) but can take a second on a large graph (a
-    // symbolic factorisation): off the async threads, outside the budget.
-    let (cost, req) = {
+    // Estimating is O(n) or O(edges), inline; one that can take a second
+    // (a symbolic factorisation) runs off the async threads, outside the budget.
+    let (cost, req) = if U::COST_BLOCKS {
         let config = config.clone();
         tokio::task::spawn_blocking(move || (U::cost(&config, &req), req))
             .await
             .map_err(|e| ApiError::Internal(format!("cost estimate failed: {e}")))?
+    } else {
+        (U::cost(&config, &req), req)
     };
     let cost = cost?;
     let timeout = config.request_timeout;

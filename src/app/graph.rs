@@ -401,6 +401,8 @@ impl super::UseCase for Spectrum {
     const PATH: &'static str = "/v1/graph/spectrum";
     type Request = SpectrumRequest;
     type Response = SpectrumResponse;
+    // The sparse path reads the fill off a symbolic factorisation.
+    const COST_BLOCKS: bool = true;
 
     fn cost(config: &Config, req: &SpectrumRequest) -> Result<Cost, ServiceError> {
         let g = GraphSize::of(

@@ -80,6 +80,9 @@ pub trait UseCase: 'static {
         let _ = (config, req);
         Ok(Cost::default())
     }
+    /// Whether [`UseCase::cost`] may take long enough (a symbolic
+    /// factorisation) that it must not run on an async thread.
+    const COST_BLOCKS: bool = false;
     /// Validates, computes and encodes.
     fn run(
         config: &Config,
