@@ -91,6 +91,18 @@ def classes():
         "law": "lambda2_max",
         "graph": {"communication_radius": 1.0},
     }
+    # The benchmark's density: six neighbours on average within 1 m.
+    side = (200 * 3.141592653589793 / 6) ** 0.5
+    sparse200 = []
+    while len(sparse200) < 200:
+        p = [rng.uniform(0, side), rng.uniform(0, side)]
+        if all((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 > 0.04 for q in sparse200):
+            sparse200.append(p)
+    yield "lambda2_max: 200 agents at six neighbours each", "/v1/control/step", {
+        "positions": sparse200,
+        "law": "lambda2_max",
+        "graph": {"communication_radius": 1.0},
+    }
     yield "edge weights of K2000 (2M edges)", "/v1/optimize/edge-weights", {
         "n": 2000,
         "edges": k2000,
