@@ -157,5 +157,12 @@ pub fn cost(d: usize, bandwidth: usize, vars: usize) -> crate::cost::Cost {
     let (entries, flops) = if split.0 < merged.0 { split } else { merged };
     let v = vars as f64;
     // KKT block and its factor; every svec row of the block exists in A.
-    crate::cost::Cost::sparse(16.0 * entries + 256.0 * sv(df) + 16.0 * v * v, flops)
+    // The clique flops overstate the factorisation (merged cliques share
+    // their overlap): measured on 200 agents at six neighbours each, one
+    // step of ~15 factorisations takes 1.3 s where this model at the sparse
+    // rate says 2 s for one, so the blocks are counted at the dense rate.
+    crate::cost::Cost {
+        bytes: 16.0 * entries + 256.0 * sv(df) + 16.0 * v * v,
+        step_seconds: flops / crate::cost::DENSE_FLOPS,
+    }
 }
