@@ -62,6 +62,14 @@ impl Cost {
         }
     }
 
+    /// Small enough to run on the async thread that parsed it: no solver
+    /// step and at most [`INLINE_BYTES`] (a linear law over a few hundred
+    /// agents, some microseconds). The blocking-pool hop and the budget's
+    /// bookkeeping would cost more than the work.
+    pub fn is_trivial(&self) -> bool {
+        self.step_seconds == 0.0 && self.bytes <= INLINE_BYTES
+    }
+
     /// Memory in whole MiB, rounded up (at least 1): the unit of the budget.
     pub fn mebibytes(&self) -> u32 {
         (self.bytes / MIB).ceil().clamp(1.0, u32::MAX as f64) as u32
@@ -69,6 +77,9 @@ impl Cost {
 }
 
 const MIB: f64 = (1u64 << 20) as f64;
+
+/// The largest estimate [`Cost::is_trivial`] accepts.
+pub const INLINE_BYTES: f64 = 64.0 * 1024.0;
 
 /// How much one request may cost.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -119,11 +119,21 @@ fn out_of_range_parameters_are_refused_at_their_pointer() {
 
 #[test]
 fn every_law_named_bare_takes_its_defaults() {
+    // A bare name means the law object with every parameter at its default:
+    // both answer, with the same controls, one finite pair per agent.
     for kind in connctl::control::KINDS.iter().filter(|&&k| k != "sum") {
-        let out = step(json!(kind)).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        let bare = step(json!(kind)).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        let object = step(json!({"kind": kind})).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert_eq!(bare["status"], "ok", "{kind}: {bare}");
+        let controls = bare["controls"].as_array().expect("controls");
+        assert_eq!(controls.len(), 3, "{kind}: {bare}");
         assert!(
-            out["controls"].is_array() || out["status"] != "ok",
-            "{kind}: {out}"
+            controls
+                .iter()
+                .flat_map(|c| c.as_array().unwrap())
+                .all(|v| v.as_f64().is_some_and(f64::is_finite)),
+            "{kind}: {bare}"
         );
+        assert_eq!(bare["controls"], object["controls"], "{kind}");
     }
 }

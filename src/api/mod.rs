@@ -35,6 +35,7 @@ pub use error::ApiError;
 use crate::app::{UseCase, VisitUseCases};
 
 use crate::config::Config;
+use crate::deadline::Deadline;
 
 /// Shared, cheaply cloned state of one server.
 #[derive(Clone)]
@@ -94,13 +95,17 @@ pub async fn endpoint<U: UseCase>(
     let cost = cost?;
     let timeout = config.request_timeout;
     let _running = state.in_flight.enter(U::PATH);
-    let body = state
-        .budget
-        .run(timeout, cost, move |d| {
-            let res = U::run(&config, req, &d)?;
-            serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()))
-        })
-        .await?;
+    let encode =
+        |res: U::Response| serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()));
+    let body = if U::INLINE_WHEN_CHEAP && cost.is_trivial() {
+        // Microseconds of work: the blocking-pool hop would cost more.
+        encode(U::run(&config, req, &Deadline::after(timeout))?)?
+    } else {
+        state
+            .budget
+            .run(timeout, cost, move |d| encode(U::run(&config, req, &d)?))
+            .await?
+    };
     Ok((
         [(
             axum::http::header::CONTENT_TYPE,

@@ -612,6 +612,8 @@ pub fn step_response(
 pub struct Step;
 
 impl super::UseCase for Step {
+    const INLINE_WHEN_CHEAP: bool = true;
+
     fn cost(config: &Config, req: &StepRequest) -> Result<Cost, ServiceError> {
         if req.positions.len() > config.max_agents {
             // Validation names the agent limit before anything is built.

@@ -80,6 +80,11 @@ pub trait UseCase: 'static {
         let _ = (config, req);
         Ok(Cost::default())
     }
+    /// Whether a request whose estimate [`Cost::is_trivial`] may run on
+    /// the async thread, outside the solve budget. Only for use cases whose
+    /// estimate covers all of their work (a law step: yes; rigidity, whose
+    /// generic rank the estimate does not cover: no).
+    const INLINE_WHEN_CHEAP: bool = false;
     /// Whether [`UseCase::cost`] may take long enough (a symbolic
     /// factorisation) that it must not run on an async thread.
     const COST_BLOCKS: bool = false;

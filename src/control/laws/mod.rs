@@ -34,10 +34,10 @@
 /// field `nominal: Option<Box<Law>>` (absent: no task law).
 macro_rules! optional_nominal {
     () => {
-        fn children(&self) -> Vec<(String, &Law)> {
+        fn children(&self) -> Vec<($crate::control::laws::Child, &Law)> {
             self.nominal
                 .iter()
-                .map(|l| ("/nominal".into(), &**l))
+                .map(|l| ($crate::control::laws::Child::Nominal, &**l))
                 .collect()
         }
 
@@ -55,8 +55,8 @@ macro_rules! optional_nominal {
 /// The same for a law whose task law is the field `nominal: Box<Law>`.
 macro_rules! required_nominal {
     () => {
-        fn children(&self) -> Vec<(String, &Law)> {
-            vec![("/nominal".into(), &self.nominal)]
+        fn children(&self) -> Vec<($crate::control::laws::Child, &Law)> {
+            vec![($crate::control::laws::Child::Nominal, &self.nominal)]
         }
 
         fn set_nominal(&mut self, nominal: Law) -> bool {
@@ -129,8 +129,8 @@ pub trait Behaviour {
         Cost::default()
     }
 
-    /// The nested laws and the pointer suffix of each (`/nominal`, `/terms/0`).
-    fn children(&self) -> Vec<(String, &Law)> {
+    /// The nested laws and where each sits (`/nominal`, `/terms/0`).
+    fn children(&self) -> Vec<(Child, &Law)> {
         Vec::new()
     }
 
@@ -245,6 +245,25 @@ fn tagged<T: Serialize>(kind: &str, params: &T) -> Result<Value, serde_json::Err
         m.insert("kind".into(), Value::String(kind.into()));
     }
     Ok(v)
+}
+
+/// Where a nested law sits in its parent: a pointer suffix, formatted only
+/// when a message needs it (visiting laws every step allocates no strings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Child {
+    /// `/nominal`.
+    Nominal,
+    /// `/terms/k`.
+    Term(usize),
+}
+
+impl std::fmt::Display for Child {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Nominal => f.write_str("/nominal"),
+            Self::Term(k) => write!(f, "/terms/{k}"),
+        }
+    }
 }
 
 /// What a law's cost depends on besides positions.

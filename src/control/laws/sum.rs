@@ -3,7 +3,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{Behaviour, Law, LawKind};
+use super::{Behaviour, Child, Law, LawKind};
 use crate::control::{ControlError, Controller, Eval, LawState, P2};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
@@ -27,11 +27,11 @@ impl Behaviour for Sum {
         }
     }
 
-    fn children(&self) -> Vec<(String, &Law)> {
+    fn children(&self) -> Vec<(Child, &Law)> {
         self.terms
             .iter()
             .enumerate()
-            .map(|(k, t)| (format!("/terms/{k}"), t))
+            .map(|(k, t)| (Child::Term(k), t))
             .collect()
     }
 
