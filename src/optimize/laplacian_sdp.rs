@@ -152,15 +152,23 @@ pub fn cost(d: usize, bandwidth: usize, vars: usize) -> crate::cost::Cost {
     let k = (bandwidth as f64 + 1.0).min(df);
     let sv = |m: f64| m * (m + 1.0) / 2.0;
     let cliques = (df - k + 1.0).max(1.0);
-    let split = (cliques * sv(k).powi(2), cliques * sv(k).powi(3) / 3.0);
+    // Merged overlapping cliques share their overlap: measured at n = 200,
+    // the split model is 4.7x (b = 22: 213 MiB against 45 MiB) to 16x
+    // (b = 35: 1.1 GiB against 71 MiB) above clarabel's peak, so it is
+    // counted at a quarter; at b = 48 it then says 866 MiB where the solve
+    // passed 1.1 GiB, still far over the per-request limit.
+    const MERGE: f64 = 4.0;
+    let split = (
+        cliques * sv(k).powi(2) / MERGE,
+        cliques * sv(k).powi(3) / 3.0 / MERGE,
+    );
     let merged = (sv(df).powi(2), sv(df).powi(3) / 3.0);
     let (entries, flops) = if split.0 < merged.0 { split } else { merged };
     let v = vars as f64;
     // KKT block and its factor; every svec row of the block exists in A.
-    // The clique flops overstate the factorisation (merged cliques share
-    // their overlap): measured on 200 agents at six neighbours each, one
-    // step of ~15 factorisations takes 1.3 s where this model at the sparse
-    // rate says 2 s for one, so the blocks are counted at the dense rate.
+    // Dense PSD blocks factor at the dense rate: with it, the benchmark's
+    // 200-agent step (b = 35, about 20 factorisations in 4.8 s) is
+    // estimated at 0.27 s per factorisation.
     crate::cost::Cost {
         bytes: 16.0 * entries + 256.0 * sv(df) + 16.0 * v * v,
         step_seconds: flops / crate::cost::DENSE_FLOPS,
