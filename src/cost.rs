@@ -38,6 +38,14 @@ impl Cost {
         }
     }
 
+    /// A dense factorisation of `flops` holding `bytes` (BLAS-3 kernels).
+    pub fn dense(bytes: f64, flops: f64) -> Self {
+        Self {
+            bytes,
+            step_seconds: flops / DENSE_FLOPS,
+        }
+    }
+
     /// A sparse factorisation of `flops` holding `bytes`.
     pub fn sparse(bytes: f64, flops: f64) -> Self {
         Self {

@@ -187,8 +187,8 @@ mod tests {
                     tokio::spawn(async move { b.run(Duration::from_secs(5), cost, w).await })
                 })
                 .collect();
-            for r in futures_join(runs.into_iter()).await {
-                r.expect("both answered");
+            for r in runs {
+                r.await.expect("task").expect("both answered");
             }
             assert_eq!(most.load(Ordering::SeqCst), expected, "{mib} MiB each");
         }
@@ -217,12 +217,4 @@ mod tests {
     }
 
     const MIB: f64 = (1u64 << 20) as f64;
-
-    async fn futures_join<T>(handles: impl Iterator<Item = tokio::task::JoinHandle<T>>) -> Vec<T> {
-        let mut out = Vec::new();
-        for h in handles {
-            out.push(h.await.expect("task"));
-        }
-        out
-    }
 }

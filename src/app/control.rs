@@ -411,24 +411,23 @@ pub fn task_graph_edges(x: &[P2], rule: Option<&GraphRuleWire>) -> f64 {
 }
 
 /// What one step of `law` costs at `x`, with a task graph of `graph_edges`
-/// edges, admitted against the configured limits (a 422 at `/positions`
-/// that names the law and how to make the step smaller).
+/// edges, admitted against the configured limits (a 422 at `at`, the
+/// positions' pointer, that names the law and how to make the step smaller).
 pub fn admit_step(
     config: &Config,
+    at: &str,
     x: &[P2],
     law: &Law,
     scene: &CostScene,
     graph_edges: f64,
-    extra: Cost,
 ) -> Result<Cost, ServiceError> {
     let cost = law
         .cost(x, scene, config)
-        .and(Cost::memory(GRAPH_EDGE_BYTES * graph_edges))
-        .and(extra);
+        .and(Cost::memory(GRAPH_EDGE_BYTES * graph_edges));
     super::admit(
         config,
         cost,
-        "/positions",
+        at,
         format!(
             "one step of {} over {} agents and a task graph of {} edges",
             law.kind(),
@@ -626,7 +625,7 @@ impl super::UseCase for Step {
         };
         let law = req.law.law.clone().filtered(req.filter.as_ref());
         let edges = task_graph_edges(&req.positions, req.graph.as_ref());
-        admit_step(config, &req.positions, &law, &scene, edges, Cost::default())
+        admit_step(config, "/positions", &req.positions, &law, &scene, edges)
     }
 
     const PATH: &'static str = "/v1/control/step";

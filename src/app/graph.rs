@@ -423,7 +423,6 @@ impl super::UseCase for Spectrum {
             edges: g.edges,
             directed: g.directed,
             dense,
-            eigenvectors: req.eigenvectors,
         })
         .and(crate::cost::json_numbers(out));
         // An explicit graph's fill is read off faer's symbolic analysis

@@ -111,8 +111,8 @@ fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceErr
 }
 
 /// What runs of `laws` over the scenario cost, one after the other, each
-/// keeping its sampled trajectory until the response is written. `None`
-/// when the scenario is invalid: the run reports that.
+/// keeping its sampled trajectory until the response is written. An invalid
+/// scenario costs nothing here: the run reports what is wrong with it.
 fn runs_cost(
     config: &Config,
     scenario: &ScenarioWire,
@@ -152,8 +152,7 @@ fn runs_cost(
         let law = sc.wrap(law.clone());
         // Each run's trajectory stays until the response is written.
         kept = kept.and(trajectory);
-        let step = admit_step(config, &sc.x0, &law, &scene, edges, Cost::default())
-            .map_err(|e| prefixed_error(e, "/scenario/initial"))?;
+        let step = admit_step(config, "/scenario/initial", &sc.x0, &law, &scene, edges)?;
         total = total.then(step.and(kept));
     }
     super::admit(
@@ -167,20 +166,6 @@ fn runs_cost(
         ),
         "sample less often (a larger sample_every), or simulate fewer agents or a shorter horizon",
     )
-}
-
-fn prefixed_error(e: ServiceError, at: &str) -> ServiceError {
-    match e {
-        ServiceError::Invalid(i) => ServiceError::Invalid(Invalids(
-            i.0.into_iter()
-                .map(|mut one| {
-                    one.pointer = format!("{at}{}", one.pointer.trim_start_matches("/positions"));
-                    one
-                })
-                .collect(),
-        )),
-        other => other,
-    }
 }
 
 /// The law's display name: its kind, numbered when repeated.

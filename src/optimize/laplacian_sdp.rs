@@ -169,8 +169,5 @@ pub fn cost(d: usize, bandwidth: usize, vars: usize) -> crate::cost::Cost {
     // Dense PSD blocks factor at the dense rate: with it, the benchmark's
     // 200-agent step (b = 35, about 20 factorisations in 4.8 s) is
     // estimated at 0.27 s per factorisation.
-    crate::cost::Cost {
-        bytes: 16.0 * entries + 256.0 * sv(df) + 16.0 * v * v,
-        step_seconds: flops / crate::cost::DENSE_FLOPS,
-    }
+    crate::cost::Cost::dense(16.0 * entries + 256.0 * sv(df) + 16.0 * v * v, flops)
 }

@@ -19,8 +19,6 @@ pub struct Shape {
     pub directed: bool,
     /// Whether the dense solver runs (else shift-invert Lanczos).
     pub dense: bool,
-    /// Whether every eigenvector is wanted.
-    pub eigenvectors: bool,
 }
 
 /// Memory and the longest step of the eigensolve.
@@ -47,7 +45,6 @@ pub fn fiedler(n: usize, edges: f64, dense_max_nodes: usize) -> Cost {
         edges,
         directed: false,
         dense: n <= dense_max_nodes,
-        eigenvectors: false,
     })
 }
 
@@ -57,8 +54,5 @@ pub fn fiedler(n: usize, edges: f64, dense_max_nodes: usize) -> Cost {
 /// supernodal kernels are BLAS-3).
 pub fn sparse_factor(nonzeros: usize) -> Cost {
     let z = nonzeros as f64;
-    Cost {
-        bytes: 16.0 * z,
-        step_seconds: (2.0 * z).powf(1.5) / 3.0 / crate::cost::DENSE_FLOPS,
-    }
+    Cost::dense(16.0 * z, (2.0 * z).powf(1.5) / 3.0)
 }
