@@ -27,6 +27,9 @@ pub enum ApiError {
     /// 408: the body did not arrive in time.
     #[error("the request body did not arrive within the body timeout")]
     BodyTimeout,
+    /// 404: no resource by that name (the detail says which names exist).
+    #[error("{0}")]
+    NotFound(String),
     /// 422: values that break the contract, with pointers.
     #[error("{0}")]
     Invalid(Invalids),
@@ -71,6 +74,7 @@ impl ApiError {
             Self::MalformedJson(_) => StatusCode::BAD_REQUEST,
             Self::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::BodyTimeout => StatusCode::REQUEST_TIMEOUT,
+            Self::NotFound(_) => StatusCode::NOT_FOUND,
             Self::Invalid(_) => StatusCode::UNPROCESSABLE_ENTITY,
             Self::Overloaded => StatusCode::SERVICE_UNAVAILABLE,
             Self::Timeout(_) => StatusCode::GATEWAY_TIMEOUT,

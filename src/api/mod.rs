@@ -7,16 +7,20 @@
 //!   [`crate::app::decode`]);
 //! - [`budget`]: the global solve budget (503 + Retry-After) and time budget (504);
 //! - [`ops`]: health, readiness, version, metrics, the OpenAPI document;
-//! - [`metrics`]: Prometheus instrumentation.
+//! - [`metrics`]: Prometheus instrumentation;
+//! - [`catalog`]: the shipped scenarios and the laws, by name;
+//! - [`ui`]: the dashboard page and its strict Content-Security-Policy.
 //!
 //! [`router`] assembles routes and middleware in one place; [`serve`] runs
 //! it on a listener until a shutdown future resolves.
 
 pub mod budget;
+pub mod catalog;
 pub mod error;
 pub mod extract;
 pub mod metrics;
 pub mod ops;
+pub mod ui;
 
 use std::future::Future;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -136,6 +140,12 @@ pub fn router(state: AppState) -> Router {
         .route("/version", get(ops::version))
         .route("/metrics", get(ops::metrics))
         .route("/openapi.yaml", get(ops::openapi))
+        .route("/v1/scenarios", get(catalog::scenarios))
+        .route("/v1/scenarios/{key}", get(catalog::scenario))
+        .route("/v1/laws", get(catalog::laws))
+        .route("/", get(ui::root))
+        .route("/ui", get(ui::index))
+        .route("/ui/{file}", get(ui::file))
         .fallback(|| async { axum::http::StatusCode::NOT_FOUND });
     with_middleware(routes, state)
 }

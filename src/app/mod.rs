@@ -11,8 +11,10 @@
 //! - [`optimize`]: `safe-velocity`, `edge-weights`, `add-edges`;
 //! - [`control`]: `control/step` and the scene as requests spell it;
 //! - [`scenario_wire`]: scenario documents; [`simulate`]: `simulate`, `compare`;
+//! - [`catalog`]: the shipped scenarios and the laws, by name;
 //! - [`decode`]: JSON bytes to typed requests, with pointers.
 
+pub mod catalog;
 pub mod control;
 pub mod decode;
 pub mod graph;

@@ -284,6 +284,45 @@ pub struct CompareRequest {
     pub plot: bool,
     /// Keep every k-th period.
     pub sample_every: Option<usize>,
+    /// Return every run's sampled trajectory and the scene they ran in (what
+    /// the dashboard plays back).
+    #[serde(default)]
+    pub trajectories: bool,
+}
+
+/// What a playback draws besides the robots: the fixed world of the scenario.
+#[derive(Debug, Clone, Serialize)]
+pub struct SceneWire {
+    /// Range R (m) of the communication graph the metrics watch; a link's
+    /// weight is the smooth proximity weight exp((R^2 - d^2)^2 ln 2 / R^4) - 1.
+    pub range: f64,
+    /// Centre distance (m) that counts as a collision.
+    pub safety_distance: f64,
+    /// Obstacles.
+    pub obstacles: Vec<crate::optimize::safe_velocity::Obstacle>,
+    /// The goal point.
+    pub goal: Option<P2>,
+    /// The fixed edges of the task graph, when the scenario gives them.
+    pub edges: Option<Vec<[usize; 2]>>,
+    /// Whether those edges are directed.
+    pub directed: bool,
+}
+
+impl SceneWire {
+    fn of(sc: &Scenario) -> Self {
+        let fixed = match &sc.scene.graph {
+            GraphRule::Edges(g) => Some(g),
+            _ => None,
+        };
+        Self {
+            range: sc.range,
+            safety_distance: sc.safety_distance,
+            obstacles: sc.scene.obstacles.clone(),
+            goal: sc.scene.goal,
+            edges: fixed.map(|g| g.edges().to_vec()),
+            directed: fixed.is_some_and(|g| g.is_directed()),
+        }
+    }
 }
 
 /// The comparison's SVG plots.
@@ -306,6 +345,20 @@ pub struct CompareResponse {
     pub table: Vec<RunSummary>,
     /// The plots (with `plot`).
     pub plots: Option<PlotsWire>,
+    /// One sampled trajectory per law, in the table's order (with
+    /// `trajectories`).
+    pub trajectories: Option<Vec<TrajectoryWire>>,
+    /// The scenario's world (with `trajectories`).
+    pub scene: Option<SceneWire>,
+}
+
+/// What a comparison returns besides its table.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Extras {
+    /// The SVG plots.
+    pub plot: bool,
+    /// The trajectories and the scene.
+    pub trajectories: bool,
 }
 
 /// Most laws in one comparison.
@@ -318,7 +371,7 @@ pub fn compare_runs(
     req: CompareRequest,
     deadline: &Deadline,
     mut progress: impl FnMut(usize, usize, usize),
-) -> Result<(Scenario, Vec<String>, Vec<Outcome>, bool), ServiceError> {
+) -> Result<(Scenario, Vec<String>, Vec<Outcome>, Extras), ServiceError> {
     let sc = req
         .scenario
         .build(config)
@@ -345,7 +398,11 @@ pub fn compare_runs(
             progress(k, step, sc.steps)
         })?);
     }
-    Ok((sc, names(&laws), outs, req.plot))
+    let extras = Extras {
+        plot: req.plot,
+        trajectories: req.trajectories,
+    };
+    Ok((sc, names(&laws), outs, extras))
 }
 
 /// The three comparison figures.
@@ -392,9 +449,14 @@ pub fn compare_response(
     req: CompareRequest,
     deadline: &Deadline,
 ) -> Result<CompareResponse, ServiceError> {
-    let (sc, names, outs, plot) = compare_runs(config, req, deadline, |_, _, _| {})?;
-    let plots = plot.then(|| compare_plots(&sc, &names, &outs));
-    Ok(compare_answer(&sc, &names, &outs, plots))
+    let (sc, names, outs, extras) = compare_runs(config, req, deadline, |_, _, _| {})?;
+    let plots = extras.plot.then(|| compare_plots(&sc, &names, &outs));
+    let mut answer = compare_answer(&sc, &names, &outs, plots);
+    if extras.trajectories {
+        answer.scene = Some(SceneWire::of(&sc));
+        answer.trajectories = Some(outs.into_iter().map(|o| trajectory_wire(o.trajectory)).collect());
+    }
+    Ok(answer)
 }
 
 /// The comparison response for finished runs (also the CLI's `--out`).
@@ -412,6 +474,8 @@ pub fn compare_answer(
             .map(|(n, o)| summary(n.clone(), o, sc))
             .collect(),
         plots,
+        trajectories: None,
+        scene: None,
     }
 }
 

@@ -107,6 +107,7 @@ pub fn compare(
             laws: laws.iter().map(|l| law_arg(l)).collect::<Result<_, _>>()?,
             plot: plot.is_some(),
             sample_every: None,
+            trajectories: false,
         };
         let count = req.laws.len() as u64;
         let mut pb: Option<ProgressBar> = None;

@@ -2,6 +2,7 @@
 //! a law, run on the simulation core with the metrics of section 5 of the
 //! design notes, sampled into a trajectory small enough to send back.
 
+pub mod builtin;
 pub mod metrics;
 
 use crate::control::{Controller, GraphRule, Law, LawState, Scene, P2};
