@@ -473,6 +473,83 @@ paths:
           content:
             application/yaml:
               schema: {description: 'This document, as YAML (text; any YAML value when parsed).'}
+  /v1/scenarios:
+    get:
+      operationId: listScenarios
+      summary: The scenarios shipped with the service (examples/scenarios), by key.
+      responses:
+        '200':
+          description: Every shipped scenario.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ScenarioList'}
+  /v1/scenarios/{key}:
+    get:
+      operationId: getScenario
+      summary: One shipped scenario document, ready to send to simulate or compare.
+      description: |
+        `key` is looked up among the scenarios compiled into the binary; it is
+        never opened as a path, so `..%2Fetc%2Fpasswd` is an unknown name (404).
+      parameters:
+        - {name: key, in: path, required: true, schema: {type: string}}
+      responses:
+        '200':
+          description: The scenario.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Scenario'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/laws:
+    get:
+      operationId: listLaws
+      summary: Every control law with all its parameters at their defaults.
+      responses:
+        '200':
+          description: The laws, in a stable order.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/LawList'}
+  /:
+    get:
+      operationId: root
+      summary: Redirects to the dashboard.
+      responses:
+        '307':
+          description: To /ui.
+          headers:
+            Location:
+              schema: {type: string, const: /ui}
+  /ui:
+    get:
+      operationId: dashboard
+      summary: The dashboard (HTML; no external resources, strict Content-Security-Policy).
+      description: |
+        Deep links: `/ui?scenario=KEY&laws=a,b,c` opens the compare view and
+        runs it (optional `law_params`: a JSON array of law objects;
+        `scenario_json`: a pasted scenario instead of a key);
+        `/ui?view=graph&graph=<URL-encoded JSON {n, edges, positions?, directed?}>`
+        opens the graph view on that graph.
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+  /ui/{file}:
+    get:
+      operationId: dashboardAsset
+      summary: One of the dashboard's scripts or its style sheet (a fixed set compiled into the binary).
+      parameters:
+        - {name: file, in: path, required: true, schema: {type: string}}
+      responses:
+        '200':
+          description: The file.
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
 components:
   responses:
     MalformedJson:
@@ -497,6 +574,11 @@ components:
           schema: {$ref: '#/components/schemas/Problem'}
     Invalid:
       description: JSON of the wrong shape or with invalid values; `errors` names each field.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    NotFound:
+      description: No resource by that name; `detail` lists the names there are.
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
@@ -1301,17 +1383,37 @@ components:
         detail: {type: ['string', 'null']}
         periods: {type: integer, minimum: 0}
         metrics: {$ref: '#/components/schemas/Metrics'}
-        trajectory:
-          type: object
-          required: [t, positions, controls, lambda2, min_distance]
-          properties:
-            t: {type: array, items: {type: number}}
-            positions: {type: array, items: {type: array, items: {$ref: '#/components/schemas/Vec2Out'}}, description: samples x n x 2.}
-            controls: {type: array, items: {type: array, items: {$ref: '#/components/schemas/Vec2Out'}}, description: 'samples x n x 2 (the last sample: empty).'}
-            lambda2: {type: array, items: {type: ['number', 'null']}}
-            min_distance: {type: array, items: {type: number, minimum: 0}}
-          additionalProperties: false
+        trajectory: {$ref: '#/components/schemas/Trajectory'}
         plot: {type: ['string', 'null'], description: SVG of the trajectories (with `plot`).}
+      additionalProperties: false
+    Trajectory:
+      type: object
+      description: A run sampled every `sample_every` periods (plus its last state).
+      required: [t, positions, controls, lambda2, min_distance]
+      properties:
+        t: {type: array, items: {type: number}}
+        positions: {type: array, items: {type: array, items: {$ref: '#/components/schemas/Vec2Out'}}, description: samples x n x 2.}
+        controls: {type: array, items: {type: array, items: {$ref: '#/components/schemas/Vec2Out'}}, description: 'samples x n x 2 (the last sample: empty).'}
+        lambda2: {type: array, items: {type: ['number', 'null']}}
+        min_distance: {type: array, items: {type: number, minimum: 0}}
+      additionalProperties: false
+    PlaybackScene:
+      type: object
+      description: The fixed world a comparison ran in, for drawing it.
+      required: [range, safety_distance, obstacles, goal, edges, directed]
+      properties:
+        range:
+          type: number
+          exclusiveMinimum: 0
+          description: >-
+            Range R (m) of the communication graph the metrics watch (the scenario's
+            communication radius, else 1 m). A pair at distance d < R is a link of weight
+            exp((R^2 - d^2)^2 ln 2 / R^4) - 1 (1 at d = 0, 0 at R), the weight lambda_2 uses.
+        safety_distance: {type: number, minimum: 0}
+        obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}}
+        goal: {oneOf: [{$ref: '#/components/schemas/Vec2Out'}, {type: 'null'}]}
+        edges: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Edge'}, description: The task graph's fixed edges, when the scenario gives them.}
+        directed: {type: boolean}
       additionalProperties: false
     CompareRequest:
       type: object
@@ -1321,10 +1423,11 @@ components:
         laws: {type: array, minItems: 1, maxItems: 16, items: {$ref: '#/components/schemas/LawSpec'}}
         plot: {type: [boolean, 'null'], default: false}
         sample_every: {type: [integer, 'null'], minimum: 1}
+        trajectories: {type: [boolean, 'null'], default: false, description: 'Return every run''s trajectory and the scene (what the dashboard plays back).'}
       additionalProperties: false
     CompareResponse:
       type: object
-      required: [name, table, plots]
+      required: [name, table, plots, trajectories, scene]
       properties:
         name: {type: string}
         table: {type: array, items: {$ref: '#/components/schemas/RunSummary'}}
@@ -1336,6 +1439,49 @@ components:
             lambda2: {type: string}
             min_distance: {type: string}
           additionalProperties: false
+        trajectories:
+          type: ['array', 'null']
+          items: {$ref: '#/components/schemas/Trajectory'}
+          description: One per row of `table`, in its order (with `trajectories`).
+        scene:
+          oneOf: [{$ref: '#/components/schemas/PlaybackScene'}, {type: 'null'}]
+          description: The world of the runs (with `trajectories`).
+      additionalProperties: false
+    ScenarioList:
+      type: object
+      required: [scenarios]
+      properties:
+        scenarios:
+          type: array
+          items:
+            type: object
+            required: [key, name, description]
+            properties:
+              key: {type: string, description: 'The name to fetch it by: GET /v1/scenarios/{key}.'}
+              name: {type: string}
+              description: {type: string}
+            additionalProperties: false
+      additionalProperties: false
+    LawList:
+      type: object
+      required: [laws]
+      properties:
+        laws:
+          type: array
+          items:
+            type: object
+            required: [kind, defaults]
+            properties:
+              kind: {type: string}
+              defaults:
+                type: object
+                required: [kind]
+                properties: {kind: {type: string}}
+                description: >-
+                  The law with every parameter at its default, as a request spells it. A law
+                  with a parameter that has no default (sum's `terms`) shows it empty: fill it
+                  in before sending (the 422 names it otherwise).
+            additionalProperties: false
       additionalProperties: false
     EdgeWeightsRequest:
       type: object

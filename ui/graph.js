@@ -38,12 +38,29 @@ function syncJson() {
   history.replaceState(null, "", `/ui?${q}`);
 }
 
+let svg = null; // one element for the view's life, so a pointer gesture survives a redraw
+
+function canvas() {
+  svg = s("svg", { role: "img", "aria-label": "graph drawing", id: "graph-svg" });
+  svg.addEventListener("pointerup", (ev) => {
+    if (drag) { drag = null; return; }
+    const r = svg.getBoundingClientRect();
+    const f = frame;
+    const [px, py] = [((ev.clientX - r.left) / r.width) * f.width, ((ev.clientY - r.top) / r.height) * f.height];
+    const [x, y] = f.invert(px, py);
+    g.positions.push([Number(x.toFixed(3)), Number(y.toFixed(3))]);
+    g.n += 1;
+    changed();
+  });
+  $("graph-canvas").replaceChildren(svg);
+}
+
 function draw() {
   frame = worldFrame(bounds([...g.positions, [-1.4, -1.4], [1.4, 1.4]], 0.25), WIDTH);
   const f = frame;
-  const svg = s("svg", { viewBox: `0 0 ${f.width} ${f.height}`, role: "img", "aria-label": "graph drawing", id: "graph-svg" });
-  svg.append(s("defs", {}, s("marker", { id: "arrow", viewBox: "0 0 10 10", refX: 22, refY: 5, markerWidth: 7, markerHeight: 7, orient: "auto-start-reverse" },
-    s("path", { d: "M0,0L10,5L0,10z", fill: "#57606a" }))));
+  svg.setAttribute("viewBox", `0 0 ${f.width} ${f.height}`);
+  const parts = [s("defs", {}, s("marker", { id: "arrow", viewBox: "0 0 10 10", refX: 22, refY: 5, markerWidth: 7, markerHeight: 7, orient: "auto-start-reverse" },
+    s("path", { d: "M0,0L10,5L0,10z", fill: "#57606a" })))];
   const a = analysis || {};
   const weights = a.weights?.weights;
   const wmax = weights ? Math.max(...weights, 1e-12) : 1;
@@ -51,7 +68,7 @@ function draw() {
     const [p, q] = [g.positions[i], g.positions[j]];
     if (!p || !q) return;
     const w = weights ? weights[k] : null;
-    svg.append(s("line", {
+    parts.push(s("line", {
       class: "edge", "data-edge": `${i}-${j}`, "data-weight": w === null ? null : w.toFixed(4),
       x1: f.x(p[0]), y1: f.y(p[1]), x2: f.x(q[0]), y2: f.y(q[1]), stroke: "#1b1f24",
       "stroke-width": w === null ? 2 : (1 + 7 * (w / wmax)).toFixed(2),
@@ -60,7 +77,7 @@ function draw() {
   });
   for (const [i, j] of a.rigidity?.suggested_edges || []) {
     const [p, q] = [g.positions[i], g.positions[j]];
-    svg.append(s("line", {
+    parts.push(s("line", {
       class: "suggested", "data-edge": `${i}-${j}`, x1: f.x(p[0]), y1: f.y(p[1]), x2: f.x(q[0]), y2: f.y(q[1]),
       stroke: "#D55E00", "stroke-width": 2.5, "stroke-dasharray": "7 5",
     }, s("title", { text: `add ${i}–${j} to make it rigid` })));
@@ -79,18 +96,9 @@ function draw() {
       if (drag && drag.from !== i) addEdge(drag.from, i);
       drag = null;
     });
-    svg.append(node);
+    parts.push(node);
   });
-  svg.addEventListener("pointerup", (ev) => {
-    if (drag) { drag = null; return; }
-    const r = svg.getBoundingClientRect();
-    const [px, py] = [((ev.clientX - r.left) / r.width) * f.width, ((ev.clientY - r.top) / r.height) * f.height];
-    const [x, y] = f.invert(px, py);
-    g.positions.push([Number(x.toFixed(3)), Number(y.toFixed(3))]);
-    g.n += 1;
-    changed();
-  });
-  $("graph-canvas").replaceChildren(svg);
+  svg.replaceChildren(...parts);
 }
 
 function addEdge(i, j) {
@@ -197,6 +205,7 @@ function proximityEdges() {
 
 /** Sets the view up from the URL's query (`graph`: URL-encoded JSON). */
 export function initGraph(query) {
+  canvas();
   $("graph-apply").addEventListener("click", applyJson);
   $("graph-proximity").addEventListener("click", proximityEdges);
   $("graph-clear").addEventListener("click", () => { g = { n: 0, edges: [], positions: [], directed: g.directed }; changed(); });

@@ -62,7 +62,8 @@ pub fn scenario(key: &str) -> Result<&'static str, String> {
 pub struct LawEntry {
     /// The law's `kind`.
     pub kind: &'static str,
-    /// The law with every parameter at its default, as a request spells it.
+    /// The law with every parameter at its default, as a request spells it
+    /// (a parameter without a default, such as `sum`'s `terms`, is empty).
     pub defaults: serde_json::Value,
 }
 

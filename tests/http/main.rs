@@ -13,4 +13,5 @@ mod ops;
 mod optimize;
 mod rigidity;
 mod simulate;
+mod ui;
 mod values;

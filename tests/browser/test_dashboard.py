@@ -1,0 +1,255 @@
+"""The dashboard in a real browser: what a person sees must be what the API
+says, checked against values computed here (numpy, closed forms), not
+against the page's own arithmetic."""
+
+import json
+import math
+import urllib.parse
+
+import numpy as np
+
+from conftest import shot
+
+LAWS = ["formation_displacement", "connectivity_potential", "hybrid_links"]
+FIG1 = {"n": 5, "edges": [[0, 1], [1, 2], [2, 3], [1, 3], [3, 4], [0, 4]]}
+# Which way each metric is better (the page must star exactly these).
+HIGHER = {"lambda2_min", "lambda2_final", "min_pairwise_distance", "min_obstacle_clearance"}
+LOWER = {"link_breaks", "time_disconnected", "collisions", "invasiveness", "control_effort",
+         "time_to_goal", "formation_error", "infeasible_rate", "estimator_error",
+         "solver_time_us_p50", "solver_time_us_p95"}
+
+
+def open_compare(page, query):
+    page.goto(f"{page.base}/ui?{query}")
+    page.wait_for_selector("#compare-results:not([hidden]), #compare-error:not([hidden])", timeout=60_000)
+
+
+def laplacian(n, edges, weights=None):
+    L = np.zeros((n, n))
+    for k, (i, j) in enumerate(edges):
+        w = 1.0 if weights is None else weights[k]
+        L[i, i] += w; L[j, j] += w; L[i, j] -= w; L[j, i] -= w
+    return L
+
+
+def test_compare_deep_link_shows_what_the_api_returns(page, api):
+    open_compare(page, "scenario=stress_split&laws=" + ",".join(LAWS))
+    assert page.locator("#compare-error").is_hidden()
+    scenario = api.get("/v1/scenarios/stress_split")
+    defaults = {l["kind"]: l["defaults"] for l in api.get("/v1/laws")["laws"]}
+    want = api.post("/v1/compare", {"scenario": scenario, "laws": [defaults[k] for k in LAWS],
+                                     "trajectories": True})
+
+    # The table: one row per law, each cell the API's value.
+    rows = page.locator("#metrics-table tbody tr")
+    assert rows.count() == len(LAWS)
+    for r, expected in enumerate(want["table"]):
+        row = rows.nth(r)
+        assert row.get_attribute("data-law") == expected["law"]
+        assert row.locator("td.ending").inner_text() == expected["ending"]
+        for key, value in expected["metrics"].items():
+            cell = row.locator(f'td[data-key="{key}"]')
+            if cell.count() == 0:
+                continue  # solver_time_us_max: not a column
+            text = cell.inner_text().replace("★", "").strip()
+            if value is None:
+                assert text == "—", (key, text)
+            else:
+                # Solver times differ between two runs; every other metric is deterministic.
+                if not key.startswith("solver_time"):
+                    assert math.isclose(float(text), value, rel_tol=5e-4, abs_tol=1e-12), (key, text, value)
+    # The stars: exactly the best value of each column, where there is a contest.
+    for key in HIGHER | LOWER:
+        if key.startswith("solver_time"):
+            continue
+        vals = [t["metrics"][key] for t in want["table"]]
+        present = [v for v in vals if v is not None]
+        starred = [r for r in range(len(vals))
+                   if "best" in (rows.nth(r).locator(f'td[data-key="{key}"]').get_attribute("class") or "")]
+        if len(present) < 2 or len(set(present)) == 1:
+            assert starred == [], key
+        else:
+            best = max(present) if key in HIGHER else min(present)
+            assert starred == [r for r, v in enumerate(vals) if v == best], key
+
+    # Playback: one panel per law, one track and one robot per agent.
+    n = len(want["trajectories"][0]["positions"][0])
+    assert n == 6
+    panels = page.locator("#playback svg.playback")
+    assert panels.count() == len(LAWS)
+    for p in range(len(LAWS)):
+        assert panels.nth(p).locator("path.track").count() == n
+        assert panels.nth(p).locator("circle.robot").count() == n
+
+    # The slider moves the robots, and the links drawn are the pairs within range.
+    slider = page.locator("#time-slider")
+    samples = len(want["trajectories"][0]["t"])
+    assert slider.get_attribute("max") == str(max(len(t["t"]) for t in want["trajectories"]) - 1)
+    first = panels.nth(0).locator("circle.robot").nth(5)
+    x_start = float(first.get_attribute("cx"))
+    chart_cursor = page.locator("#chart-lambda2 line.cursor")
+    c_start = float(chart_cursor.get_attribute("x1"))
+    k = samples // 2
+    slider.fill(str(k))
+    x_mid = float(first.get_attribute("cx"))
+    assert x_mid != x_start, "the slider did not move the robots"
+    assert float(chart_cursor.get_attribute("x1")) > c_start, "the chart cursor did not follow"
+    t_k = want["trajectories"][0]["t"][k]
+    assert page.locator("#time-label").inner_text() == f"t = {t_k:.2f} s"
+    R = want["scene"]["range"]
+    for p, traj in enumerate(want["trajectories"]):
+        x = np.array(traj["positions"][min(k, len(traj["positions"]) - 1)])
+        d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+        pairs = {f"{i}-{j}" for i in range(n) for j in range(i + 1, n) if d[i, j] < R}
+        drawn = set(panels.nth(p).locator("line.link").evaluate_all("ls => ls.map(l => l.dataset.pair)"))
+        assert drawn == pairs, (p, drawn ^ pairs)
+        # A link's weight: the smooth weight, 1 at d = 0 and 0 at R.
+        for line in panels.nth(p).locator("line.link").all()[:3]:
+            i, j = map(int, line.get_attribute("data-pair").split("-"))
+            w = math.expm1((R * R - d[i, j] ** 2) ** 2 * math.log(2) / R ** 4)
+            assert abs(float(line.get_attribute("data-weight")) - w) < 1e-4
+    shot(page, "compare")
+
+    # Sorting by a column, both ways.
+    value = {t["law"]: t["metrics"]["lambda2_min"] for t in want["table"]}
+
+    def shown():
+        return [value[rows.nth(r).get_attribute("data-law")] for r in range(rows.count())]
+
+    page.locator('button[data-sort="lambda2_min"]').click()
+    assert shown() == sorted(value.values())
+    assert page.locator('th[data-key="lambda2_min"]').get_attribute("aria-sort") == "ascending"
+    page.locator('button[data-sort="lambda2_min"]').click()
+    assert shown() == sorted(value.values(), reverse=True)
+
+    # Play runs the slider forward; pause stops it.
+    slider.fill("0")
+    page.locator("#play").click()
+    page.wait_for_function("() => Number(document.getElementById('time-slider').value) > 3")
+    page.locator("#play").click()
+    assert page.locator("#play").get_attribute("aria-label") == "play"
+    # The state is in the URL: opening it again shows the same view.
+    assert "scenario=stress_split" in page.url and "laws=" + "%2C".join(LAWS) in page.url
+
+
+def test_a_bad_scenario_shows_the_servers_field_pointer(page, api):
+    scenario = api.get("/v1/scenarios/stress_split")
+    scenario["dt"] = -0.05
+    q = urllib.parse.urlencode({"scenario_json": json.dumps(scenario), "laws": "consensus"})
+    open_compare(page, q)
+    box = page.locator("#compare-error")
+    assert box.is_visible()
+    assert "422" in box.locator("h3").inner_text()
+    assert "/scenario/dt" in box.locator("code.pointer").all_inner_texts()
+    shot(page, "compare-422")
+    # An unknown law is the server's to judge, and its pointer is shown too.
+    open_compare(page, "scenario=stress_split&laws=consensus,not_a_law")
+    pointers = page.locator("#compare-error code.pointer").all_inner_texts()
+    assert any(p.startswith("/laws/1") for p in pointers), pointers
+
+
+def test_a_scenario_name_is_looked_up_never_opened(page):
+    for name in ["..%2F..%2F..%2Fetc%2Fpasswd", "%2Fetc%2Fpasswd", "..%2FCargo.toml"]:
+        open_compare(page, f"scenario={name}&laws=consensus")
+        box = page.locator("#compare-error")
+        assert box.is_visible()
+        text = box.inner_text()
+        assert "404" in text and "no built-in scenario" in text, text
+        assert "root:" not in text
+        assert page.locator("#compare-results").is_hidden()
+
+
+def test_graph_view_of_the_problem_sets_fig1(page, api):
+    q = urllib.parse.urlencode({"view": "graph", "graph": json.dumps(FIG1)})
+    page.goto(f"{page.base}/ui?{q}")
+    page.wait_for_selector("#rigidity-verdict")
+    page.wait_for_function("() => document.querySelectorAll('#graph-svg line.edge[data-weight]').length === 6")
+    eig = page.locator("#eigenvalues li").all_inner_texts()
+    assert eig == ["0.000", "1.382", "2.382", "3.618", "4.618"], eig
+    assert page.locator("#rigidity-verdict").inner_text() == "flexible"
+    assert page.locator("#graph-svg line.suggested").count() == 1
+    # The node colours are a Fiedler vector: L v = lambda_2 v.
+    L = laplacian(5, FIG1["edges"])
+    v = np.array([float(x) for x in page.locator("#graph-svg g.node").evaluate_all(
+        "ns => ns.map(n => n.dataset.fiedler)")])
+    lam2 = (5 - math.sqrt(5)) / 2  # 1.381966..., the closed form
+    assert np.linalg.norm(L @ v - lam2 * v) < 1e-5 and abs(np.linalg.norm(v) - 1) < 1e-5
+    # The widths are optimal weights: the budget spent, and lambda_2 no worse than uniform.
+    w = [float(x) for x in page.locator("#graph-svg line.edge").evaluate_all(
+        "ls => ls.map(l => l.dataset.weight)")]
+    assert abs(sum(w) - 6) < 1e-3
+    assert np.linalg.eigvalsh(laplacian(5, FIG1["edges"], w))[1] >= lam2 - 1e-4
+    widths = {float(x) for x in page.locator("#graph-svg line.edge").evaluate_all(
+        "ls => ls.map(l => l.getAttribute('stroke-width'))")}
+    assert len(widths) > 1, "every edge drawn alike"
+    shot(page, "graph")
+
+
+def test_graph_view_digraph_spectrum_is_complex(page):
+    cycle = {"n": 4, "edges": [[0, 1], [1, 2], [2, 3], [3, 0]], "directed": True}
+    q = urllib.parse.urlencode({"view": "graph", "graph": json.dumps(cycle)})
+    page.goto(f"{page.base}/ui?{q}")
+    page.wait_for_selector("#eigenvalues li")
+    # L = I - P for the directed 4-cycle: eigenvalues 1 - i^k.
+    eig = page.locator("#eigenvalues li").all_inner_texts()
+    assert sorted(eig) == sorted(["0.000", "1.000 − 1.000i", "1.000 + 1.000i", "2.000"]), eig
+    assert page.locator("#graph-svg line.edge[marker-end]").count() == 4
+    shot(page, "graph-digraph")
+
+
+def test_drawing_a_graph_by_clicks_and_drags(page):
+    q = urllib.parse.urlencode({"view": "graph", "graph": json.dumps({"n": 0, "edges": []})})
+    page.goto(f"{page.base}/ui?{q}")
+    page.wait_for_selector("#graph-svg")
+    for fx, fy in [(0.3, 0.5), (0.7, 0.5), (0.5, 0.2)]:
+        box = page.locator("#graph-svg").bounding_box()
+        page.mouse.click(box["x"] + fx * box["width"], box["y"] + fy * box["height"])
+    assert page.locator("#graph-svg g.node").count() == 3
+
+    def settled():
+        # The nodes are redrawn when an analysis comes back: measure after it.
+        page.wait_for_function("() => !document.getElementById('graph-progress').classList.contains('busy')")
+
+    def centre(i):
+        settled()
+        b = page.locator(f'#graph-svg g.node[data-node="{i}"] circle').bounding_box()
+        return b["x"] + b["width"] / 2, b["y"] + b["height"] / 2
+
+    for a, b in [(0, 1), (1, 2)]:
+        page.mouse.move(*centre(a)); page.mouse.down(); page.mouse.move(*centre(b), steps=5); page.mouse.up()
+    page.wait_for_function("() => document.querySelectorAll('#eigenvalues li').length === 3")
+    doc = json.loads(page.locator("#graph-json").input_value())
+    assert doc["n"] == 3 and doc["edges"] == [[0, 1], [1, 2]]
+    # The path on three nodes: eigenvalues 0, 1, 3.
+    page.wait_for_function("() => document.querySelector('#eigenvalues li:nth-child(3)')?.textContent === '3.000'")
+    assert page.locator("#eigenvalues li").all_inner_texts() == ["0.000", "1.000", "3.000"]
+    # The proximity radius over the drawn positions links every pair within it.
+    page.locator("#graph-radius").fill("1000")
+    page.locator("#graph-proximity").click()
+    page.wait_for_function("() => document.querySelectorAll('#graph-svg line.edge').length === 3")
+    settled()
+    assert page.locator("#eigenvalues li").all_inner_texts() == ["0.000", "3.000", "3.000"]
+    assert "view=graph" in page.url
+
+
+def test_narrow_window_and_keyboard(browser, server):
+    ctx = browser.new_context(viewport={"width": 400, "height": 800})
+    pg = ctx.new_page()
+    pg.goto(f"{server}/ui?scenario=stress_split&laws=consensus,hybrid_links")
+    pg.wait_for_selector("#compare-results:not([hidden])", timeout=60_000)
+    overflow = pg.evaluate("document.documentElement.scrollWidth - window.innerWidth")
+    assert overflow <= 1, f"the page is {overflow}px wider than a 400px window"
+    shot(pg, "compare-narrow")
+    # Every control is reachable with Tab, and Enter works the player.
+    reached = set()
+    pg.locator("body").focus()
+    for _ in range(80):
+        pg.keyboard.press("Tab")
+        reached.add(pg.evaluate("document.activeElement.id || document.activeElement.dataset.sort || ''"))
+    for wanted in ["tab-graph", "scenario-select", "scenario-json", "law-consensus", "run-compare", "play", "time-slider", "lambda2_min"]:
+        assert wanted in reached, (wanted, sorted(reached))
+    pg.locator("#play").focus()
+    pg.keyboard.press("Enter")
+    assert pg.locator("#play").get_attribute("aria-label") == "pause"
+    pg.keyboard.press("Enter")
+    ctx.close()
