@@ -5,13 +5,18 @@ SHELL := /bin/bash
 # Debian packages the build needs (libopenblas-dev: clarabel's SDP support).
 SYSTEM_PACKAGES := libopenblas-dev pkg-config
 VENV := .venv
+# Debian packages the browser tests need: Chromium (driven headless; no
+# browser is downloaded) and a font for its text.
+BROWSER_PACKAGES := chromium fonts-dejavu-core
 # Python tools the tests use: the OpenAPI validator, the example simulator
-# client's requests + numpy, schemathesis for contract fuzzing, and
-# openapi-python-client (a third-party generator the spec must satisfy).
-PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1
+# client's requests + numpy, schemathesis for contract fuzzing,
+# openapi-python-client (a third-party generator the spec must satisfy), and
+# pytest + Playwright (its DevTools-protocol driver, pointed at Debian's
+# Chromium) for the dashboard.
+PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1 pytest==9.0.2 playwright==1.66.0
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis hostile bench fuzz mutants clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis hostile browser bench fuzz mutants clean
 
 setup: system-deps venv
 
@@ -60,7 +65,14 @@ schemathesis: build venv
 hostile: build
 	python3 tests/hostile/suite.py target/release/connctl --markdown target/hostile.md
 
-test: setup lint unit contract client generated-client schemathesis hostile
+# The dashboard in headless Chromium: deep links, what the page shows against
+# what the API returns, keyboard and narrow-window checks; screenshots of each
+# view go to target/browser/.
+browser: build venv
+	@bash scripts/system-deps.sh $(BROWSER_PACKAGES)
+	$(VENV)/bin/pytest -q -p no:cacheprovider tests/browser
+
+test: setup lint unit contract client generated-client schemathesis hostile browser
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

@@ -491,7 +491,12 @@ paths:
         `key` is looked up among the scenarios compiled into the binary; it is
         never opened as a path, so `..%2Fetc%2Fpasswd` is an unknown name (404).
       parameters:
-        - {name: key, in: path, required: true, schema: {type: string}}
+        - name: key
+          in: path
+          required: true
+          schema:
+            type: string
+            enum: [formation_obstacles, stress_split, stress_corridor, cyclic_pursuit_square, cyclic_pursuit_random, cyclic_pursuit_added_edge]
       responses:
         '200':
           description: The scenario.
@@ -540,7 +545,12 @@ paths:
       operationId: dashboardAsset
       summary: One of the dashboard's scripts or its style sheet (a fixed set compiled into the binary).
       parameters:
-        - {name: file, in: path, required: true, schema: {type: string}}
+        - name: file
+          in: path
+          required: true
+          schema:
+            type: string
+            enum: [index.html, app.css, main.js, api.js, dom.js, chart.js, compare.js, playback.js, table.js, graph.js]
       responses:
         '200':
           description: The file.
@@ -548,6 +558,8 @@ paths:
             text/javascript:
               schema: {type: string}
             text/css:
+              schema: {type: string}
+            text/html:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
 components:

@@ -175,7 +175,10 @@ export async function initCompare(query) {
   try {
     await loadCatalog();
     if (query.get("scenario_json")) {
-      $("scenario-json").value = query.get("scenario_json");
+      const text = query.get("scenario_json");
+      let pretty = text;
+      try { pretty = JSON.stringify(JSON.parse(text), null, 2); } catch { /* shown as sent; run() reports it */ }
+      $("scenario-json").value = pretty;
     } else {
       await loadScenario(query.get("scenario") || "stress_split");
     }

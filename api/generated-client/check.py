@@ -23,8 +23,9 @@ sys.path.insert(0, args.package)
 
 from connctl_client import Client  # noqa: E402
 from connctl_client.api.default import (  # noqa: E402
-    add_edges, compare, control_step, edge_weights, graph_laplacian, graph_rigidity,
-    graph_spectrum, healthz, metrics, openapi, readyz, safe_velocity, simulate, version,
+    add_edges, compare, control_step, dashboard, dashboard_asset, edge_weights, get_scenario,
+    graph_laplacian, graph_rigidity, graph_spectrum, healthz, list_laws, list_scenarios, metrics,
+    openapi, readyz, safe_velocity, simulate, version,
 )
 from connctl_client import models  # noqa: E402
 
@@ -56,6 +57,27 @@ call(edge_weights, models.EdgeWeightsRequest, example("edge_weights_k5"), models
 call(add_edges, models.AddEdgesRequest, example("add_edges_path"), models.AddEdgesResponse)
 call(simulate, models.SimulateRequest, example("simulate_split"), models.SimulateResponse)
 call(compare, models.CompareRequest, example("compare_families"), models.CompareResponse)
+played = call(compare, models.CompareRequest, {**example("compare_families"), "trajectories": True},
+              models.CompareResponse)
+assert len(played.trajectories) == len(played.table) and played.scene.range_ > 0
+
+# The catalog: every shipped scenario by its key, every law's defaults back through the models.
+listed = list_scenarios.sync_detailed(client=client)
+assert listed.status_code == 200 and isinstance(listed.parsed, models.ScenarioList)
+calls += 1
+for entry in listed.parsed.scenarios:
+    res = get_scenario.sync_detailed(entry.key, client=client)
+    assert res.status_code == 200 and isinstance(res.parsed, models.Scenario), entry.key
+    calls += 1
+missing = get_scenario.sync_detailed("../Cargo.toml", client=client)
+assert missing.status_code == 404, missing.status_code
+laws = list_laws.sync_detailed(client=client)
+assert laws.status_code == 200 and isinstance(laws.parsed, models.LawList)
+calls += 1
+for op, args in [(dashboard, ()), (dashboard_asset, ("main.js",))]:
+    res = op.sync_detailed(*args, client=client)
+    assert res.status_code == 200, f"{op.__name__}: {res.status_code}"
+    calls += 1
 
 steps = sorted(p.name.removesuffix(".request.json") for p in EXAMPLES.glob("step_*.request.json"))
 for name in steps:

@@ -57,7 +57,10 @@ fn page(asset: &Asset) -> Response {
             header::X_CONTENT_TYPE_OPTIONS,
             HeaderValue::from_static("nosniff"),
         ),
-        (header::REFERRER_POLICY, HeaderValue::from_static("no-referrer")),
+        (
+            header::REFERRER_POLICY,
+            HeaderValue::from_static("no-referrer"),
+        ),
         (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
         (
             HeaderName::from_static("cross-origin-opener-policy"),
@@ -72,7 +75,12 @@ fn asset(name: &str) -> Result<Response, ApiError> {
         .iter()
         .find(|a| a.name == name)
         .map(page)
-        .ok_or_else(|| ApiError::NotFound(format!("the dashboard has no file `{}`", name.escape_debug())))
+        .ok_or_else(|| {
+            ApiError::NotFound(format!(
+                "the dashboard has no file `{}`",
+                name.escape_debug()
+            ))
+        })
 }
 
 /// `GET /ui`: the page (its query string is read by the page itself).

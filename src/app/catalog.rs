@@ -108,7 +108,10 @@ mod tests {
     #[test]
     fn unknown_scenario_names_the_known_ones() {
         let e = scenario("../stress_split").unwrap_err();
-        assert!(e.contains("`../stress_split`") && e.contains("stress_split,"), "{e}");
+        assert!(
+            e.contains("`../stress_split`") && e.contains("stress_split,"),
+            "{e}"
+        );
         assert!(scenario("stress_split").unwrap().contains("\"name\""));
     }
 }

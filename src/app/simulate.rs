@@ -454,7 +454,11 @@ pub fn compare_response(
     let mut answer = compare_answer(&sc, &names, &outs, plots);
     if extras.trajectories {
         answer.scene = Some(SceneWire::of(&sc));
-        answer.trajectories = Some(outs.into_iter().map(|o| trajectory_wire(o.trajectory)).collect());
+        answer.trajectories = Some(
+            outs.into_iter()
+                .map(|o| trajectory_wire(o.trajectory))
+                .collect(),
+        );
     }
     Ok(answer)
 }

@@ -54,7 +54,10 @@ mod tests {
         files.sort();
         let mut keys: Vec<String> = BUILTINS.iter().map(|b| b.key.to_string()).collect();
         keys.sort();
-        assert_eq!(files, keys, "examples/scenarios and the built-in table differ");
+        assert_eq!(
+            files, keys,
+            "examples/scenarios and the built-in table differ"
+        );
         for b in BUILTINS {
             let v: serde_json::Value = serde_json::from_str(b.json).unwrap();
             assert!(v["name"].is_string(), "{} has a name", b.key);
@@ -64,7 +67,12 @@ mod tests {
     #[test]
     fn names_are_keys_never_paths() {
         assert!(find("formation_obstacles").is_some());
-        for bad in ["../formation_obstacles", "/etc/passwd", "formation_obstacles.json", ""] {
+        for bad in [
+            "../formation_obstacles",
+            "/etc/passwd",
+            "formation_obstacles.json",
+            "",
+        ] {
             assert!(find(bad).is_none(), "{bad}");
         }
     }

@@ -38,6 +38,36 @@ async fn the_catalog_lists_every_shipped_scenario_and_law() {
     assert_eq!(kinds, connctl::control::KINDS);
 }
 
+fn spec_enum(path: &str) -> Vec<String> {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi.yaml")).unwrap();
+    let doc: serde_json::Value = serde_yaml::from_str(&text).unwrap();
+    doc["paths"][path]["get"]["parameters"][0]["schema"]["enum"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect()
+}
+
+#[tokio::test]
+async fn the_specs_name_lists_are_what_is_served() {
+    let s = Server::start().await;
+    let keys: Vec<String> = connctl::scenario::builtin::BUILTINS
+        .iter()
+        .map(|b| b.key.to_string())
+        .collect();
+    assert_eq!(spec_enum("/v1/scenarios/{key}"), keys);
+    for file in spec_enum("/ui/{file}") {
+        assert_eq!(s.get(&format!("/ui/{file}")).await.status, 200, "{file}");
+    }
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/ui");
+    assert_eq!(
+        spec_enum("/ui/{file}").len(),
+        std::fs::read_dir(dir).unwrap().count()
+    );
+}
+
 #[tokio::test]
 async fn a_scenario_name_or_asset_name_is_never_opened_as_a_path() {
     let s = Server::start().await;
@@ -51,7 +81,11 @@ async fn a_scenario_name_or_asset_name_is_never_opened_as_a_path() {
     ] {
         let r = s.get(bad).await;
         let p = r.assert_problem(404);
-        assert!(!r.text.contains("root:") && !r.text.contains("[package]"), "{bad}: {}", r.text);
+        assert!(
+            !r.text.contains("root:") && !r.text.contains("[package]"),
+            "{bad}: {}",
+            r.text
+        );
         assert!(p["detail"].as_str().unwrap().contains("no "), "{bad}: {p}");
     }
 }
@@ -63,27 +97,54 @@ async fn the_page_loads_only_its_own_scripts_under_a_strict_policy() {
     assert_eq!(r.status, 200);
     assert!(r.content_type.starts_with("text/html"));
     let csp = r.headers["content-security-policy"].to_str().unwrap();
-    for directive in ["default-src 'none'", "script-src 'self'", "connect-src 'self'", "style-src 'self'"] {
+    for directive in [
+        "default-src 'none'",
+        "script-src 'self'",
+        "connect-src 'self'",
+        "style-src 'self'",
+    ] {
         assert!(csp.contains(directive), "{csp}");
     }
-    assert!(!csp.contains("unsafe-inline") && !csp.contains("unsafe-eval"), "{csp}");
+    assert!(
+        !csp.contains("unsafe-inline") && !csp.contains("unsafe-eval"),
+        "{csp}"
+    );
     // No inline script or style a strict policy would block, nothing off-origin.
     let html = &r.text;
-    assert!(!html.contains(" style=") && !html.contains("<style"), "inline style");
+    assert!(
+        !html.contains(" style=") && !html.contains("<style"),
+        "inline style"
+    );
     let handler = html.split(" on").skip(1).find(|rest| {
-        let name: String = rest.chars().take_while(|c| c.is_ascii_lowercase()).collect();
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_lowercase())
+            .collect();
         !name.is_empty() && rest[name.len()..].starts_with('=')
     });
-    assert!(handler.is_none(), "inline event handler: on{}", handler.unwrap_or(""));
+    assert!(
+        handler.is_none(),
+        "inline event handler: on{}",
+        handler.unwrap_or("")
+    );
     let mut scripts = 0;
     for tag in html.split("<script").skip(1) {
         let head = &tag[..tag.find('>').unwrap()];
-        assert!(head.contains("src=\"/ui/"), "inline or foreign script: {head}");
-        assert!(tag[tag.find('>').unwrap() + 1..].starts_with("</script>"), "script with a body");
+        assert!(
+            head.contains("src=\"/ui/"),
+            "inline or foreign script: {head}"
+        );
+        assert!(
+            tag[tag.find('>').unwrap() + 1..].starts_with("</script>"),
+            "script with a body"
+        );
         scripts += 1;
     }
     assert_eq!(scripts, 1);
-    assert!(!html.contains("http://") && !html.contains("https://"), "an absolute URL in the page");
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "an absolute URL in the page"
+    );
     // Every module the page imports is served, with the policy.
     let mut todo = vec!["main.js".to_string(), "app.css".to_string()];
     let mut seen = std::collections::BTreeSet::new();
@@ -94,11 +155,22 @@ async fn the_page_loads_only_its_own_scripts_under_a_strict_policy() {
         let a = s.get(&format!("/ui/{name}")).await;
         assert_eq!(a.status, 200, "{name}");
         assert!(a.headers.contains_key("content-security-policy"), "{name}");
-        let want = if name.ends_with(".js") { "text/javascript" } else { "text/css" };
-        assert!(a.content_type.starts_with(want), "{name}: {}", a.content_type);
+        let want = if name.ends_with(".js") {
+            "text/javascript"
+        } else {
+            "text/css"
+        };
+        assert!(
+            a.content_type.starts_with(want),
+            "{name}: {}",
+            a.content_type
+        );
         // The one absolute URL: the SVG namespace, which is a name, not a fetch.
         let text = a.text.replace("\"http://www.w3.org/2000/svg\"", "");
-        assert!(!text.contains("http://") && !text.contains("https://"), "{name} names another origin");
+        assert!(
+            !text.contains("http://") && !text.contains("https://"),
+            "{name} names another origin"
+        );
         for line in a.text.lines().filter(|l| l.starts_with("import ")) {
             let from = line.rsplit("from \"./").next().unwrap();
             todo.push(from[..from.find('"').unwrap()].to_string());
@@ -123,7 +195,9 @@ async fn the_root_redirects_to_the_dashboard() {
 async fn compare_returns_the_trajectories_and_scene_it_was_asked_for() {
     let s = Server::start().await;
     let scenario: serde_json::Value = serde_json::from_str(
-        connctl::scenario::builtin::find("stress_split").unwrap().json,
+        connctl::scenario::builtin::find("stress_split")
+            .unwrap()
+            .json,
     )
     .unwrap();
     let body = json!({"scenario": scenario, "laws": ["consensus", "hybrid_links"]});
@@ -135,7 +209,10 @@ async fn compare_returns_the_trajectories_and_scene_it_was_asked_for() {
     let r = s.post("/v1/compare", &body).await;
     assert_eq!(r.status, 200, "{}", r.text);
     assert_valid("CompareResponse", &r.json);
-    assert_eq!(r.json["table"], plain.json["table"], "the flag changes nothing else");
+    assert_eq!(
+        r.json["table"], plain.json["table"],
+        "the flag changes nothing else"
+    );
     let trajs = r.json["trajectories"].as_array().unwrap();
     assert_eq!(trajs.len(), 2);
     // The scenario: 6 agents on the line from (0, 0) to (2.5, 0), radius 1.2 m.
@@ -150,6 +227,10 @@ async fn compare_returns_the_trajectories_and_scene_it_was_asked_for() {
         // The last sample is the end of the horizon, as the table reports.
         let periods = r.json["table"][0]["periods"].as_f64().unwrap();
         let t_end = t["t"].as_array().unwrap().last().unwrap().as_f64().unwrap();
-        crate::common::assert_close(t_end, periods * scenario["dt"].as_f64().unwrap_or(0.05), 1e-9);
+        crate::common::assert_close(
+            t_end,
+            periods * scenario["dt"].as_f64().unwrap_or(0.05),
+            1e-9,
+        );
     }
 }
