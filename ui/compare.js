@@ -69,11 +69,11 @@ function setLaws(laws) {
   return extra; // unknown kinds and repeats: sent as they are, the server judges them
 }
 
-function syncUrl(laws) {
+function syncUrl(laws, scenario) {
   const q = new URLSearchParams({ view: "compare" });
   const edited = laws.some((l) => JSON.stringify(l) !== JSON.stringify(lawDefaults.get(l.kind)));
   if (scenarioKey) q.set("scenario", scenarioKey);
-  else q.set("scenario_json", $("scenario-json").value.replace(/\s+/g, " "));
+  else q.set("scenario_json", JSON.stringify(scenario));
   q.set("laws", laws.map((l) => l.kind).join(","));
   if (edited) q.set("law_params", JSON.stringify(laws));
   history.replaceState(null, "", `/ui?${q}`);
@@ -124,7 +124,7 @@ async function run() {
     }
     const laws = selectedLaws();
     if (!laws.length) throw localProblem("No law picked", "pick at least one law to compare", "/laws");
-    syncUrl(laws);
+    syncUrl(laws, scenario);
     const res = await call("/v1/compare", { scenario, laws, trajectories: true });
     showResults(res);
     stop(`${laws.length} law${laws.length > 1 ? "s" : ""} done`);

@@ -253,3 +253,46 @@ def test_narrow_window_and_keyboard(browser, server):
     assert pg.locator("#play").get_attribute("aria-label") == "pause"
     pg.keyboard.press("Enter")
     ctx.close()
+
+
+def test_uploaded_scenario_draws_its_obstacles_and_goal(page, api, tmp_path):
+    scenario = api.get("/v1/scenarios/formation_obstacles")
+    scenario["horizon"] = 2.0  # a short run is enough to draw the world
+    path = tmp_path / "mine.json"
+    path.write_text(json.dumps(scenario))
+    page.goto(f"{page.base}/ui")
+    page.wait_for_selector("#law-consensus")
+    page.locator("#scenario-file").set_input_files(str(path))
+    page.wait_for_function("() => document.getElementById('scenario-json').value.includes('\"horizon\": 2')"
+                           " || document.getElementById('scenario-json').value.includes('\"horizon\":2')")
+    page.locator("#law-consensus").check()
+    page.locator("#law-tangent_cone").check()
+    page.locator("#run-compare").click()
+    page.wait_for_selector("#compare-results:not([hidden])", timeout=60_000)
+    assert page.locator("#compare-progress").inner_text() == "2 laws done"
+    panels = page.locator("#playback svg.playback")
+    assert panels.count() == 2
+    for p in range(2):
+        obstacles = panels.nth(p).locator("circle.obstacle")
+        assert obstacles.count() == len(scenario["obstacles"])
+        # Drawn to scale: the two radii keep their ratio 0.8 : 0.7.
+        r = [float(obstacles.nth(k).get_attribute("r")) for k in range(2)]
+        assert abs(r[0] / r[1] - 0.8 / 0.7) < 1e-3
+        assert panels.nth(p).locator("g.goal").count() == 1
+    # A pasted scenario travels in the URL, so the view can be shared.
+    assert "scenario_json=" in page.url and "laws=consensus%2Ctangent_cone" in page.url
+    shot(page, "compare-uploaded")
+
+
+def test_a_drawn_graph_survives_its_url(page):
+    q = urllib.parse.urlencode({"view": "graph", "graph": json.dumps(FIG1)})
+    page.goto(f"{page.base}/ui?{q}")
+    page.wait_for_selector("#rigidity-verdict")
+    page.locator("#graph-directed").check()
+    page.wait_for_function("() => document.querySelectorAll('#graph-svg line.edge[marker-end]').length === 6")
+    url = page.url
+    page.goto(url)
+    page.wait_for_selector("#eigenvalues li")
+    doc = json.loads(page.locator("#graph-json").input_value())
+    assert doc["directed"] is True and doc["edges"] == FIG1["edges"] and doc["n"] == 5
+    assert page.locator("#graph-directed").is_checked()
