@@ -15,6 +15,7 @@
 //! the status, iterations and times of every solve they asked for.
 
 pub mod add_edges;
+pub mod barrier_qp;
 pub mod csc;
 pub mod edge_weights;
 pub mod embedding;
@@ -23,6 +24,7 @@ pub mod laplacian_sdp;
 pub mod qp_cost;
 pub mod safe_velocity;
 pub mod supergradient;
+pub mod team;
 pub mod weights_method;
 
 use std::time::Duration;
