@@ -926,27 +926,124 @@ components:
         projected onto the budget) with `lower_bound` its certified lambda_2 and `upper_bound` the best
         bound proven so far (null when none). When the budget runs out outside a solver the answer is
         a 504; simulations stop early and answer the periods done, with `truncated: true`.
+    Vec:
+      type: array
+      description: A point or vector of the team's dimension d (2 or 3), set by the first state row.
+      items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}
+      minItems: 2
+      maxItems: 3
+    VecOut:
+      type: array
+      description: A vector in a response, d or the model's input width entries.
+      items: {type: number}
+      minItems: 2
+      maxItems: 3
+    RobotModel:
+      description: |
+        The robot model (`dynamics.md`); absent is `single_integrator`.
+        - `single_integrator`: `positions` (n x d) in, velocities out.
+        - `unicycle` (planar): `poses` [x, y, theta] in, [v, omega] out. The
+          filter acts on the projection points p = (x, y) + l e(theta)
+          (u = v e + l omega e_perp) with every radius grown by l, plus
+          actuator rows |v| <= v_max, |omega| <= omega_max and, with `wheel`,
+          |v| + (L/2)|omega| <= r max_speed (the Robotarium's GRITS bot: r =
+          0.016 m, L = 0.11 m, max_speed = 12.5 rad/s). Never relaxed.
+        - `double_integrator`: `positions` and `velocities` (n x d) in,
+          accelerations out, ||a_i|| <= a_max,i (never relaxed). `barrier`:
+          `braking` (default; h = sqrt(2 A gap) + closing rate, Wang, Ames &
+          Egerstedt 2017) or `ecbf` (h'' + (p1 + p2) h' + p1 p2 h >= 0,
+          `poles` [p1, p2], default [2, 2]). Defaults for this model:
+          `gamma` 5, `barrier` (alpha) linear. `v_max` is kept by the row
+          2 v . a <= 10 (v_max^2 - ||v||^2) (relaxable).
+      oneOf:
+        - type: object
+          required: [kind]
+          properties:
+            kind: {const: single_integrator}
+          additionalProperties: false
+        - type: object
+          required: [kind]
+          properties:
+            kind: {const: unicycle}
+            projection_distance: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.05}
+            v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+            omega_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+            wheel:
+              oneOf:
+                - type: object
+                  required: [radius, base_length, max_speed]
+                  properties:
+                    radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+                    base_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+                    max_speed: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+                  additionalProperties: false
+                - {type: 'null'}
+          additionalProperties: false
+        - type: object
+          required: [kind, a_max]
+          properties:
+            kind: {const: double_integrator}
+            a_max:
+              oneOf:
+                - {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+                - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
+            v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+            barrier: {type: [string, 'null'], enum: [braking, ecbf, null], default: braking}
+            poles:
+              type: [array, 'null']
+              items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+              minItems: 2
+              maxItems: 2
+          additionalProperties: false
     SafeVelocityRequest:
       type: object
-      required: [positions, nominal]
+      required: [nominal]
+      description: |
+        One dimension per request: d is the width of `positions` (2 or 3);
+        every per-agent vector, obstacle and workspace corner has d entries
+        (unicycles: planar). Give `positions` for integrators, `poses` for
+        unicycles, and `velocities` as well for double integrators.
       properties:
-        positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
-        nominal: {type: array, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 desired velocities (m/s).}
-        safety_distance: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.15, description: Centre-to-centre D_s (m).}
-        gamma: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 100}
-        barrier: {type: [string, 'null'], enum: [linear, cubic, null], default: cubic}
+        model: {oneOf: [{$ref: '#/components/schemas/RobotModel'}, {type: 'null'}]}
+        positions: {type: [array, 'null'], minItems: 1, items: {$ref: '#/components/schemas/Vec'}, description: n x d (m).}
+        poses:
+          type: [array, 'null']
+          minItems: 1
+          description: 'Unicycles: n x [x, y, theta] (m, rad; theta counter-clockwise from +x, any real).'
+          items: {type: array, items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}, minItems: 3, maxItems: 3}
+        velocities: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec'}, description: 'Double integrators: n x d (m/s).'}
+        nominal: {type: array, items: {$ref: '#/components/schemas/Vec'}, description: 'n desired inputs in the model''s input space: velocities (n x d), [v, omega] (n x 2) or accelerations (n x d).'}
+        safety_distance: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.15, description: 'Centre-to-centre D_s (m); absent with `radii`.'}
+        radii:
+          type: [array, 'null']
+          items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+          description: 'Heterogeneous teams: agent i is a disc (ball) of radius r_i; pairs keep r_i + r_j apart, obstacles rho + r_i, walls r_i. Not with safety_distance.'
+        gamma: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, description: 'Barrier gain; default 100 (5 for double integrators).'}
+        barrier: {type: [string, 'null'], enum: [linear, cubic, null], description: 'alpha(h); default cubic (linear for double integrators).'}
         obstacles:
           type: [array, 'null']
           items:
             type: object
             required: [center, radius]
             properties:
-              center: {$ref: '#/components/schemas/Vec2'}
+              center: {$ref: '#/components/schemas/Vec'}
               radius: {type: number, minimum: 0, maximum: 1.0e+9, description: 0 for a point obstacle.}
+              velocity:
+                oneOf: [{$ref: '#/components/schemas/Vec'}, {type: 'null'}]
+                description: 'Constant velocity w (m/s); the row loses -2 (p_i - c) . w (static when absent).'
             additionalProperties: false
-        u_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: Speed limit (m/s); absent leaves speeds free.}
+        u_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: 'Single integrators: speed limit (m/s); absent leaves speeds free.'}
         speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
-        workspace: {$ref: '#/components/schemas/Workspace'}
+        workspace:
+          type: [object, 'null']
+          required: [min, max]
+          description: 'Axis-aligned box (m) the agents stay in; wider than the agents on every axis.'
+          properties:
+            min: {$ref: '#/components/schemas/Vec'}
+            max: {$ref: '#/components/schemas/Vec'}
+          additionalProperties: false
+        wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma (0.4 reproduces the Robotarium).'}
+        vertical_scale: {type: [number, 'null'], minimum: 1, maximum: 1.0e+9, default: 1, description: 'c_z: in 3-D the pair keep-out is an ellipsoid c_z times taller (S = diag(1, 1, 1/c_z^2)).'}
         keep_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Links that must stay within `range`.}
         range: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: Communication range R (m).}
         min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, description: Keep lambda_2 of the smooth proximity graph above this.}
@@ -956,20 +1053,24 @@ components:
       type: object
       required: [kind, agents]
       properties:
-        kind: {type: string, enum: [pair, obstacle, workspace, keep_edge, lambda2, speed]}
+        kind: {type: string, enum: [pair, obstacle, workspace, keep_edge, lambda2, speed, actuator]}
         agents: {type: array, items: {type: integer, minimum: 0}}
         obstacle: {type: integer, minimum: 0}
-        wall: {type: string, enum: [x_min, x_max, y_min, y_max]}
+        wall: {type: string, enum: [x_min, x_max, y_min, y_max, z_min, z_max]}
+        limit: {type: string, enum: [linear_speed, angular_speed, wheel, acceleration]}
       additionalProperties: false
     SafeVelocityResponse:
       type: object
-      required: [status, controls, objective, iterations, solve_time_us, active_constraints, slacks, pairs_considered, lambda2]
+      required: [status, model, dim, controls, objective, iterations, solve_time_us, active_constraints, slacks, pairs_considered, lambda2]
       properties:
         status: {$ref: '#/components/schemas/SolveStatus'}
+        model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
+        dim: {type: integer, enum: [2, 3]}
         controls:
           type: ['array', 'null']
-          items: {$ref: '#/components/schemas/Vec2Out'}
-        objective: {type: ['number', 'null'], minimum: 0, description: '||u - nominal||^2.'}
+          description: 'The filtered inputs in the model''s input space: velocities, [v, omega] (within every actuator limit exactly) or accelerations.'
+          items: {$ref: '#/components/schemas/VecOut'}
+        objective: {type: ['number', 'null'], minimum: 0, description: '||x - nominal||^2 (unicycles: (v - v^)^2 + l^2 (omega - omega^)^2).'}
         iterations: {type: integer, minimum: 0}
         solve_time_us: {type: integer, minimum: 0}
         active_constraints: {type: array, items: {$ref: '#/components/schemas/Constraint'}}
@@ -980,10 +1081,10 @@ components:
             type: object
             required: [kind, agents, slack]
             properties:
-              kind: {type: string, enum: [pair, obstacle, workspace, keep_edge, lambda2]}
+              kind: {type: string, enum: [pair, obstacle, workspace, keep_edge, lambda2, speed]}
               agents: {type: array, items: {type: integer, minimum: 0}}
               obstacle: {type: integer, minimum: 0}
-              wall: {type: string, enum: [x_min, x_max, y_min, y_max]}
+              wall: {type: string, enum: [x_min, x_max, y_min, y_max, z_min, z_max]}
               slack: {type: number, minimum: 0}
             additionalProperties: false
         pairs_considered: {type: integer, minimum: 0, description: Pair rows after pruning.}

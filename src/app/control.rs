@@ -4,7 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::graph_input::{edges_of, EdgeWire};
-use super::optimize::{micros, outcome_wire, SafeVelocityResponse};
+use super::optimize::micros;
+use super::safe_velocity::{outcome_wire, SafeVelocityResponse};
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;

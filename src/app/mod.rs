@@ -8,7 +8,8 @@
 //!
 //! - [`graph_input`]: a graph as requests spell it;
 //! - [`graph`]: `laplacian` and `spectrum`; [`rigidity`]: `rigidity`;
-//! - [`optimize`]: `safe-velocity`, `edge-weights`, `add-edges`;
+//! - [`safe_velocity`]: the safety filter of every robot model;
+//! - [`optimize`]: `edge-weights`, `add-edges`;
 //! - [`control`]: `control/step` and the scene as requests spell it;
 //! - [`scenario_wire`]: scenario documents; [`simulate`]: `simulate`, `compare`;
 //! - [`catalog`]: the shipped scenarios and the laws, by name;
@@ -21,6 +22,7 @@ pub mod graph;
 pub mod graph_input;
 pub mod optimize;
 pub mod rigidity;
+pub mod safe_velocity;
 pub mod scenario_wire;
 pub mod simulate;
 
@@ -147,7 +149,7 @@ pub fn visit_use_cases(v: &mut impl VisitUseCases) {
     v.visit::<graph::Laplacian>();
     v.visit::<graph::Spectrum>();
     v.visit::<rigidity::Rigidity>();
-    v.visit::<optimize::SafeVelocity>();
+    v.visit::<safe_velocity::SafeVelocity>();
     v.visit::<control::Step>();
     v.visit::<optimize::EdgeWeights>();
     v.visit::<optimize::AddEdges>();

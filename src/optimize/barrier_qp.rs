@@ -117,9 +117,9 @@ fn run<L>(p: &Program<L>, relaxed: bool, settings: &Settings) -> Run {
     let nvar = cols + if relaxed { k } else { 0 };
     let mut pm = Triplets::new(nvar, nvar);
     let mut q = vec![0.0; nvar];
-    for c in 0..cols {
-        pm.push(c, c, p.weights[c]);
-        q[c] = -p.weights[c] * p.target[c];
+    for (c, (w, t)) in p.weights.iter().zip(&p.target).enumerate() {
+        pm.push(c, c, *w);
+        q[c] = -w * t;
     }
     if relaxed {
         for j in 0..k {

@@ -17,6 +17,7 @@
 pub mod add_edges;
 pub mod barrier_qp;
 pub mod csc;
+pub mod double_integrator;
 pub mod edge_weights;
 pub mod embedding;
 mod feasible;
@@ -25,6 +26,7 @@ pub mod qp_cost;
 pub mod safe_velocity;
 pub mod supergradient;
 pub mod team;
+pub mod unicycle;
 pub mod weights_method;
 
 use std::time::Duration;

@@ -200,6 +200,26 @@ pub enum Row {
     Lambda2,
     /// Agent i's speed limit.
     Speed(usize),
+    /// An actuator limit of a unicycle or double integrator (never relaxed).
+    Actuator {
+        /// The agent.
+        agent: usize,
+        /// Which limit.
+        limit: Limit,
+    },
+}
+
+/// The actuator limits of the robot models (`dynamics.md` §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limit {
+    /// |v| <= v_max (unicycle), or the velocity barrier (double integrator).
+    LinearSpeed,
+    /// |omega| <= omega_max.
+    AngularSpeed,
+    /// A wheel at its speed limit.
+    Wheel,
+    /// ||a|| <= a_max.
+    Acceleration,
 }
 
 /// The solve: controls (or none), status, active rows and relaxed rows.
@@ -281,6 +301,7 @@ impl Problem {
             vertical_scale: 1.0,
             u_max: self.u_max,
             speed_norm: self.speed_norm,
+            speed_bound: None,
             keep_edges: self.keep_edges.clone(),
             range: self.range,
             min_lambda2: self.min_lambda2,

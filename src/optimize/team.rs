@@ -65,6 +65,9 @@ pub struct Team {
     pub u_max: Option<f64>,
     /// Its norm.
     pub speed_norm: SpeedNorm,
+    /// A bound on every ||u_i|| that other rows impose (a unicycle's
+    /// actuators): used only to prune rows that cannot bind.
+    pub speed_bound: Option<f64>,
     /// Edges kept within `range`.
     pub keep_edges: Vec<[usize; 2]>,
     /// Range R (m) of kept edges and the lambda_2 barrier.
@@ -123,10 +126,12 @@ impl Team {
 
     /// The largest speed an agent can have under the limit.
     fn top_speed(&self) -> Option<f64> {
-        self.u_max.map(|u| match self.speed_norm {
-            SpeedNorm::Euclidean => u,
-            SpeedNorm::Box => (self.dim as f64).sqrt() * u,
-        })
+        self.u_max
+            .map(|u| match self.speed_norm {
+                SpeedNorm::Euclidean => u,
+                SpeedNorm::Box => (self.dim as f64).sqrt() * u,
+            })
+            .or(self.speed_bound)
     }
 
     fn pairs(&self, prune: bool) -> Vec<(usize, usize)> {
@@ -371,9 +376,13 @@ pub fn limit_norm(u: &mut P3, m: f64) {
     let s = dot(*u, *u).sqrt();
     if s > m {
         let mut f = m / s;
-        while dot(*u, *u).sqrt() * f > m {
+        loop {
+            let w = u.map(|v| v * f);
+            if dot(w, w).sqrt() <= m {
+                *u = w;
+                return;
+            }
             f *= 1.0 - f64::EPSILON;
         }
-        u.iter_mut().for_each(|v| *v *= f);
     }
 }

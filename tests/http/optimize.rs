@@ -51,7 +51,7 @@ async fn edge_weights_of_k5_are_uniform() {
 #[tokio::test]
 async fn convex_program_rejections_name_the_field() {
     let s = Server::start().await;
-    let cases: [(&str, &str, &[&str]); 9] = [
+    let cases: [(&str, &str, &[&str]); 11] = [
         (
             "/v1/control/safe-velocity",
             r#"{"positions": [[0, 0]], "nominal": []}"#,
@@ -79,8 +79,19 @@ async fn convex_program_rejections_name_the_field() {
         ),
         (
             "/v1/control/safe-velocity",
+            r#"{"positions": [[0, 0, 0, 0]], "nominal": [[0, 0]]}"#,
+            &["/positions/0", "/nominal/0"],
+        ),
+        // One dimension per request: a 3-D row in a 2-D team, a 2-D nominal for a 3-D team.
+        (
+            "/v1/control/safe-velocity",
+            r#"{"positions": [[0, 0], [1, 0, 0]], "nominal": [[0, 0], [0, 0]]}"#,
+            &["/positions/1"],
+        ),
+        (
+            "/v1/control/safe-velocity",
             r#"{"positions": [[0, 0, 0]], "nominal": [[0, 0]]}"#,
-            &["/positions/0"],
+            &["/nominal/0"],
         ),
         (
             "/v1/optimize/edge-weights",

@@ -1,0 +1,877 @@
+//! `POST /v1/control/safe-velocity`: the safety filter of every robot model
+//! (`dynamics.md`; wire form `api.md` "Robot models"): single integrators in
+//! 2-D or 3-D (the default), unicycles (poses in, (v, omega) out) and double
+//! integrators (positions and velocities in, accelerations out).
+//!
+//! The dimension is the width of the first state row; every per-agent vector
+//! in the request must have it (a 3-D velocity for a 2-D team is a 422 at
+//! its pointer). Defaults that differ by model (gamma, alpha) are filled in
+//! here from the model's module, where each is declared once.
+
+use serde::{Deserialize, Serialize};
+
+use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
+use super::optimize::{micros, positive};
+use super::ServiceError;
+use crate::config::Config;
+use crate::cost::Cost;
+use crate::deadline::Deadline;
+use crate::graph::crowding::Crowding;
+use crate::optimize::double_integrator::{self as di, DoubleIntegrators, SecondOrder};
+use crate::optimize::qp_cost::{QpShape, QpSize};
+use crate::optimize::safe_velocity::{self as sv, Barrier, Limit, Row, SpeedNorm};
+use crate::optimize::team::{MovingObstacle, Team, P3};
+use crate::optimize::unicycle::{self as uni, Unicycle, Wheels};
+use crate::optimize::{RunInfo, Settings};
+use crate::validate::{check_finite, Invalids};
+
+/// Wheel parameters on the wire.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelWire {
+    /// Wheel radius r (m).
+    pub radius: f64,
+    /// Distance L between the wheels (m).
+    pub base_length: f64,
+    /// Wheel speed limit (rad/s).
+    pub max_speed: f64,
+}
+
+/// `a_max`: one bound for the team or one per agent.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PerAgent {
+    /// The same for every agent.
+    One(f64),
+    /// One per agent.
+    Each(Vec<f64>),
+}
+
+/// The second-order barrier on the wire.
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FormWire {
+    /// Braking distance (Wang, Ames & Egerstedt).
+    #[default]
+    Braking,
+    /// Exponential / high-order CBF.
+    Ecbf,
+}
+
+/// The robot model (`kind`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ModelWire {
+    /// u = dp/dt.
+    SingleIntegrator,
+    /// Poses [x, y, theta], inputs [v, omega].
+    Unicycle {
+        /// l (m).
+        projection_distance: Option<f64>,
+        /// |v| limit (m/s).
+        v_max: Option<f64>,
+        /// |omega| limit (rad/s).
+        omega_max: Option<f64>,
+        /// Wheel limits.
+        wheel: Option<WheelWire>,
+    },
+    /// Inputs a = dv/dt.
+    DoubleIntegrator {
+        /// Acceleration bound(s) (m/s^2).
+        a_max: PerAgent,
+        /// Speed bound (m/s).
+        v_max: Option<f64>,
+        /// `braking` or `ecbf`.
+        #[serde(default)]
+        barrier: FormWire,
+        /// ECBF poles [p1, p2] (1/s).
+        poles: Option<[f64; 2]>,
+    },
+}
+
+/// An obstacle on the wire: a disc or ball, optionally moving.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleWire {
+    /// Centre (m), d entries.
+    pub center: Vec<f64>,
+    /// Radius (m); 0 for a point.
+    pub radius: f64,
+    /// Constant velocity (m/s), d entries; absent is static.
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// An axis-aligned box on the wire.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxWire {
+    /// Lower corner (m).
+    pub min: Vec<f64>,
+    /// Upper corner (m).
+    pub max: Vec<f64>,
+}
+
+/// The `SafeVelocityRequest` document.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SafeVelocityRequest {
+    /// The robot model (default single integrator).
+    pub model: Option<ModelWire>,
+    /// Positions (m), n x d: integrators.
+    pub positions: Option<Vec<Vec<f64>>>,
+    /// Poses [x, y, theta] (m, rad): unicycles.
+    pub poses: Option<Vec<Vec<f64>>>,
+    /// Velocities (m/s), n x d: double integrators.
+    pub velocities: Option<Vec<Vec<f64>>>,
+    /// Desired inputs in the model's input space.
+    pub nominal: Vec<Vec<f64>>,
+    /// Centre-to-centre safety distance D_s (m).
+    pub safety_distance: Option<f64>,
+    /// Per-agent radii (m): pairs keep r_i + r_j apart.
+    pub radii: Option<Vec<f64>>,
+    /// Barrier gain gamma.
+    pub gamma: Option<f64>,
+    /// alpha(h) in the barrier condition.
+    pub barrier: Option<Barrier>,
+    /// Obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleWire>,
+    /// Speed limit (m/s), single integrators.
+    pub u_max: Option<f64>,
+    /// The norm of the speed limit.
+    #[serde(default)]
+    pub speed_norm: SpeedNorm,
+    /// Box the agents stay in.
+    pub workspace: Option<BoxWire>,
+    /// Links that must stay within `range`.
+    #[serde(default)]
+    pub keep_edges: Vec<EdgeWire>,
+    /// Communication range R (m).
+    pub range: Option<f64>,
+    /// Keep lambda_2 of the smooth proximity graph above this.
+    pub min_lambda2: Option<f64>,
+    /// f: wall rows use f gamma.
+    #[serde(default = "one")]
+    pub wall_gain_factor: f64,
+    /// c_z >= 1: the pair keep-out is c_z times taller (3-D).
+    #[serde(default = "one")]
+    pub vertical_scale: f64,
+    /// Solver settings.
+    #[serde(default)]
+    pub settings: Settings,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A row on the wire.
+#[derive(Debug, Clone, Serialize)]
+pub struct ActiveWire {
+    /// `pair`, `obstacle`, `workspace`, `keep_edge`, `lambda2`, `speed` or `actuator`.
+    pub kind: &'static str,
+    /// The agents in the row.
+    pub agents: Vec<usize>,
+    /// The obstacle's index.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacle: Option<usize>,
+    /// The wall (`x_min` ... `z_max`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<&'static str>,
+    /// The actuator limit (`linear_speed`, `angular_speed`, `wheel`, `acceleration`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limit: Option<&'static str>,
+}
+
+/// A relaxed row and its slack.
+#[derive(Debug, Clone, Serialize)]
+pub struct SlackWire {
+    /// The row.
+    #[serde(flatten)]
+    pub row: ActiveWire,
+    /// By how much it is relaxed.
+    pub slack: f64,
+}
+
+/// The `SafeVelocityResponse` document.
+#[derive(Debug, Clone, Serialize)]
+pub struct SafeVelocityResponse {
+    /// How the solve ended.
+    pub status: &'static str,
+    /// `single_integrator`, `unicycle` or `double_integrator`.
+    pub model: &'static str,
+    /// 2 or 3.
+    pub dim: usize,
+    /// The filtered inputs (velocities, [v, omega] or accelerations), or null.
+    pub controls: Option<Vec<Vec<f64>>>,
+    /// ||x - nominal||^2 (unicycles: (v - v^)^2 + l^2 (omega - omega^)^2).
+    pub objective: Option<f64>,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Solve time (us).
+    pub solve_time_us: u64,
+    /// Rows that hold with equality.
+    pub active_constraints: Vec<ActiveWire>,
+    /// Relaxed rows (status infeasible_relaxed).
+    pub slacks: Vec<SlackWire>,
+    /// Pair rows after pruning.
+    pub pairs_considered: usize,
+    /// lambda_2 of the smooth proximity graph (with min_lambda2).
+    pub lambda2: Option<f64>,
+}
+
+pub(crate) fn row_wire(r: Row) -> ActiveWire {
+    const WALLS: [&str; 6] = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
+    let (kind, agents, obstacle, wall, limit) = match r {
+        Row::Pair(i, j) => ("pair", vec![i, j], None, None, None),
+        Row::Obstacle { agent, obstacle } => ("obstacle", vec![agent], Some(obstacle), None, None),
+        Row::Workspace { agent, wall } => ("workspace", vec![agent], None, Some(WALLS[wall]), None),
+        Row::KeepEdge(i, j) => ("keep_edge", vec![i, j], None, None, None),
+        Row::Lambda2 => ("lambda2", Vec::new(), None, None, None),
+        Row::Speed(i) => ("speed", vec![i], None, None, None),
+        Row::Actuator { agent, limit } => {
+            let name = match limit {
+                Limit::LinearSpeed => "linear_speed",
+                Limit::AngularSpeed => "angular_speed",
+                Limit::Wheel => "wheel",
+                Limit::Acceleration => "acceleration",
+            };
+            ("actuator", vec![agent], None, None, Some(name))
+        }
+    };
+    ActiveWire {
+        kind,
+        agents,
+        obstacle,
+        wall,
+        limit,
+    }
+}
+
+/// The model a request names, with its state's pointer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Single,
+    Unicycle,
+    Double,
+}
+
+impl Kind {
+    fn of(m: &Option<ModelWire>) -> Self {
+        match m {
+            None | Some(ModelWire::SingleIntegrator) => Self::Single,
+            Some(ModelWire::Unicycle { .. }) => Self::Unicycle,
+            Some(ModelWire::DoubleIntegrator { .. }) => Self::Double,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Single => "single_integrator",
+            Self::Unicycle => "unicycle",
+            Self::Double => "double_integrator",
+        }
+    }
+}
+
+/// Checks rows of one width; returns them padded to 3.
+fn rows_of(errs: &mut Invalids, at: &str, rows: &[Vec<f64>], width: usize, why: &str) -> Vec<P3> {
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            if r.len() != width {
+                errs.push(
+                    format!("{at}/{i}"),
+                    format!("has {} entries, expected {width} ({why})", r.len()),
+                );
+            }
+            let mut p = [0.0; 3];
+            for (k, &x) in r.iter().take(3).enumerate() {
+                check_finite(errs, || format!("{at}/{i}/{k}"), x, MAX_COORD);
+                p[k] = x;
+            }
+            p
+        })
+        .collect()
+}
+
+/// One vector of `width` entries at `at` (a centre, a velocity, a corner).
+fn vector(errs: &mut Invalids, at: &str, v: &[f64], width: usize, why: &str) -> P3 {
+    if v.len() != width {
+        errs.push(
+            at,
+            format!("has {} entries, expected {width} ({why})", v.len()),
+        );
+    }
+    let mut p = [0.0; 3];
+    for (k, &x) in v.iter().take(3).enumerate() {
+        check_finite(errs, || format!("{at}/{k}"), x, MAX_COORD);
+        p[k] = x;
+    }
+    p
+}
+
+fn absent<T>(errs: &mut Invalids, at: &str, v: &Option<T>, model: Kind, instead: &str) {
+    if v.is_some() {
+        errs.push(
+            at,
+            format!("is not used by the {} model; {instead}", model.name()),
+        );
+    }
+}
+
+fn optional_positive(errs: &mut Invalids, at: &str, v: Option<f64>) {
+    if let Some(x) = v {
+        positive(errs, at, x);
+    }
+}
+
+/// A validated request, ready to solve.
+enum Filter {
+    Single(Team),
+    Unicycle(Unicycle, Team, Vec<[f64; 3]>, Vec<[f64; 2]>),
+    Double(DoubleIntegrators),
+}
+
+fn state(
+    errs: &mut Invalids,
+    req: &SafeVelocityRequest,
+    kind: Kind,
+) -> (usize, Vec<P3>, Option<Vec<P3>>) {
+    let (at, rows) = match kind {
+        Kind::Unicycle => ("/poses", req.poses.as_deref()),
+        _ => ("/positions", req.positions.as_deref()),
+    };
+    match kind {
+        Kind::Unicycle => absent(
+            errs,
+            "/positions",
+            &req.positions,
+            kind,
+            "send poses [x, y, theta]",
+        ),
+        _ => absent(errs, "/poses", &req.poses, kind, "send positions"),
+    }
+    let Some(rows) = rows else {
+        errs.push(at, format!("is required by the {} model", kind.name()));
+        return (2, Vec::new(), None);
+    };
+    if rows.is_empty() {
+        errs.push(at, "needs at least one agent");
+    }
+    let dim = match kind {
+        Kind::Unicycle => 3,
+        _ => rows.first().map_or(2, Vec::len),
+    };
+    if kind != Kind::Unicycle && !(dim == 2 || dim == 3) {
+        errs.push(
+            format!("{at}/0"),
+            format!("has {dim} entries; positions are 2-D or 3-D"),
+        );
+    }
+    let why = match kind {
+        Kind::Unicycle => "[x, y, theta]".to_string(),
+        _ => format!("the team is {dim}-D, set by {at}/0"),
+    };
+    let pts = rows_of(errs, at, rows, dim, &why);
+    let d = if kind == Kind::Unicycle {
+        2
+    } else {
+        dim.clamp(2, 3)
+    };
+    let velocities = match kind {
+        Kind::Double => match &req.velocities {
+            Some(v) => {
+                if v.len() != pts.len() {
+                    errs.push(
+                        "/velocities",
+                        format!(
+                            "has {} rows, expected one per agent ({})",
+                            v.len(),
+                            pts.len()
+                        ),
+                    );
+                }
+                Some(rows_of(errs, "/velocities", v, d, &why))
+            }
+            None => {
+                errs.push("/velocities", "is required by the double_integrator model");
+                None
+            }
+        },
+        _ => {
+            absent(
+                errs,
+                "/velocities",
+                &req.velocities,
+                kind,
+                "only double integrators have velocities",
+            );
+            None
+        }
+    };
+    (d, pts, velocities)
+}
+
+fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settings), ServiceError> {
+    let mut errs = Invalids::default();
+    let kind = Kind::of(&req.model);
+    let (d, pts, velocities) = state(&mut errs, &req, kind);
+    let n = pts.len();
+    if n > config.max_agents {
+        errs.push(
+            if kind == Kind::Unicycle {
+                "/poses"
+            } else {
+                "/positions"
+            },
+            format!("{n} agents exceed the limit of {}", config.max_agents),
+        );
+    }
+    let input = if kind == Kind::Unicycle { 2 } else { d };
+    // Without a state (n = 0) its own error says enough.
+    if req.nominal.len() != n && n > 0 {
+        errs.push(
+            "/nominal",
+            format!(
+                "has {} rows, expected one per agent ({n})",
+                req.nominal.len()
+            ),
+        );
+    }
+    let what = match kind {
+        Kind::Single => format!("a {d}-D velocity"),
+        Kind::Unicycle => "[v, omega]".to_string(),
+        Kind::Double => format!("a {d}-D acceleration"),
+    };
+    let nominal = rows_of(&mut errs, "/nominal", &req.nominal, input, &what);
+    let radii = match (&req.radii, req.safety_distance) {
+        (Some(_), Some(_)) => {
+            errs.push("/radii", "give radii or safety_distance, not both");
+            vec![0.0; n]
+        }
+        (Some(r), None) => {
+            if r.len() != n {
+                errs.push(
+                    "/radii",
+                    format!("has {} entries, expected one per agent ({n})", r.len()),
+                );
+            }
+            for (i, &x) in r.iter().enumerate() {
+                positive(&mut errs, &format!("/radii/{i}"), x);
+            }
+            r.clone()
+        }
+        (None, ds) => {
+            let ds = ds.unwrap_or(sv::DEFAULT_SAFETY_DISTANCE);
+            positive(&mut errs, "/safety_distance", ds);
+            vec![ds / 2.0; n]
+        }
+    };
+    let (gamma_default, barrier_default) = match kind {
+        Kind::Double => (di::DEFAULT_GAMMA, di::DEFAULT_BARRIER),
+        _ => (sv::DEFAULT_GAMMA, Barrier::Cubic),
+    };
+    let gamma = req.gamma.unwrap_or(gamma_default);
+    positive(&mut errs, "/gamma", gamma);
+    let mut obstacles = Vec::with_capacity(req.obstacles.len());
+    for (k, o) in req.obstacles.iter().enumerate() {
+        let at = format!("/obstacles/{k}");
+        let why = format!("the team is {d}-D");
+        let c = vector(&mut errs, &format!("{at}/center"), &o.center, d, &why);
+        let v = o
+            .velocity
+            .as_ref()
+            .map(|v| vector(&mut errs, &format!("{at}/velocity"), v, d, &why));
+        check_finite(&mut errs, || format!("{at}/radius"), o.radius, MAX_COORD);
+        if o.radius < 0.0 {
+            errs.push(
+                format!("{at}/radius"),
+                format!("must be nonnegative, got {}", o.radius),
+            );
+        }
+        obstacles.push(MovingObstacle {
+            center: c,
+            radius: o.radius,
+            velocity: v.unwrap_or([0.0; 3]),
+        });
+    }
+    let workspace = req.workspace.as_ref().map(|w| {
+        let why = format!("the team is {d}-D");
+        let lo = vector(&mut errs, "/workspace/min", &w.min, d, &why);
+        let hi = vector(&mut errs, "/workspace/max", &w.max, d, &why);
+        let widest = 2.0 * radii.iter().copied().fold(0.0, f64::max);
+        for k in 0..d {
+            if hi[k] - lo[k] <= widest {
+                errs.push(
+                    format!("/workspace/max/{k}"),
+                    "the workspace must be wider than the agents",
+                );
+            }
+        }
+        (lo, hi)
+    });
+    positive(&mut errs, "/wall_gain_factor", req.wall_gain_factor);
+    check_finite(
+        &mut errs,
+        || "/vertical_scale".into(),
+        req.vertical_scale,
+        MAX_COORD,
+    );
+    if req.vertical_scale < 1.0 {
+        errs.push(
+            "/vertical_scale",
+            format!("must be at least 1, got {}", req.vertical_scale),
+        );
+    }
+    let keep = edges_of(Some(req.keep_edges.clone())).unwrap_or_default();
+    for (k, &[i, j]) in keep.iter().enumerate() {
+        if i >= n || j >= n || i == j {
+            errs.push(
+                format!("/keep_edges/{k}"),
+                format!("[{i}, {j}] is not a pair of distinct agents in 0..{n}"),
+            );
+        }
+    }
+    if let Some(r) = req.range {
+        positive(&mut errs, "/range", r);
+    } else if !keep.is_empty() || req.min_lambda2.is_some() {
+        errs.push("/range", "needed by keep_edges and min_lambda2");
+    }
+    if let Some(e) = req.min_lambda2 {
+        check_finite(&mut errs, || "/min_lambda2".into(), e, MAX_COORD);
+        if e < 0.0 {
+            errs.push("/min_lambda2", format!("must be nonnegative, got {e}"));
+        }
+    }
+    req.settings.validate("/settings", &mut errs);
+    let team = Team {
+        dim: d,
+        positions: pts.clone(),
+        nominal: nominal.clone(),
+        radii,
+        gamma,
+        barrier: req.barrier.unwrap_or(barrier_default),
+        obstacles,
+        workspace,
+        wall_gain_factor: req.wall_gain_factor,
+        vertical_scale: req.vertical_scale,
+        u_max: req.u_max,
+        speed_norm: req.speed_norm,
+        speed_bound: None,
+        keep_edges: keep,
+        range: req.range,
+        min_lambda2: req.min_lambda2,
+    };
+    let filter = match req.model.clone().unwrap_or(ModelWire::SingleIntegrator) {
+        ModelWire::SingleIntegrator => {
+            optional_positive(&mut errs, "/u_max", req.u_max);
+            Filter::Single(team)
+        }
+        ModelWire::Unicycle {
+            projection_distance,
+            v_max,
+            omega_max,
+            wheel,
+        } => {
+            absent(
+                &mut errs,
+                "/u_max",
+                &req.u_max,
+                kind,
+                "limit v_max, omega_max or the wheels in the model",
+            );
+            let l = projection_distance.unwrap_or(uni::DEFAULT_PROJECTION_DISTANCE);
+            positive(&mut errs, "/model/projection_distance", l);
+            optional_positive(&mut errs, "/model/v_max", v_max);
+            optional_positive(&mut errs, "/model/omega_max", omega_max);
+            if let Some(w) = wheel {
+                positive(&mut errs, "/model/wheel/radius", w.radius);
+                positive(&mut errs, "/model/wheel/base_length", w.base_length);
+                positive(&mut errs, "/model/wheel/max_speed", w.max_speed);
+            }
+            let model = Unicycle {
+                projection_distance: l,
+                v_max,
+                omega_max,
+                wheels: wheel.map(|w| Wheels {
+                    radius: w.radius,
+                    base_length: w.base_length,
+                    max_speed: w.max_speed,
+                }),
+            };
+            let poses = pts.to_vec();
+            let nom = nominal.iter().map(|u| [u[0], u[1]]).collect();
+            Filter::Unicycle(model, team, poses, nom)
+        }
+        ModelWire::DoubleIntegrator {
+            a_max,
+            v_max,
+            barrier,
+            poles,
+        } => {
+            absent(
+                &mut errs,
+                "/u_max",
+                &req.u_max,
+                kind,
+                "bound speeds with the model's v_max",
+            );
+            if !team.keep_edges.is_empty() || team.min_lambda2.is_some() {
+                errs.push(
+                    if team.min_lambda2.is_some() { "/min_lambda2" } else { "/keep_edges" },
+                    "kept edges and the lambda_2 barrier are first-order rows: filter velocities (a single-integrator or unicycle team), not accelerations",
+                );
+            }
+            let bounds = match a_max {
+                PerAgent::One(a) => {
+                    positive(&mut errs, "/model/a_max", a);
+                    vec![a; n]
+                }
+                PerAgent::Each(v) => {
+                    if v.len() != n {
+                        errs.push(
+                            "/model/a_max",
+                            format!("has {} entries, expected one per agent ({n})", v.len()),
+                        );
+                    }
+                    for (i, &a) in v.iter().enumerate() {
+                        positive(&mut errs, &format!("/model/a_max/{i}"), a);
+                    }
+                    v
+                }
+            };
+            optional_positive(&mut errs, "/model/v_max", v_max);
+            let form = match barrier {
+                FormWire::Braking => {
+                    absent(
+                        &mut errs,
+                        "/model/poles",
+                        &poles,
+                        kind,
+                        "poles belong to the ecbf barrier",
+                    );
+                    SecondOrder::Braking
+                }
+                FormWire::Ecbf => {
+                    let [p1, p2] = poles.unwrap_or([di::DEFAULT_POLE; 2]);
+                    positive(&mut errs, "/model/poles/0", p1);
+                    positive(&mut errs, "/model/poles/1", p2);
+                    SecondOrder::Ecbf { p1, p2 }
+                }
+            };
+            Filter::Double(DoubleIntegrators {
+                team,
+                velocities: velocities.unwrap_or_default(),
+                a_max: bounds,
+                v_max,
+                form,
+            })
+        }
+    };
+    errs.into_result()?;
+    Ok((filter, req.settings))
+}
+
+fn finite_rows(rows: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
+    rows.iter().flatten().all(|x| x.is_finite()).then_some(rows)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn answer(
+    kind: Kind,
+    dim: usize,
+    controls: Option<Vec<Vec<f64>>>,
+    objective: Option<f64>,
+    info: &RunInfo,
+    active: Vec<Row>,
+    slacks: Vec<(Row, f64)>,
+    pairs_considered: usize,
+    lambda2: Option<f64>,
+) -> SafeVelocityResponse {
+    let had = controls.is_some();
+    let controls = controls.and_then(finite_rows);
+    SafeVelocityResponse {
+        status: if had && controls.is_none() {
+            "numerical_error"
+        } else {
+            info.status.name()
+        },
+        model: kind.name(),
+        dim,
+        controls,
+        objective: objective.filter(|x| x.is_finite()),
+        iterations: info.iterations,
+        solve_time_us: micros(info),
+        active_constraints: active.into_iter().map(row_wire).collect(),
+        slacks: slacks
+            .into_iter()
+            .map(|(r, s)| SlackWire {
+                row: row_wire(r),
+                slack: s,
+            })
+            .collect(),
+        pairs_considered,
+        lambda2: lambda2.filter(|x| x.is_finite()),
+    }
+}
+
+fn rows(v: Vec<P3>, d: usize) -> Vec<Vec<f64>> {
+    v.into_iter().map(|u| u[..d].to_vec()).collect()
+}
+
+/// The safe-velocity endpoint without HTTP.
+pub fn safe_velocity_response(
+    config: &Config,
+    req: SafeVelocityRequest,
+    deadline: &Deadline,
+) -> Result<SafeVelocityResponse, ServiceError> {
+    let (filter, settings) = validate(config, req)?;
+    Ok(match filter {
+        Filter::Single(team) => {
+            let d = team.dim;
+            let o = team.solve(&settings, deadline);
+            let c = o.controls.map(|c| rows(c, d));
+            answer(
+                Kind::Single,
+                d,
+                c,
+                o.objective,
+                &o.info,
+                o.active,
+                o.slacks,
+                o.pairs_considered,
+                o.lambda2,
+            )
+        }
+        Filter::Unicycle(model, team, poses, nominal) => {
+            let o = model.solve(&team, &poses, &nominal, &settings, deadline);
+            let c = o
+                .controls
+                .map(|c| c.into_iter().map(|u| u.to_vec()).collect());
+            let p = o.points;
+            answer(
+                Kind::Unicycle,
+                2,
+                c,
+                o.objective,
+                &p.info,
+                p.active,
+                p.slacks,
+                p.pairs_considered,
+                p.lambda2,
+            )
+        }
+        Filter::Double(m) => {
+            let d = m.team.dim;
+            let o = m.solve(&settings, deadline);
+            let c = o.controls.map(|c| rows(c, d));
+            answer(
+                Kind::Double,
+                d,
+                c,
+                o.objective,
+                &o.info,
+                o.active,
+                o.slacks,
+                o.pairs_considered,
+                None,
+            )
+        }
+    })
+}
+
+/// The wire form of a planar single-integrator outcome (the step endpoint's
+/// filter report).
+pub(crate) fn outcome_wire(out: sv::Outcome) -> SafeVelocityResponse {
+    let c = out
+        .controls
+        .map(|c| c.into_iter().map(|u| u.to_vec()).collect());
+    answer(
+        Kind::Single,
+        2,
+        c,
+        out.objective,
+        &out.info,
+        out.active,
+        out.slacks,
+        out.pairs_considered,
+        out.lambda2,
+    )
+}
+
+/// `POST /v1/control/safe-velocity`.
+pub struct SafeVelocity;
+
+impl super::UseCase for SafeVelocity {
+    fn cost(config: &Config, req: &SafeVelocityRequest) -> Result<Cost, ServiceError> {
+        let kind = Kind::of(&req.model);
+        let Some(state) = (match kind {
+            Kind::Unicycle => req.poses.as_ref(),
+            _ => req.positions.as_ref(),
+        }) else {
+            return Ok(Cost::default());
+        };
+        if state.len() > config.max_agents {
+            // Validation names the agent limit before anything is built.
+            return Ok(Cost::default());
+        }
+        let widest = match (&req.radii, req.safety_distance) {
+            (Some(r), _) => {
+                2.0 * r
+                    .iter()
+                    .copied()
+                    .filter(|x| x.is_finite())
+                    .fold(0.0, f64::max)
+            }
+            (None, ds) => ds.unwrap_or(sv::DEFAULT_SAFETY_DISTANCE),
+        };
+        // Pruning only under a single integrator's speed limit; the other
+        // models are counted with every pair, an upper bound.
+        let u_max = req.u_max.filter(|_| kind == Kind::Single);
+        let shape = QpShape {
+            safety_distance: widest,
+            gamma: req.gamma.unwrap_or(sv::DEFAULT_GAMMA),
+            barrier: req.barrier.unwrap_or_default(),
+            u_max,
+            speed_norm: req.speed_norm,
+            obstacles: req.obstacles.len(),
+            workspace: req.workspace.is_some(),
+            keep_edges: req.keep_edges.len(),
+        };
+        let size = QpSize::of(state, &shape);
+        let mut cost = size.cost();
+        if let (Some(_), Some(r)) = (req.min_lambda2, req.range) {
+            let edges = Crowding::of(state, r).pairs;
+            cost = cost.and(crate::spectral::cost::fiedler(
+                state.len(),
+                edges,
+                config.dense_max_nodes,
+            ));
+        }
+        let (pointer, advice) = if u_max.is_none() {
+            (
+                "/u_max",
+                "give u_max so distant pairs can be pruned, or send fewer agents",
+            )
+        } else {
+            (
+                "/positions",
+                "a smaller u_max prunes more pairs; or send fewer or less crowded agents",
+            )
+        };
+        super::admit(config, cost, pointer, size.describe(), advice)
+    }
+
+    const PATH: &'static str = "/v1/control/safe-velocity";
+    type Request = SafeVelocityRequest;
+    type Response = SafeVelocityResponse;
+
+    fn run(
+        config: &Config,
+        req: SafeVelocityRequest,
+        deadline: &Deadline,
+    ) -> Result<SafeVelocityResponse, ServiceError> {
+        safe_velocity_response(config, req, deadline)
+    }
+}

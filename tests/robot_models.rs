@@ -1,0 +1,613 @@
+//! The safety filters of every robot model (`dynamics.md` §4), through the
+//! request path: closed forms, limits that hold exactly, invariance in closed
+//! loop under the filter's own answers, the Robotarium's unicycle
+//! certificate rebuilt row by row, and bad input with pointers.
+
+use connctl::app::{handle, ServiceError};
+use connctl::config::Config;
+use connctl::deadline::Deadline;
+use connctl::optimize::barrier_qp::{self as qp, Constraint, Program};
+use connctl::optimize::Settings;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+
+fn filter(body: Value) -> Result<Value, ServiceError> {
+    handle(
+        "/v1/control/safe-velocity",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &Deadline::never(),
+    )
+    .expect("the endpoint exists")
+}
+
+fn ok(body: Value) -> Value {
+    let r = filter(body.clone()).unwrap_or_else(|e| panic!("{e:?} for {body}"));
+    assert!(r["controls"].is_array(), "{r}");
+    r
+}
+
+fn controls(r: &Value) -> Vec<Vec<f64>> {
+    r["controls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| {
+            u.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+fn pointers(e: ServiceError) -> Vec<String> {
+    match e {
+        ServiceError::Invalid(i) => i.0.into_iter().map(|x| x.pointer).collect(),
+        other => panic!("expected a 422, got {other:?}"),
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+#[test]
+fn two_single_integrators_head_on_in_space_meet_the_closed_form() {
+    // Along the unit direction e = (1, 2, 2) / 3: p = -+ x0 e, u^ = +- V e.
+    let e = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
+    let (x0, v, ds, gamma) = (0.5, 1.0, 0.15, 3.0);
+    for (barrier, alpha) in [("linear", 1.0_f64), ("cubic", 3.0)] {
+        let at = |s: f64| e.map(|c| s * c);
+        let r = ok(json!({
+            "positions": [at(-x0), at(x0)], "nominal": [at(v), at(-v)],
+            "safety_distance": ds, "gamma": gamma, "barrier": barrier,
+        }));
+        assert_eq!(r["dim"], 3);
+        let d = 2.0 * x0;
+        let h = d * d - ds * ds;
+        let a = gamma * h.powf(alpha);
+        assert!(
+            4.0 * d * v > a,
+            "the row must be active for the check to mean anything"
+        );
+        let speed = a / (4.0 * d);
+        let u = controls(&r);
+        for k in 0..3 {
+            assert!((u[0][k] - speed * e[k]).abs() < 1e-7, "{barrier}: {u:?}");
+            assert!((u[1][k] + speed * e[k]).abs() < 1e-7, "{barrier}: {u:?}");
+        }
+    }
+}
+
+#[test]
+fn heterogeneous_radii_keep_the_sum_of_the_radii() {
+    // Radii 0.1 and 0.3: D = 0.4, not 2 x either.
+    let (x0, v, gamma) = (0.5, 1.0, 2.0);
+    let r = ok(json!({
+        "positions": [[-x0, 0.0], [x0, 0.0]], "nominal": [[v, 0.0], [-v, 0.0]],
+        "radii": [0.1, 0.3], "gamma": gamma, "barrier": "linear",
+    }));
+    let d = 2.0 * x0;
+    let speed = gamma * (d * d - 0.16) / (4.0 * d);
+    let u = controls(&r);
+    assert!(
+        (u[0][0] - speed).abs() < 1e-7 && (u[1][0] + speed).abs() < 1e-7,
+        "{u:?}"
+    );
+    let both = filter(
+        json!({"positions": [[0, 0]], "nominal": [[0, 0]], "radii": [0.1], "safety_distance": 0.2}),
+    );
+    assert_eq!(pointers(both.unwrap_err()), ["/radii"]);
+}
+
+#[test]
+fn a_moving_obstacle_shifts_the_row_by_its_velocity() {
+    // Agent at the origin wanting +x, obstacle at (1, 0) coming at w = (-0.5, 0):
+    // -2 (p - c) . u <= gamma (|p - c|^2 - m^2) - 2 (p - c) . w, p - c = (-1, 0).
+    let (gamma, rho, ds) = (1.0, 0.3, 0.2);
+    let m = rho + ds / 2.0;
+    let r = ok(json!({
+        "positions": [[0.0, 0.0]], "nominal": [[2.0, 0.0]], "safety_distance": ds,
+        "gamma": gamma, "barrier": "linear",
+        "obstacles": [{"center": [1.0, 0.0], "radius": rho, "velocity": [-0.5, 0.0]}],
+    }));
+    // 2 u_x <= gamma (1 - m^2) - 2 * 0.5: u_x = (gamma (1 - m^2) - 1) / 2.
+    let want = (gamma * (1.0 - m * m) - 1.0) / 2.0;
+    let u = controls(&r);
+    assert!(
+        (u[0][0] - want).abs() < 1e-7 && u[0][1].abs() < 1e-7,
+        "{u:?} vs {want}"
+    );
+}
+
+#[test]
+fn a_unicycle_facing_a_wall_stops_at_the_barriers_boundary() {
+    // theta = 0 toward x = X: v = min(v^, f gamma (X - D'/2 - x - l)), omega = 0.
+    let (big_x, l, ds, gamma, f) = (1.0, 0.05, 0.15, 2.0, 0.4);
+    let ds2 = ds + 2.0 * l;
+    for x in [0.0, 0.5, 0.7] {
+        let r = ok(json!({
+            "model": {"kind": "unicycle", "projection_distance": l},
+            "poses": [[x, 0.0, 0.0]], "nominal": [[1.0, 0.0]],
+            "safety_distance": ds, "gamma": gamma, "barrier": "linear", "wall_gain_factor": f,
+            "workspace": {"min": [-5.0, -5.0], "max": [big_x, 5.0]},
+        }));
+        assert_eq!(r["model"], "unicycle");
+        let g = big_x - ds2 / 2.0 - x - l;
+        let u = controls(&r);
+        assert!(
+            (u[0][0] - (1.0f64).min(f * gamma * g)).abs() < 1e-7,
+            "x = {x}: {u:?}"
+        );
+        assert!(u[0][1].abs() < 1e-9, "{u:?}");
+    }
+    // In closed loop with exact unicycle kinematics the centre settles at
+    // X - D'/2 - l (X - 0.175 m at the defaults) and never passes it.
+    let (mut x, dt) = (0.0f64, 1e-2);
+    for _ in 0..2000 {
+        let r = ok(json!({
+            "model": {"kind": "unicycle"}, "poses": [[x, 0.0, 0.0]], "nominal": [[0.5, 0.0]],
+            "barrier": "linear", "gamma": 2.0, "workspace": {"min": [-5.0, -5.0], "max": [big_x, 5.0]},
+        }));
+        x += controls(&r)[0][0] * dt;
+        assert!(x <= big_x - 0.175 + 1e-9, "passed the boundary: {x}");
+    }
+    assert!((x - (big_x - 0.175)).abs() < 1e-3, "settled at {x}");
+}
+
+#[test]
+fn robotarium_wheels_cap_a_spin_and_every_answer_fits_the_wheels() {
+    let wheel = json!({"radius": 0.016, "base_length": 0.11, "max_speed": 12.5});
+    let r = ok(json!({
+        "model": {"kind": "unicycle", "wheel": wheel}, "poses": [[0.0, 0.0, 0.3]], "nominal": [[0.0, 10.0]],
+    }));
+    let u = controls(&r);
+    assert!(
+        u[0][0].abs() < 1e-7 && (u[0][1] - 0.2 / 0.055).abs() < 1e-6,
+        "{u:?}"
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    for _ in 0..40 {
+        let n = 6;
+        let poses: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                [
+                    i as f64 * 0.4 + rng.random_range(-0.05..0.05),
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-4.0..4.0),
+                ]
+            })
+            .collect();
+        let nominal: Vec<[f64; 2]> = (0..n)
+            .map(|_| [rng.random_range(-0.5..0.5), rng.random_range(-8.0..8.0)])
+            .collect();
+        let r = ok(json!({
+            "model": {"kind": "unicycle", "wheel": wheel, "v_max": 0.15, "omega_max": 3.0},
+            "poses": poses, "nominal": nominal,
+        }));
+        for u in controls(&r) {
+            assert!(u[0].abs() <= 0.15 && u[1].abs() <= 3.0, "{u:?}");
+            assert!(u[0].abs() + 0.055 * u[1].abs() <= 0.016 * 12.5, "{u:?}");
+        }
+    }
+}
+
+/// rps `create_unicycle_barrier_certificate_with_boundary`, rebuilt: the
+/// single-integrator rows with boundary at the projection points, safety
+/// radius D + 2l, pairs gamma h^3, walls 0.4 gamma (gap - D'/2)^3.
+fn robotarium_rows(poses: &[[f64; 3]], nominal: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let (gamma, radius, l) = (150.0, 0.12 + 2.0 * 0.03, 0.03);
+    let (bx, by) = ([-1.6, 1.6], [-1.0, 1.0]);
+    let pts: Vec<[f64; 2]> = poses
+        .iter()
+        .map(|p| [p[0] + l * p[2].cos(), p[1] + l * p[2].sin()])
+        .collect();
+    let dxi: Vec<f64> = poses
+        .iter()
+        .zip(nominal)
+        .flat_map(|(p, u)| {
+            let (c, s) = (p[2].cos(), p[2].sin());
+            [c * u[0] - l * s * u[1], s * u[0] + l * c * u[1]]
+        })
+        .collect();
+    let mut prog: Program<usize> = Program::new(dxi);
+    let n = poses.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            let e = [pts[i][0] - pts[j][0], pts[i][1] - pts[j][1]];
+            let h = e[0] * e[0] + e[1] * e[1] - radius * radius;
+            prog.barriers.push(Constraint {
+                label: 0,
+                a: vec![
+                    (2 * i, -2.0 * e[0]),
+                    (2 * i + 1, -2.0 * e[1]),
+                    (2 * j, 2.0 * e[0]),
+                    (2 * j + 1, 2.0 * e[1]),
+                ],
+                b: gamma * h.powi(3),
+            });
+        }
+        let k = 0.4 * gamma;
+        for (col, sign, gap) in [
+            (2 * i + 1, 1.0, by[1] - radius / 2.0 - pts[i][1]),
+            (2 * i + 1, -1.0, -by[0] - radius / 2.0 + pts[i][1]),
+            (2 * i, 1.0, bx[1] - radius / 2.0 - pts[i][0]),
+            (2 * i, -1.0, -bx[0] - radius / 2.0 + pts[i][0]),
+        ] {
+            prog.barriers.push(Constraint {
+                label: 1,
+                a: vec![(col, sign)],
+                b: k * gap.powi(3),
+            });
+        }
+    }
+    let x = qp::solve(&prog, &Settings::default(), &Deadline::never())
+        .x
+        .unwrap();
+    (0..n)
+        .map(|i| {
+            let (c, s) = (poses[i][2].cos(), poses[i][2].sin());
+            [
+                c * x[2 * i] + s * x[2 * i + 1],
+                (-s * x[2 * i] + c * x[2 * i + 1]) / l,
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn the_unicycle_filter_agrees_with_the_robotarium_formulation() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2017);
+    let (mut binding, mut compared) = (0, 0);
+    for _ in 0..300 {
+        let n = 3;
+        // Near the top-right corner, headed into it: walls and pairs bind.
+        let poses: Vec<[f64; 3]> = (0..n)
+            .map(|_| {
+                [
+                    rng.random_range(1.0..1.45),
+                    rng.random_range(0.5..0.85),
+                    rng.random_range(-0.5..2.0),
+                ]
+            })
+            .collect();
+        let pt = |p: &[f64; 3]| [p[0] + 0.03 * p[2].cos(), p[1] + 0.03 * p[2].sin()];
+        let safe = (0..n).all(|i| {
+            let a = pt(&poses[i]);
+            a[0] < 1.6 - 0.095
+                && a[1] < 1.0 - 0.095
+                && (i + 1..n).all(|j| {
+                    let b = pt(&poses[j]);
+                    (a[0] - b[0]).hypot(a[1] - b[1]) > 0.19
+                })
+        });
+        if !safe {
+            continue;
+        }
+        // Nominals with ||u|| < 0.185: rps's magnitude threshold and octagon stay inactive.
+        let nominal: Vec<[f64; 2]> = (0..n)
+            .map(|_| [rng.random_range(0.05..0.15), rng.random_range(-1.0..1.0)])
+            .collect();
+        let want = robotarium_rows(&poses, &nominal);
+        let r = ok(json!({
+            "model": {"kind": "unicycle", "projection_distance": 0.03},
+            "poses": poses, "nominal": nominal, "safety_distance": 0.12, "gamma": 150.0,
+            "wall_gain_factor": 0.4, "workspace": {"min": [-1.6, -1.0], "max": [1.6, 1.0]},
+        }));
+        binding += r["active_constraints"].as_array().unwrap().len();
+        compared += 1;
+        for (u, w) in controls(&r).iter().zip(&want) {
+            assert!(
+                (u[0] - w[0]).abs() < 1e-6 && (u[1] - w[1]).abs() < 1e-5,
+                "{u:?} vs {w:?}"
+            );
+        }
+    }
+    assert!(
+        compared >= 20 && binding >= 10,
+        "{compared} states, {binding} binding rows: too few to compare"
+    );
+}
+
+fn di(positions: Value, velocities: Value, nominal: Value, extra: Value) -> Value {
+    let mut body = json!({
+        "model": {"kind": "double_integrator", "a_max": 1.0},
+        "positions": positions, "velocities": velocities, "nominal": nominal,
+    });
+    for (k, v) in extra.as_object().unwrap() {
+        body[k] = v.clone();
+    }
+    body
+}
+
+/// Runs one agent toward an obstacle under the braking filter with a
+/// zero-order hold; returns (smallest gap, final speed toward it, statuses).
+fn brake_run(d0: f64, v0: f64, w: f64, dt: f64) -> (f64, f64, Vec<String>) {
+    let (rho, r, a_max) = (0.3, 0.1, 1.0);
+    let (mut p, mut v, mut c) = (d0, -v0, 0.0);
+    let mut gap = f64::INFINITY;
+    let mut statuses = Vec::new();
+    for _ in 0..((4.0 * v0 / a_max + 1.0) / dt) as usize {
+        let res = ok(json!({
+            "model": {"kind": "double_integrator", "a_max": a_max},
+            "positions": [[p, 0.0]], "velocities": [[v, 0.0]], "nominal": [[0.0, 0.0]],
+            "radii": [r], "barrier": "linear", "gamma": 5.0,
+            "obstacles": [{"center": [c, 0.0], "radius": rho, "velocity": [w, 0.0]}],
+        }));
+        statuses.push(res["status"].as_str().unwrap().to_string());
+        let a = controls(&res)[0][0];
+        p += v * dt + 0.5 * a * dt * dt;
+        v += a * dt;
+        c += w * dt;
+        gap = gap.min(p - c - (rho + r));
+    }
+    (gap, v - w, statuses)
+}
+
+#[test]
+fn a_double_integrator_brakes_to_rest_at_the_braking_distance() {
+    let (a_max, v0) = (1.0, 0.8);
+    // From h = 0 (gap = v0^2 / 2 a_max) the filter asks for full braking.
+    let d0 = 0.4 + v0 * v0 / (2.0 * a_max);
+    let r = ok(di(
+        json!([[d0, 0.0]]),
+        json!([[-v0, 0.0]]),
+        json!([[0.0, 0.0]]),
+        json!({"radii": [0.1], "barrier": "linear", "obstacles": [{"center": [0.0, 0.0], "radius": 0.3}]}),
+    ));
+    let a = controls(&r)[0].clone();
+    assert!((a[0] - a_max).abs() < 1e-6 && a[1].abs() < 1e-6, "{a:?}");
+    assert_eq!(r["status"], "solved");
+    // In closed loop it stops at the boundary, to O(dt), and the gap shrinks with dt.
+    let coarse = brake_run(d0, v0, 0.0, 1e-2);
+    let fine = brake_run(d0, v0, 0.0, 1e-3);
+    assert!(fine.0 > -5e-3 && fine.0 < 1e-2, "gap {}", fine.0);
+    assert!(
+        fine.0.abs() <= coarse.0.abs() + 1e-9,
+        "{} vs {}",
+        fine.0,
+        coarse.0
+    );
+    assert!(fine.1.abs() < 1e-2, "still moving at {}", fine.1);
+    assert!(fine.2.iter().all(|s| s == "solved"), "{:?}", fine.2);
+    // From farther it never comes closer than the boundary.
+    let far = brake_run(d0 + 0.5, v0, 0.0, 1e-3);
+    assert!(far.0 >= -1e-3, "{}", far.0);
+    // Before a moving obstacle (slower, same way) the relative speed counts.
+    let w = -0.3;
+    let d_rel = 0.4 + (v0 + w).powi(2) / (2.0 * a_max);
+    let moving = brake_run(d_rel, v0, w, 1e-3);
+    assert!(
+        moving.0 > -5e-3 && moving.1.abs() < 2e-2,
+        "{:?}",
+        (moving.0, moving.1)
+    );
+    // From inside the braking distance it cannot be saved, and says so.
+    let r = ok(di(
+        json!([[0.4 + 0.5 * v0 * v0 / (2.0 * a_max), 0.0]]),
+        json!([[-v0, 0.0]]),
+        json!([[0.0, 0.0]]),
+        json!({"radii": [0.1], "barrier": "linear", "obstacles": [{"center": [0.0, 0.0], "radius": 0.3}]}),
+    ));
+    assert_eq!(r["status"], "infeasible_relaxed", "{r}");
+    assert!(!r["slacks"].as_array().unwrap().is_empty());
+    let a = controls(&r)[0].clone();
+    assert!(norm(&a) <= a_max, "{a:?}");
+}
+
+/// Random teams of every model in closed loop on their own answers: the
+/// smallest pair distance stays above its bound to O(dt).
+#[test]
+fn every_model_keeps_its_team_apart_in_closed_loop() {
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let ds = 0.2;
+    for (model, dim) in [
+        ("single_integrator", 2),
+        ("single_integrator", 3),
+        ("unicycle", 2),
+        ("double_integrator", 2),
+        ("double_integrator", 3),
+    ] {
+        let n = 6;
+        let dt = 1e-2;
+        let mut x: Vec<Vec<f64>> = Vec::new();
+        while x.len() < n {
+            let p: Vec<f64> = (0..dim).map(|_| rng.random_range(-0.6..0.6)).collect();
+            if x.iter()
+                .all(|q| norm(&p.iter().zip(q).map(|(a, b)| a - b).collect::<Vec<_>>()) > ds + 0.15)
+            {
+                x.push(p);
+            }
+        }
+        let mut theta: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let mut vel = vec![vec![0.0; dim]; n];
+        // Everybody heads for the centre: the filter must keep them apart.
+        let mut worst = f64::INFINITY;
+        for _ in 0..150 {
+            let towards: Vec<Vec<f64>> = x.iter().map(|p| p.iter().map(|c| -c).collect()).collect();
+            let body = match model {
+                "single_integrator" => {
+                    json!({"positions": x, "nominal": towards, "safety_distance": ds, "u_max": 1.0})
+                }
+                "unicycle" => {
+                    let poses: Vec<[f64; 3]> =
+                        (0..n).map(|i| [x[i][0], x[i][1], theta[i]]).collect();
+                    let nominal: Vec<[f64; 2]> = (0..n)
+                        .map(|i| {
+                            [
+                                0.5 * (towards[i][0] * theta[i].cos()
+                                    + towards[i][1] * theta[i].sin()),
+                                1.0,
+                            ]
+                        })
+                        .collect();
+                    json!({"model": {"kind": "unicycle", "v_max": 0.5, "omega_max": 4.0}, "poses": poses, "nominal": nominal, "safety_distance": ds})
+                }
+                _ => {
+                    let nominal: Vec<Vec<f64>> = (0..n)
+                        .map(|i| {
+                            (0..dim)
+                                .map(|k| 2.0 * (towards[i][k] - vel[i][k]))
+                                .collect()
+                        })
+                        .collect();
+                    json!({"model": {"kind": "double_integrator", "a_max": 2.0}, "positions": x, "velocities": vel, "nominal": nominal, "safety_distance": ds})
+                }
+            };
+            let r = ok(body);
+            let u = controls(&r);
+            for i in 0..n {
+                match model {
+                    "single_integrator" => (0..dim).for_each(|k| x[i][k] += u[i][k] * dt),
+                    "unicycle" => {
+                        // Exact unicycle kinematics over the hold.
+                        let (v, w) = (u[i][0], u[i][1]);
+                        let t0 = theta[i];
+                        if w.abs() > 1e-12 {
+                            x[i][0] += v / w * ((t0 + w * dt).sin() - t0.sin());
+                            x[i][1] -= v / w * ((t0 + w * dt).cos() - t0.cos());
+                        } else {
+                            x[i][0] += v * dt * t0.cos();
+                            x[i][1] += v * dt * t0.sin();
+                        }
+                        theta[i] += w * dt;
+                    }
+                    _ => (0..dim).for_each(|k| {
+                        x[i][k] += vel[i][k] * dt + 0.5 * u[i][k] * dt * dt;
+                        vel[i][k] += u[i][k] * dt;
+                    }),
+                }
+            }
+            for i in 0..n {
+                for j in i + 1..n {
+                    worst = worst.min(norm(
+                        &x[i]
+                            .iter()
+                            .zip(&x[j])
+                            .map(|(a, b)| a - b)
+                            .collect::<Vec<_>>(),
+                    ));
+                }
+            }
+        }
+        assert!(worst >= ds - 1e-2, "{model} {dim}-D: came within {worst}");
+    }
+}
+
+#[test]
+fn accelerations_stay_within_their_bounds_exactly() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..30 {
+        let n = 5;
+        let pos: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                [
+                    i as f64 * 0.5,
+                    rng.random_range(-0.2..0.2),
+                    rng.random_range(-0.2..0.2),
+                ]
+            })
+            .collect();
+        let vel: Vec<[f64; 3]> = (0..n)
+            .map(|_| {
+                [
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                ]
+            })
+            .collect();
+        let nom: Vec<[f64; 3]> = (0..n)
+            .map(|_| {
+                [
+                    rng.random_range(-9.0..9.0),
+                    rng.random_range(-9.0..9.0),
+                    0.0,
+                ]
+            })
+            .collect();
+        let bounds: Vec<f64> = (0..n).map(|_| rng.random_range(0.5..3.0)).collect();
+        for form in ["braking", "ecbf"] {
+            let r = ok(json!({
+                "model": {"kind": "double_integrator", "a_max": bounds, "v_max": 1.5, "barrier": form},
+                "positions": pos, "velocities": vel, "nominal": nom,
+            }));
+            for (a, m) in controls(&r).iter().zip(&bounds) {
+                assert!(norm(a) <= *m, "{form}: ||a|| = {} > {m}", norm(a));
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_model_input_names_the_field() {
+    let cases = [
+        (
+            json!({"model": {"kind": "unicycle"}, "poses": [[0, 0, 0], [1, 0]], "nominal": [[0, 0], [0, 0]]}),
+            vec!["/poses/1"],
+        ),
+        (
+            json!({"model": {"kind": "unicycle"}, "positions": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/poses", "/positions"],
+        ),
+        (
+            json!({"model": {"kind": "unicycle"}, "poses": [[0, 0, 1e12]], "nominal": [[0, 0]]}),
+            vec!["/poses/0/2"],
+        ),
+        (
+            json!({"model": {"kind": "unicycle", "v_max": 0, "omega_max": -1}, "poses": [[0, 0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/v_max", "/model/omega_max"],
+        ),
+        (
+            json!({"model": {"kind": "unicycle", "wheel": {"radius": 0, "base_length": 0.1, "max_speed": 1}}, "poses": [[0, 0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/wheel/radius"],
+        ),
+        (
+            json!({"model": {"kind": "unicycle"}, "poses": [[0, 0, 0]], "nominal": [[0, 0]], "u_max": 1}),
+            vec!["/u_max"],
+        ),
+        (
+            di(
+                json!([[0, 0]]),
+                json!([[0, 0, 0]]),
+                json!([[0, 0]]),
+                json!({}),
+            ),
+            vec!["/velocities/0"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/velocities"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": [1, -1]}, "positions": [[0, 0], [1, 1]], "velocities": [[0, 0], [0, 0]], "nominal": [[0, 0], [0, 0]]}),
+            vec!["/model/a_max/1"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 0}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/a_max"],
+        ),
+        (
+            json!({"positions": [[0, 0, 0]], "nominal": [[0, 0, 0]], "obstacles": [{"center": [1, 1], "radius": 0.1}]}),
+            vec!["/obstacles/0/center"],
+        ),
+        (
+            json!({"positions": [[0, 0]], "nominal": [[0, 0]], "obstacles": [{"center": [1, 1], "radius": 0.1, "velocity": [1, 0, 0]}]}),
+            vec!["/obstacles/0/velocity"],
+        ),
+        (
+            json!({"positions": [[0, 0]], "nominal": [[0, 0]], "vertical_scale": 0.5, "wall_gain_factor": 0}),
+            vec!["/vertical_scale", "/wall_gain_factor"],
+        ),
+    ];
+    for (body, want) in cases {
+        let mut got = pointers(filter(body.clone()).unwrap_err());
+        got.sort();
+        let mut want: Vec<String> = want.into_iter().map(String::from).collect();
+        want.sort();
+        assert_eq!(got, want, "{body}");
+    }
+}
