@@ -1047,6 +1047,22 @@ components:
         keep_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Links that must stay within `range`.}
         range: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: Communication range R (m).}
         min_lambda2: {type: number, minimum: 0, maximum: 1.0e+9, description: Keep lambda_2 of the smooth proximity graph above this.}
+        mode:
+          type: [string, 'null']
+          enum: [centralized, decentralized, null]
+          default: centralized
+          description: |
+            `decentralized`: one small QP per agent over its own inputs, in
+            parallel. Each row touching several agents is split so the parts
+            add up to it: pairs and kept edges in halves (braking pairs by
+            braking authority a_max,i / (a_max,i + a_max,j)), the lambda_2 row
+            in n equal shares; obstacle, wall and actuator rows stay whole.
+            Kept: if every agent applies its own answer, every row holds, so
+            the safe set stays invariant. Given up: optimality (a fixed split
+            ignores who could yield), joint feasibility (an agent that cannot
+            take its share is relaxed and says so in `statuses`), and any
+            cover for agents that do not run the filter (send them as moving
+            obstacles). The lambda_2 row still needs the team's positions.
         settings: {$ref: '#/components/schemas/SolverSettings'}
       additionalProperties: false
     Constraint:
@@ -1061,7 +1077,7 @@ components:
       additionalProperties: false
     SafeVelocityResponse:
       type: object
-      required: [status, model, dim, controls, objective, iterations, solve_time_us, active_constraints, slacks, pairs_considered, lambda2]
+      required: [status, model, dim, controls, objective, iterations, solve_time_us, active_constraints, slacks, pairs_considered, lambda2, mode, statuses]
       properties:
         status: {$ref: '#/components/schemas/SolveStatus'}
         model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
@@ -1089,6 +1105,11 @@ components:
             additionalProperties: false
         pairs_considered: {type: integer, minimum: 0, description: Pair rows after pruning.}
         lambda2: {type: ['number', 'null'], description: lambda_2 of the smooth proximity graph (with min_lambda2).}
+        mode: {type: string, enum: [centralized, decentralized]}
+        statuses:
+          type: ['array', 'null']
+          description: 'Decentralized: each agent''s status; `status` is the worst.'
+          items: {$ref: '#/components/schemas/SolveStatus'}
       additionalProperties: false
     PositiveNumber: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
     NonNegativeNumber: {type: number, minimum: 0, maximum: 1.0e+9, description: A gain; 0 switches the term off.}

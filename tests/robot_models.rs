@@ -611,3 +611,99 @@ fn bad_model_input_names_the_field() {
         assert_eq!(got, want, "{body}");
     }
 }
+
+fn pair_rows_hold(x: &[Vec<f64>], u: &[Vec<f64>], ds: f64, gamma: f64) -> f64 {
+    // Worst -2 p_ij . (u_i - u_j) - gamma (|p_ij|^2 - D^2) (linear alpha).
+    let mut worst = f64::NEG_INFINITY;
+    for i in 0..x.len() {
+        for j in i + 1..x.len() {
+            let p: Vec<f64> = x[i].iter().zip(&x[j]).map(|(a, b)| a - b).collect();
+            let du: Vec<f64> = u[i].iter().zip(&u[j]).map(|(a, b)| a - b).collect();
+            let lhs: f64 = -2.0 * p.iter().zip(&du).map(|(a, b)| a * b).sum::<f64>();
+            worst = worst.max(lhs - gamma * (p.iter().map(|a| a * a).sum::<f64>() - ds * ds));
+        }
+    }
+    worst
+}
+
+#[test]
+fn decentralized_filters_split_each_row_and_keep_it() {
+    let base = |mode: &str, nominal: Value| {
+        json!({"positions": [[-0.5, 0.0], [0.5, 0.0]], "nominal": nominal, "safety_distance": 0.15,
+               "gamma": 3.0, "barrier": "linear", "mode": mode})
+    };
+    // Symmetric head-on: each agent's half is what the joint answer gives it.
+    let sym = json!([[1.0, 0.0], [-1.0, 0.0]]);
+    let c = controls(&ok(base("centralized", sym.clone())));
+    let r = ok(base("decentralized", sym));
+    assert_eq!(r["mode"], "decentralized");
+    assert_eq!(r["statuses"].as_array().unwrap().len(), 2);
+    for (a, b) in controls(&r).iter().zip(&c) {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-7 && (a[1] - b[1]).abs() < 1e-7,
+            "{a:?} vs {b:?}"
+        );
+    }
+    // Only one agent moving: the split differs from the joint optimum, the row still holds.
+    let one = json!([[1.0, 0.0], [0.0, 0.0]]);
+    let c = controls(&ok(base("centralized", one.clone())));
+    let d = controls(&ok(base("decentralized", one)));
+    assert!((c[0][0] - d[0][0]).abs() > 1e-3, "{c:?} vs {d:?}");
+    let x = vec![vec![-0.5, 0.0], vec![0.5, 0.0]];
+    assert!(pair_rows_hold(&x, &d, 0.15, 3.0) <= 1e-7);
+    // A crowd in 3-D: every pair row holds when each agent applies its own answer.
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let n = 30;
+    let mut x: Vec<Vec<f64>> = Vec::new();
+    while x.len() < n {
+        let p: Vec<f64> = (0..3).map(|_| rng.random_range(-1.0..1.0)).collect();
+        if x.iter()
+            .all(|q| norm(&p.iter().zip(q).map(|(a, b)| a - b).collect::<Vec<_>>()) > 0.2)
+        {
+            x.push(p);
+        }
+    }
+    let nominal: Vec<Vec<f64>> = x
+        .iter()
+        .map(|p| p.iter().map(|c| -2.0 * c).collect())
+        .collect();
+    let r = ok(
+        json!({"positions": x, "nominal": nominal, "safety_distance": 0.15, "gamma": 3.0,
+                      "barrier": "linear", "mode": "decentralized"}),
+    );
+    assert!(pair_rows_hold(&x, &controls(&r), 0.15, 3.0) <= 1e-6);
+    // Agents that share no row: decentralized is centralized.
+    let apart = json!({"positions": [[0.0, 0.0], [50.0, 0.0]], "nominal": [[1.0, 0.2], [-0.3, 1.0]], "u_max": 1.0,
+                       "obstacles": [{"center": [0.6, 0.0], "radius": 0.2}, {"center": [50.0, 0.7], "radius": 0.3}]});
+    let mut dec = apart.clone();
+    dec["mode"] = json!("decentralized");
+    for (a, b) in controls(&ok(dec)).iter().zip(&controls(&ok(apart))) {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6,
+            "{a:?} vs {b:?}"
+        );
+    }
+}
+
+#[test]
+fn decentralized_braking_splits_by_braking_authority() {
+    // Two double integrators closing head-on, a_max 1 and 3: the shares of the
+    // row are 1/4 and 3/4, and the row holds when both apply their answers.
+    let r = ok(json!({
+        "model": {"kind": "double_integrator", "a_max": [1.0, 3.0]},
+        "positions": [[-0.5, 0.0], [0.5, 0.0]], "velocities": [[1.2, 0.0], [-1.2, 0.0]],
+        "nominal": [[0.0, 0.0], [0.0, 0.0]], "safety_distance": 0.15, "barrier": "linear", "gamma": 5.0,
+        "mode": "decentralized",
+    }));
+    let a = controls(&r);
+    // The row: -n . (a_1 - a_2) <= b with n = (-1, 0) (p_1 - p_2 points to -x).
+    let (d, s, big_a, gamma) = (1.0f64, -2.4f64, 4.0f64, 5.0f64);
+    let root = (2.0 * big_a * (d - 0.15)).sqrt();
+    let b = gamma * (root + s) + big_a * s / root;
+    let lhs = a[0][0] - a[1][0];
+    assert!(lhs <= b + 1e-7, "{lhs} > {b}");
+    // Closing this fast the row binds (b < 0), and each agent takes exactly its share.
+    assert!(b < 0.0);
+    assert!((a[0][0] - 0.25 * b).abs() < 1e-6, "{a:?} vs {}", 0.25 * b);
+    assert!((-a[1][0] - 0.75 * b).abs() < 1e-6, "{a:?} vs {}", 0.75 * b);
+}

@@ -17,12 +17,13 @@ use crate::config::Config;
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::crowding::Crowding;
+use crate::optimize::decentralized::Mode;
 use crate::optimize::double_integrator::{self as di, DoubleIntegrators, SecondOrder};
 use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::safe_velocity::{self as sv, Barrier, Limit, Row, SpeedNorm};
-use crate::optimize::team::{MovingObstacle, Team, P3};
+use crate::optimize::team::{MovingObstacle, Team, TeamOutcome, P3};
 use crate::optimize::unicycle::{self as uni, Unicycle, Wheels};
-use crate::optimize::{RunInfo, Settings};
+use crate::optimize::{RunInfo, Settings, SolveStatus};
 use crate::validate::{check_finite, Invalids};
 
 /// Wheel parameters on the wire.
@@ -156,6 +157,9 @@ pub struct SafeVelocityRequest {
     /// c_z >= 1: the pair keep-out is c_z times taller (3-D).
     #[serde(default = "one")]
     pub vertical_scale: f64,
+    /// One QP for the team (default) or one per agent.
+    #[serde(default)]
+    pub mode: Mode,
     /// Solver settings.
     #[serde(default)]
     pub settings: Settings,
@@ -218,6 +222,10 @@ pub struct SafeVelocityResponse {
     pub pairs_considered: usize,
     /// lambda_2 of the smooth proximity graph (with min_lambda2).
     pub lambda2: Option<f64>,
+    /// `centralized` or `decentralized`.
+    pub mode: &'static str,
+    /// Decentralized: each agent's status (`status` is the worst).
+    pub statuses: Option<Vec<&'static str>>,
 }
 
 pub(crate) fn row_wire(r: Row) -> ActiveWire {
@@ -562,6 +570,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         keep_edges: keep,
         range: req.range,
         min_lambda2: req.min_lambda2,
+        mode: req.mode,
     };
     let filter = match req.model.clone().unwrap_or(ModelWire::SingleIntegrator) {
         ModelWire::SingleIntegrator => {
@@ -677,42 +686,77 @@ fn finite_rows(rows: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
     rows.iter().flatten().all(|x| x.is_finite()).then_some(rows)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn answer(
+/// What a model's filter found, before encoding.
+struct Report {
     kind: Kind,
     dim: usize,
     controls: Option<Vec<Vec<f64>>>,
     objective: Option<f64>,
-    info: &RunInfo,
+    info: RunInfo,
     active: Vec<Row>,
     slacks: Vec<(Row, f64)>,
     pairs_considered: usize,
     lambda2: Option<f64>,
-) -> SafeVelocityResponse {
-    let had = controls.is_some();
-    let controls = controls.and_then(finite_rows);
-    SafeVelocityResponse {
-        status: if had && controls.is_none() {
-            "numerical_error"
-        } else {
-            info.status.name()
-        },
-        model: kind.name(),
-        dim,
-        controls,
-        objective: objective.filter(|x| x.is_finite()),
-        iterations: info.iterations,
-        solve_time_us: micros(info),
-        active_constraints: active.into_iter().map(row_wire).collect(),
-        slacks: slacks
-            .into_iter()
-            .map(|(r, s)| SlackWire {
-                row: row_wire(r),
-                slack: s,
-            })
-            .collect(),
-        pairs_considered,
-        lambda2: lambda2.filter(|x| x.is_finite()),
+    statuses: Option<Vec<SolveStatus>>,
+}
+
+impl Report {
+    fn of_team(
+        kind: Kind,
+        dim: usize,
+        controls: Option<Vec<Vec<f64>>>,
+        objective: Option<f64>,
+        o: TeamOutcome,
+    ) -> Self {
+        Self {
+            kind,
+            dim,
+            controls,
+            objective,
+            info: o.info,
+            active: o.active,
+            slacks: o.slacks,
+            pairs_considered: o.pairs_considered,
+            lambda2: o.lambda2,
+            statuses: o.statuses,
+        }
+    }
+
+    fn wire(self) -> SafeVelocityResponse {
+        let had = self.controls.is_some();
+        let controls = self.controls.and_then(finite_rows);
+        SafeVelocityResponse {
+            status: if had && controls.is_none() {
+                "numerical_error"
+            } else {
+                self.info.status.name()
+            },
+            model: self.kind.name(),
+            dim: self.dim,
+            controls,
+            objective: self.objective.filter(|x| x.is_finite()),
+            iterations: self.info.iterations,
+            solve_time_us: micros(&self.info),
+            active_constraints: self.active.into_iter().map(row_wire).collect(),
+            slacks: self
+                .slacks
+                .into_iter()
+                .map(|(r, s)| SlackWire {
+                    row: row_wire(r),
+                    slack: s,
+                })
+                .collect(),
+            pairs_considered: self.pairs_considered,
+            lambda2: self.lambda2.filter(|x| x.is_finite()),
+            mode: if self.statuses.is_some() {
+                "decentralized"
+            } else {
+                "centralized"
+            },
+            statuses: self
+                .statuses
+                .map(|s| s.into_iter().map(SolveStatus::name).collect()),
+        }
     }
 }
 
@@ -727,77 +771,59 @@ pub fn safe_velocity_response(
     deadline: &Deadline,
 ) -> Result<SafeVelocityResponse, ServiceError> {
     let (filter, settings) = validate(config, req)?;
-    Ok(match filter {
+    let report = match filter {
         Filter::Single(team) => {
             let d = team.dim;
-            let o = team.solve(&settings, deadline);
-            let c = o.controls.map(|c| rows(c, d));
-            answer(
-                Kind::Single,
-                d,
-                c,
-                o.objective,
-                &o.info,
-                o.active,
-                o.slacks,
-                o.pairs_considered,
-                o.lambda2,
-            )
+            let mut o = team.solve(&settings, deadline);
+            let c = o.controls.take().map(|c| rows(c, d));
+            let objective = o.objective;
+            Report::of_team(Kind::Single, d, c, objective, o)
         }
         Filter::Unicycle(model, team, poses, nominal) => {
             let o = model.solve(&team, &poses, &nominal, &settings, deadline);
             let c = o
                 .controls
                 .map(|c| c.into_iter().map(|u| u.to_vec()).collect());
-            let p = o.points;
-            answer(
-                Kind::Unicycle,
-                2,
-                c,
-                o.objective,
-                &p.info,
-                p.active,
-                p.slacks,
-                p.pairs_considered,
-                p.lambda2,
-            )
+            Report::of_team(Kind::Unicycle, 2, c, o.objective, o.points)
         }
         Filter::Double(m) => {
             let d = m.team.dim;
             let o = m.solve(&settings, deadline);
-            let c = o.controls.map(|c| rows(c, d));
-            answer(
-                Kind::Double,
-                d,
-                c,
-                o.objective,
-                &o.info,
-                o.active,
-                o.slacks,
-                o.pairs_considered,
-                None,
-            )
+            Report {
+                kind: Kind::Double,
+                dim: d,
+                controls: o.controls.map(|c| rows(c, d)),
+                objective: o.objective,
+                info: o.info,
+                active: o.active,
+                slacks: o.slacks,
+                pairs_considered: o.pairs_considered,
+                lambda2: None,
+                statuses: o.statuses,
+            }
         }
-    })
+    };
+    Ok(report.wire())
 }
 
 /// The wire form of a planar single-integrator outcome (the step endpoint's
 /// filter report).
 pub(crate) fn outcome_wire(out: sv::Outcome) -> SafeVelocityResponse {
-    let c = out
-        .controls
-        .map(|c| c.into_iter().map(|u| u.to_vec()).collect());
-    answer(
-        Kind::Single,
-        2,
-        c,
-        out.objective,
-        &out.info,
-        out.active,
-        out.slacks,
-        out.pairs_considered,
-        out.lambda2,
-    )
+    Report {
+        kind: Kind::Single,
+        dim: 2,
+        controls: out
+            .controls
+            .map(|c| c.into_iter().map(|u| u.to_vec()).collect()),
+        objective: out.objective,
+        info: out.info,
+        active: out.active,
+        slacks: out.slacks,
+        pairs_considered: out.pairs_considered,
+        lambda2: out.lambda2,
+        statuses: None,
+    }
+    .wire()
 }
 
 /// `POST /v1/control/safe-velocity`.

@@ -27,9 +27,10 @@
 //! (z / c_z), where braking authority is A / c_z.
 
 use super::barrier_qp::{self as qp, Ball, Constraint, Program};
+use super::decentralized;
 use super::safe_velocity::{Barrier, Limit, Row};
 use super::team::{limit_norm, Team, P3};
-use super::{RunInfo, Settings};
+use super::{RunInfo, Settings, SolveStatus};
 use crate::deadline::Deadline;
 
 /// The velocity barrier's gain gamma_v (1/s).
@@ -84,6 +85,8 @@ pub struct DoubleOutcome {
     pub slacks: Vec<(Row, f64)>,
     /// Pair rows kept.
     pub pairs_considered: usize,
+    /// Each agent's status (decentralized).
+    pub statuses: Option<Vec<SolveStatus>>,
 }
 
 fn sub(a: P3, b: P3) -> P3 {
@@ -353,7 +356,13 @@ impl DoubleIntegrators {
     pub fn solve(&self, settings: &Settings, deadline: &Deadline) -> DoubleOutcome {
         let d = self.team.dim;
         let (program, pairs_considered) = self.rows();
-        let ans = qp::solve(&program, settings, deadline);
+        // A braking pair row splits by braking authority, an ECBF one in halves.
+        let weights = match self.form {
+            SecondOrder::Braking => self.a_max.clone(),
+            SecondOrder::Ecbf { .. } => vec![1.0; self.a_max.len()],
+        };
+        let (ans, statuses) =
+            decentralized::solve_as(&program, self.team.mode, d, &weights, settings, deadline);
         let controls = ans.x.map(|x| {
             x.chunks(d)
                 .zip(&self.a_max)
@@ -388,6 +397,7 @@ impl DoubleIntegrators {
             active,
             slacks: ans.slacks,
             pairs_considered,
+            statuses,
         }
     }
 }

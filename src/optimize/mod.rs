@@ -17,6 +17,7 @@
 pub mod add_edges;
 pub mod barrier_qp;
 pub mod csc;
+pub mod decentralized;
 pub mod double_integrator;
 pub mod edge_weights;
 pub mod embedding;

@@ -305,6 +305,7 @@ impl Problem {
             keep_edges: self.keep_edges.clone(),
             range: self.range,
             min_lambda2: self.min_lambda2,
+            mode: super::decentralized::Mode::Centralized,
         }
     }
 }

@@ -18,8 +18,9 @@
 //! The unicycle filter reuses these rows at its projection points.
 
 use super::barrier_qp::{self as qp, Ball, Constraint, Program};
+use super::decentralized::{self, Mode};
 use super::safe_velocity::{cutoff, Barrier, Row, SpeedNorm};
-use super::{RunInfo, Settings};
+use super::{RunInfo, Settings, SolveStatus};
 use crate::deadline::Deadline;
 use crate::graph::builders::{grid_pairs, proximity, ProximityWeight};
 use crate::spectral::{fiedler, gradient};
@@ -74,6 +75,8 @@ pub struct Team {
     pub range: Option<f64>,
     /// Keep lambda_2 of the smooth proximity graph above this.
     pub min_lambda2: Option<f64>,
+    /// One QP for the team, or one per agent.
+    pub mode: Mode,
 }
 
 /// The rows of a team, before solving.
@@ -104,6 +107,8 @@ pub struct TeamOutcome {
     pub pairs_considered: usize,
     /// lambda_2 at the positions, when the barrier is on.
     pub lambda2: Option<f64>,
+    /// Each agent's status (decentralized).
+    pub statuses: Option<Vec<SolveStatus>>,
 }
 
 fn sub(a: P3, b: P3) -> P3 {
@@ -308,7 +313,15 @@ impl Team {
     /// Solves given rows; the speed limit holds exactly in the answer.
     pub fn solve_rows(&self, rows: Rows, settings: &Settings, deadline: &Deadline) -> TeamOutcome {
         let d = self.dim;
-        let ans = qp::solve(&rows.program, settings, deadline);
+        let n = self.positions.len();
+        let (ans, statuses) = decentralized::solve_as(
+            &rows.program,
+            self.mode,
+            d,
+            &vec![1.0; n],
+            settings,
+            deadline,
+        );
         let Some(x) = ans.x else {
             return TeamOutcome {
                 controls: None,
@@ -318,6 +331,7 @@ impl Team {
                 slacks: Vec::new(),
                 pairs_considered: rows.pairs_considered,
                 lambda2: rows.lambda2,
+                statuses,
             };
         };
         let mut controls: Vec<P3> = x
@@ -367,6 +381,7 @@ impl Team {
             slacks: ans.slacks,
             pairs_considered: rows.pairs_considered,
             lambda2: rows.lambda2,
+            statuses,
         }
     }
 }

@@ -1,0 +1,171 @@
+//! Decentralized filters (`dynamics.md` §3): one small QP per agent over its
+//! own inputs, from any model's centralized program.
+//!
+//! Agent i keeps every row that touches its columns, restricted to them, with
+//! its share of the right side: w_i / sum_{j in row} w_j of b (w = 1 splits
+//! a pair in halves, as Borrmann et al.; w = a_max splits a braking row by
+//! the agents' braking authority, as Wang et al.). Rows of one agent
+//! (obstacles, walls, actuators, speed) stay whole. The lambda_2 row, a
+//! global one, is split the same way among all agents.
+//!
+//! Kept: when every agent meets its part, the parts add up to every row, so
+//! each barrier condition holds and the safe set stays invariant (same
+//! parameters, synchronous states). Given up: optimality (a fixed split
+//! ignores who can yield), joint feasibility (an agent pinned to a wall
+//! cannot take its half; its QP is relaxed and reported in its status), and
+//! any cover for agents that do not run the filter.
+
+use std::time::Instant;
+
+use serde::Deserialize;
+
+use super::barrier_qp::{self as qp, Answer, Ball, Constraint, Program};
+use super::{Settings, SolveStatus};
+use crate::deadline::Deadline;
+
+/// Who solves the filter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// One QP for the team.
+    #[default]
+    Centralized,
+    /// One QP per agent over its own inputs (this module).
+    Decentralized,
+}
+
+/// Solves `p` as `mode` says: the answer and, decentralized, each agent's status.
+pub fn solve_as<L: Copy + Send + Sync>(
+    p: &Program<L>,
+    mode: Mode,
+    width: usize,
+    weights: &[f64],
+    settings: &Settings,
+    deadline: &Deadline,
+) -> (Answer<L>, Option<Vec<SolveStatus>>) {
+    match mode {
+        Mode::Centralized => (qp::solve(p, settings, deadline), None),
+        Mode::Decentralized => {
+            let (a, s) = solve(p, weights.len(), width, weights, settings, deadline);
+            (a, Some(s))
+        }
+    }
+}
+
+/// Agent `i`'s program: its `width` columns, its rows and its share of each.
+pub fn part<L: Copy>(p: &Program<L>, i: usize, width: usize, weights: &[f64]) -> Program<L> {
+    let own = i * width..(i + 1) * width;
+    let local = |rows: &[Constraint<L>], share: bool| -> Vec<Constraint<L>> {
+        rows.iter()
+            .filter_map(|row| {
+                let a: Vec<(usize, f64)> = row
+                    .a
+                    .iter()
+                    .filter(|(c, _)| own.contains(c))
+                    .map(|&(c, v)| (c - own.start, v))
+                    .collect();
+                if a.is_empty() {
+                    return None;
+                }
+                let mut agents: Vec<usize> = row.a.iter().map(|(c, _)| c / width).collect();
+                agents.dedup();
+                agents.sort_unstable();
+                agents.dedup();
+                let total: f64 = agents.iter().map(|&j| weights[j]).sum();
+                let b = if share && total > 0.0 {
+                    row.b * weights[i] / total
+                } else {
+                    row.b
+                };
+                Some(Constraint {
+                    label: row.label,
+                    a,
+                    b,
+                })
+            })
+            .collect()
+    };
+    Program {
+        weights: p.weights[own.clone()].to_vec(),
+        target: p.target[own.clone()].to_vec(),
+        barriers: local(&p.barriers, true),
+        limits: local(&p.limits, false),
+        balls: p
+            .balls
+            .iter()
+            .filter(|b| own.contains(&b.first))
+            .map(|b| Ball {
+                first: b.first - own.start,
+                ..*b
+            })
+            .collect(),
+    }
+}
+
+/// How bad a status is, for reporting the team's worst.
+fn rank(s: SolveStatus) -> u8 {
+    match s {
+        SolveStatus::Solved => 0,
+        SolveStatus::SolvedInaccurate => 1,
+        SolveStatus::InfeasibleRelaxed => 2,
+        SolveStatus::MaxIterations | SolveStatus::MaxTime => 3,
+        _ => 4,
+    }
+}
+
+/// The team's answer from one QP per agent, solved in parallel; `statuses`
+/// holds each agent's status and `info.status` the worst. Controls are
+/// returned only when every agent has one.
+pub fn solve<L: Copy + Send + Sync>(
+    p: &Program<L>,
+    agents: usize,
+    width: usize,
+    weights: &[f64],
+    settings: &Settings,
+    deadline: &Deadline,
+) -> (Answer<L>, Vec<SolveStatus>) {
+    let start = Instant::now();
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(agents.max(1));
+    let chunk = agents.div_ceil(threads.max(1)).max(1);
+    let mut answers: Vec<Option<Answer<L>>> = (0..agents).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        for (c, slot) in answers.chunks_mut(chunk).enumerate() {
+            scope.spawn(move || {
+                for (k, out) in slot.iter_mut().enumerate() {
+                    let i = c * chunk + k;
+                    *out = Some(qp::solve(&part(p, i, width, weights), settings, deadline));
+                }
+            });
+        }
+    });
+    let answers: Vec<Answer<L>> = answers.into_iter().flatten().collect();
+    let statuses: Vec<SolveStatus> = answers.iter().map(|a| a.info.status).collect();
+    let worst = answers
+        .iter()
+        .max_by_key(|a| rank(a.info.status))
+        .map(|a| a.info);
+    let mut info = worst.unwrap_or_else(super::RunInfo::not_started);
+    info.iterations = answers.iter().map(|a| a.info.iterations).max().unwrap_or(0);
+    info.solve_time = start.elapsed();
+    let mut x = Some(Vec::with_capacity(agents * width));
+    let (mut active, mut slacks) = (Vec::new(), Vec::new());
+    for a in answers {
+        match (&mut x, a.x) {
+            (Some(all), Some(xi)) => all.extend(xi),
+            _ => x = None,
+        }
+        active.extend(a.active);
+        slacks.extend(a.slacks);
+    }
+    (
+        Answer {
+            x,
+            info,
+            active,
+            slacks,
+        },
+        statuses,
+    )
+}
