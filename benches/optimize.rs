@@ -17,6 +17,72 @@ use connctl::optimize::safe_velocity::{solve, solve_all_pairs};
 use connctl::optimize::{edge_weights, Settings};
 use connctl::workloads::qp_instance;
 
+/// Every robot model's filter on the same 100-agent crowd as the planar QP
+/// (issue target: each within 2x the single-integrator QP), and the
+/// decentralized filter at n = 1000 against the centralized one (target:
+/// at most 1/5 of its time).
+fn robot_model_filters(c: &mut Criterion) {
+    use connctl::optimize::decentralized::Mode;
+    use connctl::optimize::double_integrator::{DoubleIntegrators, SecondOrder};
+    use connctl::optimize::unicycle::{Unicycle, Wheels};
+    let mut group = c.benchmark_group("robot_model_filters");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3));
+    let settings = Settings::default();
+    let never = Deadline::never();
+    let p = qp_instance(100, 100);
+    let team = p.team();
+    group.bench_function("single_integrator_2d/100", |b| {
+        b.iter(|| black_box(&team).solve(&settings, &never))
+    });
+    let mut space = team.clone();
+    space.dim = 3;
+    for (i, x) in space.positions.iter_mut().enumerate() {
+        x[2] = 0.05 * (i % 7) as f64;
+    }
+    group.bench_function("single_integrator_3d/100", |b| {
+        b.iter(|| black_box(&space).solve(&settings, &never))
+    });
+    let poses: Vec<[f64; 3]> = team
+        .positions
+        .iter()
+        .enumerate()
+        .map(|(i, x)| [x[0], x[1], 0.7 * i as f64])
+        .collect();
+    let vw: Vec<[f64; 2]> = (0..100).map(|i| [0.15, 1.0 - 0.02 * i as f64]).collect();
+    let uni = Unicycle {
+        wheels: Some(Wheels::ROBOTARIUM),
+        ..Unicycle::default()
+    };
+    group.bench_function("unicycle/100", |b| {
+        b.iter(|| uni.solve(black_box(&team), &poses, &vw, &settings, &never))
+    });
+    let mut accel = team.clone();
+    accel.gamma = 5.0;
+    accel.barrier = connctl::optimize::safe_velocity::Barrier::Linear;
+    let di = DoubleIntegrators {
+        velocities: team.nominal.clone(),
+        team: accel,
+        a_max: vec![1.0; 100],
+        v_max: Some(0.3),
+        form: SecondOrder::Braking,
+    };
+    group.bench_function("double_integrator/100", |b| {
+        b.iter(|| black_box(&di).solve(&settings, &never))
+    });
+    let big = qp_instance(1000, 1000).team();
+    let mut split = big.clone();
+    split.mode = Mode::Decentralized;
+    group.bench_function("centralized/1000", |b| {
+        b.iter(|| black_box(&big).solve(&settings, &never))
+    });
+    group.bench_function("decentralized/1000", |b| {
+        b.iter(|| black_box(&split).solve(&settings, &never))
+    });
+    group.finish();
+}
+
 fn safe_velocity(c: &mut Criterion) {
     let mut group = c.benchmark_group("safe_velocity_qp");
     group
@@ -88,5 +154,11 @@ fn edge_weight_large(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, safe_velocity, edge_weight_sdp, edge_weight_large);
+criterion_group!(
+    benches,
+    safe_velocity,
+    robot_model_filters,
+    edge_weight_sdp,
+    edge_weight_large
+);
 criterion_main!(benches);
