@@ -52,54 +52,126 @@ pub fn solve_as<L: Copy + Send + Sync>(
     }
 }
 
+/// Which rows touch each agent's columns (one pass over the program).
+struct Index {
+    barriers: Vec<Vec<usize>>,
+    limits: Vec<Vec<usize>>,
+    balls: Vec<Vec<usize>>,
+}
+
+impl Index {
+    fn of<L>(p: &Program<L>, agents: usize, width: usize) -> Self {
+        let rows = |rows: &[Constraint<L>]| {
+            let mut by = vec![Vec::new(); agents];
+            for (k, row) in rows.iter().enumerate() {
+                let mut last = usize::MAX;
+                for &(c, _) in &row.a {
+                    let i = c / width;
+                    if i != last && by[i].last().is_none_or(|&r| r != k) {
+                        by[i].push(k);
+                    }
+                    last = i;
+                }
+            }
+            by
+        };
+        let mut balls = vec![Vec::new(); agents];
+        for (k, b) in p.balls.iter().enumerate() {
+            balls[b.first / width].push(k);
+        }
+        Self {
+            barriers: rows(&p.barriers),
+            limits: rows(&p.limits),
+            balls,
+        }
+    }
+}
+
 /// Agent `i`'s program: its `width` columns, its rows and its share of each.
 pub fn part<L: Copy>(p: &Program<L>, i: usize, width: usize, weights: &[f64]) -> Program<L> {
+    part_indexed(p, &Index::of(p, weights.len(), width), i, width, weights)
+}
+
+fn part_indexed<L: Copy>(
+    p: &Program<L>,
+    index: &Index,
+    i: usize,
+    width: usize,
+    weights: &[f64],
+) -> Program<L> {
     let own = i * width..(i + 1) * width;
-    let local = |rows: &[Constraint<L>], share: bool| -> Vec<Constraint<L>> {
-        rows.iter()
-            .filter_map(|row| {
+    let local = |rows: &[Constraint<L>], which: &[usize], share: bool| -> Vec<Constraint<L>> {
+        which
+            .iter()
+            .map(|&k| {
+                let row = &rows[k];
                 let a: Vec<(usize, f64)> = row
                     .a
                     .iter()
                     .filter(|(c, _)| own.contains(c))
                     .map(|&(c, v)| (c - own.start, v))
                     .collect();
-                if a.is_empty() {
-                    return None;
-                }
-                let mut agents: Vec<usize> = row.a.iter().map(|(c, _)| c / width).collect();
-                agents.dedup();
-                agents.sort_unstable();
-                agents.dedup();
-                let total: f64 = agents.iter().map(|&j| weights[j]).sum();
-                let b = if share && total > 0.0 {
-                    row.b * weights[i] / total
+                let b = if share {
+                    let mut agents: Vec<usize> = row.a.iter().map(|(c, _)| c / width).collect();
+                    agents.sort_unstable();
+                    agents.dedup();
+                    let total: f64 = agents.iter().map(|&j| weights[j]).sum();
+                    if total > 0.0 {
+                        row.b * weights[i] / total
+                    } else {
+                        row.b
+                    }
                 } else {
                     row.b
                 };
-                Some(Constraint {
+                Constraint {
                     label: row.label,
                     a,
                     b,
-                })
+                }
             })
             .collect()
     };
     Program {
         weights: p.weights[own.clone()].to_vec(),
         target: p.target[own.clone()].to_vec(),
-        barriers: local(&p.barriers, true),
-        limits: local(&p.limits, false),
-        balls: p
-            .balls
+        barriers: local(&p.barriers, &index.barriers[i], true),
+        limits: local(&p.limits, &index.limits[i], false),
+        balls: index.balls[i]
             .iter()
-            .filter(|b| own.contains(&b.first))
-            .map(|b| Ball {
-                first: b.first - own.start,
-                ..*b
+            .map(|&k| Ball {
+                first: p.balls[k].first - own.start,
+                ..p.balls[k]
             })
             .collect(),
     }
+}
+
+/// One agent's program: exactly by enumeration when it is small and
+/// feasible (most are), else by clarabel with the relaxation.
+fn solve_part<L: Copy>(p: &Program<L>, settings: &Settings, deadline: &Deadline) -> Answer<L> {
+    let start = Instant::now();
+    if let Some((x, active)) = super::tiny_qp::solve(p) {
+        let objective = x
+            .iter()
+            .zip(&p.target)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / 2.0;
+        return Answer {
+            x: Some(x),
+            info: super::RunInfo {
+                status: SolveStatus::Solved,
+                iterations: 0,
+                solve_time: start.elapsed(),
+                objective,
+                objective_dual: objective,
+            },
+            active,
+            slacks: Vec::new(),
+        };
+    }
+    qp::solve(p, settings, deadline)
 }
 
 /// How bad a status is, for reporting the team's worst.
@@ -130,12 +202,15 @@ pub fn solve<L: Copy + Send + Sync>(
         .min(agents.max(1));
     let chunk = agents.div_ceil(threads.max(1)).max(1);
     let mut answers: Vec<Option<Answer<L>>> = (0..agents).map(|_| None).collect();
+    let index = Index::of(p, agents, width);
+    let index = &index;
     std::thread::scope(|scope| {
         for (c, slot) in answers.chunks_mut(chunk).enumerate() {
             scope.spawn(move || {
                 for (k, out) in slot.iter_mut().enumerate() {
                     let i = c * chunk + k;
-                    *out = Some(qp::solve(&part(p, i, width, weights), settings, deadline));
+                    let mine = part_indexed(p, index, i, width, weights);
+                    *out = Some(solve_part(&mine, settings, deadline));
                 }
             });
         }

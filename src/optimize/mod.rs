@@ -27,6 +27,7 @@ pub mod qp_cost;
 pub mod safe_velocity;
 pub mod supergradient;
 pub mod team;
+pub mod tiny_qp;
 pub mod unicycle;
 pub mod weights_method;
 
