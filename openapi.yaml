@@ -193,6 +193,18 @@ paths:
               head_on:
                 summary: Two robots driving at each other, with an obstacle
                 externalValue: api/examples/safe_velocity_head_on.request.json
+              drones_3d:
+                summary: Three drones in a box with a moving obstacle, per-agent radii, keep-outs twice as tall
+                externalValue: api/examples/safe_velocity_drones_3d.request.json
+              unicycle:
+                summary: Robotarium GRITS bots (its certificate's parameters, wheel limits in the QP)
+                externalValue: api/examples/safe_velocity_unicycle.request.json
+              double_integrator:
+                summary: Two double integrators closing, braking-distance rows, a moving obstacle
+                externalValue: api/examples/safe_velocity_double_integrator.request.json
+              decentralized:
+                summary: One QP per agent, per-agent statuses
+                externalValue: api/examples/safe_velocity_decentralized.request.json
       responses:
         '200':
           description: The solve (its `status` says how it ended).

@@ -52,7 +52,8 @@ call(graph_laplacian, models.LaplacianRequest, example("laplacian_fig1"), models
 for name in ["spectrum_fig1", "spectrum_cyclic_pursuit", "spectrum_proximity"]:
     call(graph_spectrum, models.SpectrumRequest, example(name), models.SpectrumResponse)
 call(graph_rigidity, models.RigidityRequest, example("rigidity_fig1"), models.RigidityResponse)
-call(safe_velocity, models.SafeVelocityRequest, example("safe_velocity_head_on"), models.SafeVelocityResponse)
+for name in ["head_on", "drones_3d", "unicycle", "double_integrator", "decentralized"]:
+    call(safe_velocity, models.SafeVelocityRequest, example(f"safe_velocity_{name}"), models.SafeVelocityResponse)
 call(edge_weights, models.EdgeWeightsRequest, example("edge_weights_k5"), models.EdgeWeightsResponse)
 call(add_edges, models.AddEdgesRequest, example("add_edges_path"), models.AddEdgesResponse)
 call(simulate, models.SimulateRequest, example("simulate_split"), models.SimulateResponse)
