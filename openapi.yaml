@@ -246,6 +246,12 @@ paths:
           application/json:
             schema: {$ref: '#/components/schemas/StepRequest'}
             examples:
+              unicycle:
+                summary: A goal law driving three GRITS bots through their projection points
+                externalValue: api/examples/step_unicycle.request.json
+              double_integrator:
+                summary: Consensus driving double integrators by velocity tracking
+                externalValue: api/examples/step_double_integrator.request.json
               consensus:
                 externalValue: api/examples/step_consensus.request.json
               cyclic_pursuit:
@@ -968,45 +974,61 @@ components:
           `gamma` 5, `barrier` (alpha) linear. `v_max` is kept by the row
           2 v . a <= 10 (v_max^2 - ||v||^2) (relaxable).
       oneOf:
-        - type: object
-          required: [kind]
-          properties:
-            kind: {const: single_integrator}
-          additionalProperties: false
-        - type: object
-          required: [kind]
-          properties:
-            kind: {const: unicycle}
-            projection_distance: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.05}
-            v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
-            omega_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
-            wheel:
-              oneOf:
-                - type: object
-                  required: [radius, base_length, max_speed]
-                  properties:
-                    radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-                    base_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-                    max_speed: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-                  additionalProperties: false
-                - {type: 'null'}
-          additionalProperties: false
-        - type: object
-          required: [kind, a_max]
-          properties:
-            kind: {const: double_integrator}
-            a_max:
-              oneOf:
-                - {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-                - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
-            v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
-            barrier: {type: [string, 'null'], enum: [braking, ecbf, null], default: braking}
-            poles:
-              type: [array, 'null']
-              items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-              minItems: 2
-              maxItems: 2
-          additionalProperties: false
+        - {$ref: '#/components/schemas/SingleIntegratorModel'}
+        - {$ref: '#/components/schemas/UnicycleModel'}
+        - {$ref: '#/components/schemas/DoubleIntegratorModel'}
+    SingleIntegratorModel:
+      type: object
+      required: [kind]
+      properties:
+        kind: {const: single_integrator}
+      additionalProperties: false
+    Wheel:
+      type: object
+      description: 'A differential drive: wheel radius r (m), base length L (m), wheel speed limit (rad/s).'
+      required: [radius, base_length, max_speed]
+      properties:
+        radius: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+        base_length: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+        max_speed: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+      additionalProperties: false
+    UnicycleModel:
+      type: object
+      required: [kind]
+      properties:
+        kind: {const: unicycle}
+        projection_distance: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 0.05}
+        v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+        omega_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+        wheel: {oneOf: [{$ref: '#/components/schemas/Wheel'}, {type: 'null'}]}
+      additionalProperties: false
+    AccelerationBound:
+      oneOf:
+        - {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+        - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
+    DoubleIntegratorModel:
+      type: object
+      required: [kind, a_max]
+      properties:
+        kind: {const: double_integrator}
+        a_max: {$ref: '#/components/schemas/AccelerationBound'}
+        v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+        barrier: {type: [string, 'null'], enum: [braking, ecbf, null], default: braking}
+        poles:
+          type: [array, 'null']
+          items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+          minItems: 2
+          maxItems: 2
+      additionalProperties: false
+    TrackedDoubleIntegratorModel:
+      type: object
+      description: 'A double integrator driven by a velocity law through a = k_v (u - v).'
+      required: [kind, a_max]
+      properties:
+        kind: {const: double_integrator}
+        a_max: {$ref: '#/components/schemas/AccelerationBound'}
+        velocity_gain: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 2}
+      additionalProperties: false
     SafeVelocityRequest:
       type: object
       required: [nominal]
@@ -1327,9 +1349,33 @@ components:
       additionalProperties: false
     StepRequest:
       type: object
-      required: [positions, law]
+      required: [law]
+      description: |
+        Every law computes planar velocities; `model` maps them to the
+        robots' inputs (`dynamics.md` §1). `unicycle`: send `poses`
+        [x, y, theta]; the law runs at the projection points
+        p = (x, y) + l e(theta) and its velocities leave as v = e . u,
+        omega = e_perp . u / l, scaled into the actuator limits.
+        `double_integrator`: send `positions` and `velocities`; the law runs at
+        the positions and a = k_v (u - v) (`velocity_gain` k_v, default 2 1/s)
+        leaves, scaled into ||a_i|| <= a_max,i. The response's `velocities`
+        are the law's output before the mapping. Neither mapping certifies
+        safety for the model: pass the inputs through
+        `/v1/control/safe-velocity` with the same `model` for that.
       properties:
-        positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: n x 2 (m).}
+        model:
+          oneOf:
+            - {$ref: '#/components/schemas/SingleIntegratorModel'}
+            - {$ref: '#/components/schemas/UnicycleModel'}
+            - {$ref: '#/components/schemas/TrackedDoubleIntegratorModel'}
+            - {type: 'null'}
+        positions: {type: [array, 'null'], minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: 'n x 2 (m); unicycles send poses instead.'}
+        poses:
+          type: [array, 'null']
+          minItems: 1
+          description: 'Unicycles: n x [x, y, theta] (m, rad).'
+          items: {type: array, items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}, minItems: 3, maxItems: 3}
+        velocities: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Double integrators: n x 2 (m/s).'}
         law: {$ref: '#/components/schemas/LawSpec'}
         goal: {oneOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}]}
         formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Target shape, one point per agent.'}
@@ -1350,10 +1396,20 @@ components:
       additionalProperties: false
     StepResponse:
       type: object
-      required: [status, controls, edges, directed, lambda2, diagnostics, events, state]
+      required: [status, controls, model, mapping, velocities, edges, directed, lambda2, diagnostics, events, state]
       properties:
         status: {type: string, description: '`ok`, or the failed solve''s status.'}
-        controls: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}}
+        controls: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}, description: 'The model''s inputs: velocities, [v, omega] or accelerations.'}
+        model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
+        mapping:
+          type: ['object', 'null']
+          required: [kind]
+          properties:
+            kind: {type: string, enum: [near_identity, velocity_tracking]}
+            projection_distance: {type: number}
+            velocity_gain: {type: number}
+          additionalProperties: false
+        velocities: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}, description: 'The law''s velocities before the mapping (other models than single integrators).'}
         edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: The graph the law used.}
         directed: {type: boolean}
         lambda2: {type: ['number', 'null'], description: lambda_2 of `edges` with unit weights (null when directed).}

@@ -707,3 +707,118 @@ fn decentralized_braking_splits_by_braking_authority() {
     assert!((a[0][0] - 0.25 * b).abs() < 1e-6, "{a:?} vs {}", 0.25 * b);
     assert!((-a[1][0] - 0.75 * b).abs() < 1e-6, "{a:?} vs {}", 0.75 * b);
 }
+
+fn step(body: Value) -> Result<Value, ServiceError> {
+    handle(
+        "/v1/control/step",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &Deadline::never(),
+    )
+    .expect("the endpoint exists")
+}
+
+#[test]
+fn a_law_drives_unicycles_through_the_projection_point() {
+    // goal (k = 0.8) at the projection point p = (x, y) + l e: u = k (g - p),
+    // then v = e . u, omega = e_perp . u / l.
+    let (l, k, g) = (0.05, 0.8, [1.0, 0.5]);
+    let poses: [[f64; 3]; 2] = [[0.0, 0.0, 0.3], [0.4, -0.2, -2.0]];
+    let r = step(json!({
+        "model": {"kind": "unicycle", "projection_distance": l},
+        "poses": poses, "goal": g, "law": {"kind": "goal", "gain": k},
+    }))
+    .unwrap();
+    assert_eq!(r["model"], "unicycle");
+    assert_eq!(r["mapping"]["kind"], "near_identity");
+    let u = controls(&r);
+    for (i, p) in poses.iter().enumerate() {
+        let (c, s) = (p[2].cos(), p[2].sin());
+        let q = [p[0] + l * c, p[1] + l * s];
+        let w = [k * (g[0] - q[0]), k * (g[1] - q[1])];
+        let (v, om) = (c * w[0] + s * w[1], (-s * w[0] + c * w[1]) / l);
+        assert!(
+            (u[i][0] - v).abs() < 1e-12 && (u[i][1] - om).abs() < 1e-10,
+            "{i}: {:?} vs {:?}",
+            u[i],
+            [v, om]
+        );
+    }
+    // With limits, the same direction scaled into them.
+    let r = step(json!({
+        "model": {"kind": "unicycle", "v_max": 0.1, "omega_max": 1.0,
+                  "wheel": {"radius": 0.016, "base_length": 0.11, "max_speed": 12.5}},
+        "poses": poses, "goal": g, "law": {"kind": "goal", "gain": k},
+    }))
+    .unwrap();
+    for u in controls(&r) {
+        assert!(
+            u[0].abs() <= 0.1 && u[1].abs() <= 1.0 && u[0].abs() + 0.055 * u[1].abs() <= 0.2,
+            "{u:?}"
+        );
+    }
+}
+
+#[test]
+fn a_law_drives_double_integrators_by_velocity_tracking() {
+    // a = k_v (k (g - x) - v), scaled into ||a|| <= a_max.
+    let (kv, k, g) = (3.0, 0.5, [2.0, 0.0]);
+    let (x, v) = ([[0.0, 0.0], [1.0, 1.0]], [[0.1, 0.0], [0.0, -0.3]]);
+    let r = step(json!({
+        "model": {"kind": "double_integrator", "a_max": [10.0, 0.5], "velocity_gain": kv},
+        "positions": x, "velocities": v, "goal": g, "law": {"kind": "goal", "gain": k},
+    }))
+    .unwrap();
+    assert_eq!(r["mapping"]["velocity_gain"], kv);
+    let a = controls(&r);
+    let want0 = [
+        kv * (k * (g[0] - x[0][0]) - v[0][0]),
+        kv * (k * (g[1] - x[0][1]) - v[0][1]),
+    ];
+    assert!(
+        (a[0][0] - want0[0]).abs() < 1e-12 && (a[0][1] - want0[1]).abs() < 1e-12,
+        "{:?}",
+        a[0]
+    );
+    // Agent 1's demand exceeds 0.5: same direction, norm 0.5.
+    let want1 = [
+        kv * (k * (g[0] - x[1][0]) - v[1][0]),
+        kv * (k * (g[1] - x[1][1]) - v[1][1]),
+    ];
+    let n1 = norm(&want1);
+    assert!(n1 > 0.5 && (norm(&a[1]) - 0.5).abs() < 1e-12, "{:?}", a[1]);
+    assert!((a[1][0] * n1 / 0.5 - want1[0]).abs() < 1e-9, "{:?}", a[1]);
+    // The law's own velocities are reported.
+    let w = r["velocities"].as_array().unwrap();
+    assert!((w[0][0].as_f64().unwrap() - k * 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_step_with_a_model_names_the_missing_state() {
+    for (body, want) in [
+        (
+            json!({"model": {"kind": "unicycle"}, "positions": [[0, 0]], "law": "consensus"}),
+            vec!["/poses", "/positions"],
+        ),
+        (
+            json!({"model": {"kind": "unicycle"}, "poses": [[0, 0]], "law": "consensus"}),
+            vec!["/poses/0"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0]], "law": "consensus"}),
+            vec!["/velocities"],
+        ),
+        (
+            json!({"positions": [[0, 0]], "velocities": [[0, 0]], "law": "consensus"}),
+            vec!["/velocities"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": -1, "velocity_gain": 0}, "positions": [[0, 0]], "velocities": [[0, 0]], "law": "consensus"}),
+            vec!["/model/a_max", "/model/velocity_gain"],
+        ),
+    ] {
+        let mut got = pointers(step(body.clone()).unwrap_err());
+        got.sort();
+        assert_eq!(got, want, "{body}");
+    }
+}

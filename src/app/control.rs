@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::graph_input::{edges_of, EdgeWire};
 use super::optimize::micros;
 use super::safe_velocity::{outcome_wire, SafeVelocityResponse};
+use super::step_model::{prepare, Mapping, MappingWire, StepModelWire};
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;
@@ -201,8 +202,15 @@ impl StateWire {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StepRequest {
-    /// Agent positions (m), one row per agent.
+    /// The robot model (default single integrator).
+    pub model: Option<StepModelWire>,
+    /// Agent positions (m), one row per agent (not for unicycles).
+    #[serde(default)]
     pub positions: Vec<[f64; 2]>,
+    /// Unicycles: poses [x, y, theta].
+    pub poses: Option<Vec<Vec<f64>>>,
+    /// Double integrators: velocities (m/s).
+    pub velocities: Option<Vec<Vec<f64>>>,
     /// The law, an object or a bare kind name.
     pub law: LawSpec,
     /// The goal point.
@@ -315,8 +323,17 @@ impl From<&Event> for EventWire {
 pub struct StepResponse {
     /// "ok", or the status of the solve that produced no control.
     pub status: &'static str,
-    /// The controls (m/s), or null when a solve produced none.
-    pub controls: Option<Vec<[f64; 2]>>,
+    /// The model's inputs (velocities, [v, omega] or accelerations), or null
+    /// when a solve produced none.
+    pub controls: Option<Vec<Vec<f64>>>,
+    /// The model (`single_integrator`, `unicycle`, `double_integrator`).
+    pub model: &'static str,
+    /// How the law's velocities became `controls` (other models than single
+    /// integrators).
+    pub mapping: Option<MappingWire>,
+    /// The law's velocities before the mapping (unicycles: at the projection
+    /// points), other models than single integrators.
+    pub velocities: Option<Vec<[f64; 2]>>,
     /// The graph the law used.
     pub edges: Vec<[usize; 2]>,
     /// Whether `edges` are directed.
@@ -341,6 +358,8 @@ pub struct StepInput {
     pub state: LawState,
     /// Time until the next step (s).
     pub dt: f64,
+    /// How the law's velocities become the model's inputs.
+    pub mapping: Mapping,
 }
 
 /// A validated law, the request-level filter to wrap around it, and the
@@ -501,6 +520,17 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
     if req.dt <= 0.0 {
         errs.push("/dt", format!("must be positive, got {}", req.dt));
     }
+    let (points, mapping) = prepare(
+        &mut errs,
+        req.model.as_ref(),
+        &req.positions,
+        req.poses.as_deref(),
+        req.velocities.as_deref(),
+    );
+    if !errs.is_empty() {
+        // The model's state is wrong: the law has nothing to run on.
+        return Err(ServiceError::Invalid(errs));
+    }
     let state = req
         .state
         .map(|s| s.into_state(&mut errs))
@@ -512,20 +542,14 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
         graph: req.graph,
         u_max: req.u_max,
     };
-    let ctrl = controller(
-        config,
-        &mut errs,
-        &req.positions,
-        req.law,
-        req.filter,
-        scene,
-    );
+    let ctrl = controller(config, &mut errs, &points, req.law, req.filter, scene);
     errs.into_result()?;
     Ok(StepInput {
         controller: ctrl.expect("no errors"),
-        positions: req.positions,
+        positions: points,
         state,
         dt: req.dt,
+        mapping,
     })
 }
 
@@ -581,9 +605,13 @@ pub fn step_response(
     let failure = eval
         .failure
         .or_else(|| controls.is_none().then_some(("law", "numerical_error")));
+    let moved = input.mapping != Mapping::Identity;
     Ok(StepResponse {
         status: failure.map_or("ok", |f| f.1),
-        controls,
+        model: input.mapping.model(),
+        mapping: input.mapping.wire(),
+        controls: controls.as_deref().map(|u| input.mapping.apply(u)),
+        velocities: controls.filter(|_| moved),
         edges: step.edges,
         directed: step.directed,
         lambda2: lambda2.filter(|v: &f64| v.is_finite()),
@@ -615,7 +643,15 @@ impl super::UseCase for Step {
     const INLINE_WHEN_CHEAP: bool = true;
 
     fn cost(config: &Config, req: &StepRequest) -> Result<Cost, ServiceError> {
-        if req.positions.len() > config.max_agents {
+        // The points the law runs at; a bad model state costs nothing here.
+        let (points, _) = prepare(
+            &mut Invalids::default(),
+            req.model.as_ref(),
+            &req.positions,
+            req.poses.as_deref(),
+            req.velocities.as_deref(),
+        );
+        if points.len() > config.max_agents {
             // Validation names the agent limit before anything is built.
             return Ok(Cost::default());
         }
@@ -625,8 +661,8 @@ impl super::UseCase for Step {
             obstacles: req.obstacles.len(),
         };
         let law = req.law.law.clone().filtered(req.filter.as_ref());
-        let edges = task_graph_edges(&req.positions, req.graph.as_ref());
-        admit_step(config, "/positions", &req.positions, &law, &scene, edges)
+        let edges = task_graph_edges(&points, req.graph.as_ref());
+        admit_step(config, "/positions", &points, &law, &scene, edges)
     }
 
     const PATH: &'static str = "/v1/control/step";

@@ -25,6 +25,7 @@ pub mod rigidity;
 pub mod safe_velocity;
 pub mod scenario_wire;
 pub mod simulate;
+pub mod step_model;
 
 use std::time::Duration;
 

@@ -206,7 +206,12 @@ mod tests {
             if let Some(b) = p.balls.first() {
                 assert!(x.iter().map(|v| v * v).sum::<f64>().sqrt() <= b.radius * (1.0 + 1e-10));
             }
-            let obj = |z: &[f64]| z.iter().zip(&p.target).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+            let obj = |z: &[f64]| {
+                z.iter()
+                    .zip(&p.target)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+            };
             assert!(obj(&x) <= obj(&y) + 1e-7, "{} > {}", obj(&x), obj(&y));
             for (a, b) in x.iter().zip(&y) {
                 assert!((a - b).abs() < 1e-4, "{x:?} vs {y:?}");
