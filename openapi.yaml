@@ -944,6 +944,16 @@ components:
         projected onto the budget) with `lower_bound` its certified lambda_2 and `upper_bound` the best
         bound proven so far (null when none). When the budget runs out outside a solver the answer is
         a 504; simulations stop early and answer the periods done, with `truncated: true`.
+    Goal:
+      description: |
+        One point for the team, or one per agent (agent i's goal is the i-th
+        point). With per-agent goals the goal law's `all`, `leader` and
+        `reach` modes pull each agent to its own goal, `centroid` pulls the
+        centroid to the goals' centroid, and a scenario's `time_to_goal` is
+        when every agent is within `goal_tolerance` of its own goal.
+      oneOf:
+        - {$ref: '#/components/schemas/Vec2'}
+        - {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}}
     Vec:
       type: array
       description: A point or vector of the team's dimension d (2 or 3), set by the first state row.
@@ -1377,7 +1387,7 @@ components:
           items: {type: array, items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}, minItems: 3, maxItems: 3}
         velocities: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Double integrators: n x 2 (m/s).'}
         law: {$ref: '#/components/schemas/LawSpec'}
-        goal: {oneOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}]}
+        goal: {oneOf: [{$ref: '#/components/schemas/Goal'}, {type: 'null'}]}
         formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Target shape, one point per agent.'}
         obstacles: {type: [array, 'null'], items: {$ref: '#/components/schemas/StepObstacle'}}
         graph: {oneOf: [{$ref: '#/components/schemas/GraphRule'}, {type: 'null'}]}
@@ -1496,7 +1506,7 @@ components:
         name: {type: [string, 'null']}
         description: {type: [string, 'null']}
         initial: {$ref: '#/components/schemas/Initial'}
-        goal: {oneOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}]}
+        goal: {oneOf: [{$ref: '#/components/schemas/Goal'}, {type: 'null'}]}
         formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}}
         obstacles: {type: [array, 'null'], items: {$ref: '#/components/schemas/StepObstacle'}}
         graph: {oneOf: [{$ref: '#/components/schemas/GraphRule'}, {type: 'null'}]}

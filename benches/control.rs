@@ -122,6 +122,67 @@ fn over_http(c: &mut Criterion) {
     group.finish();
 }
 
+/// The same 20-robot step as a single-integrator, unicycle and
+/// double-integrator team over HTTP (target: unicycles within 1.5x of the
+/// single integrators, same run).
+fn models_over_http(c: &mut Criterion) {
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    let listener = rt
+        .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
+        .unwrap();
+    let addr = listener.local_addr().unwrap();
+    rt.spawn(connctl::api::serve(
+        listener,
+        Config::default(),
+        std::future::pending(),
+    ));
+    let client = reqwest::Client::new();
+    let url = format!("http://{addr}/v1/control/step");
+    let mut group = c.benchmark_group("control_step_models_http");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    for kind in ["consensus", "hybrid_links"] {
+        let si = request(kind, 20);
+        let positions = si["positions"].as_array().unwrap().clone();
+        let mut uni = si.clone();
+        uni.as_object_mut().unwrap().remove("positions");
+        uni["poses"] = positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| json!([p[0], p[1], 0.3 * i as f64]))
+            .collect();
+        uni["model"] = json!({"kind": "unicycle", "wheel": {"radius": 0.016, "base_length": 0.11, "max_speed": 12.5}});
+        let mut di = si.clone();
+        di["velocities"] = json!(vec![[0.05, -0.02]; 20]);
+        di["model"] = json!({"kind": "double_integrator", "a_max": 1.0});
+        for (model, body) in [
+            ("single_integrator", si),
+            ("unicycle", uni),
+            ("double_integrator", di),
+        ] {
+            let body = body.to_string();
+            group.bench_with_input(BenchmarkId::new(model, kind), &body, |b, body| {
+                b.iter(|| {
+                    rt.block_on(async {
+                        let r = client
+                            .post(&url)
+                            .header("content-type", "application/json")
+                            .body(body.clone())
+                            .send()
+                            .await
+                            .unwrap();
+                        assert_eq!(r.status(), 200);
+                        black_box(r.bytes().await.unwrap())
+                    })
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
 /// A 10-agent, 1000-period simulation per law (dt = 0.01 s, RK4): the
 /// scenario of the stress tests, a team pulled apart by its formation.
 fn simulate_runs(c: &mut Criterion) {
@@ -166,5 +227,11 @@ fn simulate_runs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, in_process, over_http, simulate_runs);
+criterion_group!(
+    benches,
+    in_process,
+    over_http,
+    models_over_http,
+    simulate_runs
+);
 criterion_main!(benches);

@@ -822,3 +822,31 @@ fn a_step_with_a_model_names_the_missing_state() {
         assert_eq!(got, want, "{body}");
     }
 }
+
+#[test]
+fn per_agent_goals_pull_each_agent_to_its_own() {
+    let x = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    let g = [[2.0, 2.0], [-1.0, 0.5], [0.0, -3.0]];
+    let k = 0.7;
+    let r = step(json!({"positions": x, "goal": g, "law": {"kind": "goal", "gain": k}})).unwrap();
+    let u = controls(&r);
+    for i in 0..3 {
+        for c in 0..2 {
+            assert!((u[i][c] - k * (g[i][c] - x[i][c])).abs() < 1e-12, "{u:?}");
+        }
+    }
+    // The centroid mode drives the centroid to the goals' centroid.
+    let r = step(
+        json!({"positions": x, "goal": g, "law": {"kind": "goal", "gain": k, "mode": "centroid"}}),
+    )
+    .unwrap();
+    let (cx, cg) = ([1.0 / 3.0, 1.0 / 3.0], [1.0 / 3.0, -1.0 / 6.0]);
+    for ui in controls(&r) {
+        assert!(
+            (ui[0] - k * (cg[0] - cx[0])).abs() < 1e-12
+                && (ui[1] - k * (cg[1] - cx[1])).abs() < 1e-12
+        );
+    }
+    let bad = step(json!({"positions": x, "goal": [[1.0, 1.0], [2.0, 2.0]], "law": "goal"}));
+    assert_eq!(pointers(bad.unwrap_err()), ["/goal"]);
+}

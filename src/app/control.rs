@@ -37,11 +37,21 @@ pub struct GraphRuleWire {
     pub communication_radius: Option<f64>,
 }
 
+/// The goal on the wire: one point for the team, or one per agent.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum GoalWire {
+    /// Every agent's (or the centroid's) goal.
+    One([f64; 2]),
+    /// Agent i's goal is the i-th point.
+    Each(Vec<[f64; 2]>),
+}
+
 /// The scene fields shared by `/v1/control/step` and scenarios.
 #[derive(Debug, Clone, Default)]
 pub struct SceneWire {
-    /// The goal point.
-    pub goal: Option<[f64; 2]>,
+    /// The goal: one point, or one per agent.
+    pub goal: Option<GoalWire>,
     /// The target shape, one point per agent.
     pub formation: Option<Vec<[f64; 2]>>,
     /// Obstacles (radius 0: points).
@@ -55,9 +65,31 @@ pub struct SceneWire {
 impl SceneWire {
     /// Validates the scene for `n` agents (pointers at the request's top level).
     pub fn build(self, errs: &mut Invalids, n: usize, config: &Config) -> Scene {
-        if let Some(g) = self.goal {
-            points(errs, "/goal", &[g]);
-        }
+        let (goal, goals) = match self.goal {
+            None => (None, None),
+            Some(GoalWire::One(g)) => {
+                check_finite(errs, || "/goal/0".into(), g[0], MAX_COORD);
+                check_finite(errs, || "/goal/1".into(), g[1], MAX_COORD);
+                (Some(g), None)
+            }
+            Some(GoalWire::Each(gs)) => {
+                if gs.len() != n {
+                    errs.push(
+                        "/goal",
+                        format!(
+                            "has {} points; give one for the team or one per agent ({n})",
+                            gs.len()
+                        ),
+                    );
+                }
+                points(errs, "/goal", &gs);
+                let m = gs.len().max(1) as f64;
+                let c = gs
+                    .iter()
+                    .fold([0.0, 0.0], |a, p| [a[0] + p[0] / m, a[1] + p[1] / m]);
+                (Some(c), (gs.len() == n).then_some(gs))
+            }
+        };
         if let Some(f) = &self.formation {
             points(errs, "/formation", f);
         }
@@ -115,7 +147,8 @@ impl SceneWire {
         };
         Scene {
             graph,
-            goal: self.goal,
+            goal,
+            goals,
             formation: self.formation,
             obstacles,
             u_max: self.u_max,
@@ -213,8 +246,8 @@ pub struct StepRequest {
     pub velocities: Option<Vec<Vec<f64>>>,
     /// The law, an object or a bare kind name.
     pub law: LawSpec,
-    /// The goal point.
-    pub goal: Option<[f64; 2]>,
+    /// The goal: one point for the team, or one per agent.
+    pub goal: Option<GoalWire>,
     /// The target shape, one point per agent.
     pub formation: Option<Vec<[f64; 2]>>,
     /// Obstacles (radius 0: points).

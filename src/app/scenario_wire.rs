@@ -81,8 +81,8 @@ pub struct ScenarioWire {
     pub description: String,
     /// Initial positions.
     pub initial: InitialWire,
-    /// The goal point.
-    pub goal: Option<[f64; 2]>,
+    /// The goal: one point for the team, or one per agent.
+    pub goal: Option<super::control::GoalWire>,
     /// The target shape.
     pub formation: Option<Vec<[f64; 2]>>,
     /// Obstacles.

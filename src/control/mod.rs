@@ -60,8 +60,10 @@ pub enum GraphRule {
 pub struct Scene {
     /// The graph the task laws use.
     pub graph: GraphRule,
-    /// The goal point of the goal laws.
+    /// The goal point of the goal laws (with per-agent goals, their centroid).
     pub goal: Option<P2>,
+    /// One goal per agent, when the scene gives them.
+    pub goals: Option<Vec<P2>>,
     /// Target shape: one point per agent; offsets z*_ij = f_i - f_j.
     pub formation: Option<Vec<P2>>,
     /// Circular obstacles (radius 0: points).
@@ -75,6 +77,7 @@ impl Default for Scene {
         Self {
             graph: GraphRule::Complete,
             goal: None,
+            goals: None,
             formation: None,
             obstacles: Vec::new(),
             u_max: None,

@@ -50,11 +50,24 @@ pub fn formation_distance(g: &Graph, x: &[P2], f: &[P2], gain: f64, u: &mut [P2]
 
 /// The goal terms of the problem set (eqs. 15-18), scaled by the gain.
 pub fn goal(x: &[P2], g: P2, k: f64, mode: GoalMode, u: &mut [P2]) {
+    goal_each(x, |_| g, g, k, mode, u);
+}
+
+/// [`goal`] with agent i's own goal `at(i)`; the centroid mode drives the
+/// team's centroid to `team` (the goals' centroid).
+pub fn goal_each(
+    x: &[P2],
+    at: impl Fn(usize) -> P2,
+    team: P2,
+    k: f64,
+    mode: GoalMode,
+    u: &mut [P2],
+) {
     match mode {
-        GoalMode::Leader(l) => axpy(&mut u[l], k, sub(g, x[l])),
+        GoalMode::Leader(l) => axpy(&mut u[l], k, sub(at(l), x[l])),
         GoalMode::All => {
-            for (ui, &xi) in u.iter_mut().zip(x) {
-                axpy(ui, k, sub(g, xi));
+            for (i, (ui, &xi)) in u.iter_mut().zip(x).enumerate() {
+                axpy(ui, k, sub(at(i), xi));
             }
         }
         GoalMode::Centroid => {
@@ -63,11 +76,12 @@ pub fn goal(x: &[P2], g: P2, k: f64, mode: GoalMode, u: &mut [P2]) {
                 .iter()
                 .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
             for ui in u.iter_mut() {
-                axpy(ui, k, sub(g, c));
+                axpy(ui, k, sub(team, c));
             }
         }
         GoalMode::Reach(dstar) => {
-            for (ui, &xi) in u.iter_mut().zip(x) {
+            for (i, (ui, &xi)) in u.iter_mut().zip(x).enumerate() {
+                let g = at(i);
                 let e = norm2(sub(xi, g)) - dstar * dstar;
                 axpy(ui, k * e, sub(g, xi));
             }

@@ -208,7 +208,15 @@ impl<'a> Accumulator<'a> {
             let c = x
                 .iter()
                 .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
-            if self.m.time_to_goal.is_none() && dist(c, goal) <= sc.goal_tolerance {
+            // Per-agent goals: every agent at its own; else the centroid at the goal.
+            let there = match &sc.scene.goals {
+                Some(gs) => x
+                    .iter()
+                    .zip(gs)
+                    .all(|(p, g)| dist(*p, *g) <= sc.goal_tolerance),
+                None => dist(c, goal) <= sc.goal_tolerance,
+            };
+            if self.m.time_to_goal.is_none() && there {
                 self.m.time_to_goal = Some(r.t);
             }
         }

@@ -262,7 +262,14 @@ async fn the_speed_limit_holds_for_every_law() {
         let r = s.post(STEP, &body).await;
         assert_eq!(r.status, 200, "{name}: {}", r.text);
         assert_eq!(r.json["status"], "ok", "{name}: {}", r.text);
-        for u in r.json["controls"].as_array().unwrap() {
+        // u_max bounds the law's velocities; other models report them apart
+        // from their own inputs.
+        let velocities = if r.json["model"] == "single_integrator" {
+            &r.json["controls"]
+        } else {
+            &r.json["velocities"]
+        };
+        for u in velocities.as_array().unwrap() {
             let v = u[0].as_f64().unwrap().hypot(u[1].as_f64().unwrap());
             assert!(v <= 0.1 * (1.0 + 1e-6), "{name}: speed {v}");
         }

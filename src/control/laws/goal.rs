@@ -128,8 +128,12 @@ impl Behaviour for Goal {
         _: &mut Eval,
         _: &Deadline,
     ) -> Result<bool, ControlError> {
-        let g = cx.scene().goal.expect("checked by require");
-        task::goal(x, g, self.gain, self.mode(), u);
+        let scene = cx.scene();
+        let g = scene.goal.expect("checked by require");
+        match &scene.goals {
+            Some(each) => task::goal_each(x, |i| each[i], g, self.gain, self.mode(), u),
+            None => task::goal(x, g, self.gain, self.mode(), u),
+        }
         Ok(false)
     }
 }
