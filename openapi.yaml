@@ -1233,6 +1233,7 @@ components:
         min_lambda2: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, description: lambda_2 barrier threshold on the smooth proximity graph.}
         range: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], description: 'R (m); default the graph''s communication_radius.'}
         keep_graph_edges: {type: [boolean, 'null'], default: false, description: Keep every graph edge within the range (edge-keeping barriers).}
+        wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma (0.4 reproduces the Robotarium).'}
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2BarrierLaw:
@@ -1250,6 +1251,7 @@ components:
         min_lambda2: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, default: 0.05}
         range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
         keep_graph_edges: {type: [boolean, 'null'], default: false}
+        wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma.'}
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2MaxLaw:

@@ -850,3 +850,19 @@ fn per_agent_goals_pull_each_agent_to_its_own() {
     let bad = step(json!({"positions": x, "goal": [[1.0, 1.0], [2.0, 2.0]], "law": "goal"}));
     assert_eq!(pointers(bad.unwrap_err()), ["/goal"]);
 }
+
+#[test]
+fn a_step_filter_scales_its_wall_rows_apart_from_its_pairs() {
+    // One agent heading at the wall x = 1 under a goal law: u_x = min(u^, f gamma (1 - D/2 - x)).
+    let (x, f, gamma, ds): (f64, f64, f64, f64) = (0.5, 0.4, 2.0, 0.2);
+    let body = |f: f64| {
+        json!({"positions": [[x, 0.0]], "goal": [5.0, 0.0], "law": {"kind": "goal", "gain": 1.0},
+               "filter": {"safety_distance": ds, "gamma": gamma, "barrier": "linear", "wall_gain_factor": f,
+                          "workspace": {"min": [-5.0, -5.0], "max": [1.0, 5.0]}}})
+    };
+    for f in [1.0, f] {
+        let u = controls(&step(body(f)).unwrap());
+        let want = (5.0 - x).min(f * gamma * (1.0 - ds / 2.0 - x));
+        assert!((u[0][0] - want).abs() < 1e-7, "f = {f}: {u:?} vs {want}");
+    }
+}

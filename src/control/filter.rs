@@ -39,6 +39,8 @@ pub struct Filter {
     pub range: Option<f64>,
     /// Keep every scene-graph edge within the range.
     pub keep_graph_edges: bool,
+    /// f: wall rows use f gamma (0.4 is the Robotarium's).
+    pub wall_gain_factor: f64,
     /// Solver settings.
     pub settings: Settings,
 }
@@ -54,6 +56,7 @@ impl Default for Filter {
             min_lambda2: None,
             range: None,
             keep_graph_edges: false,
+            wall_gain_factor: 1.0,
             settings: Settings::default(),
         }
     }
@@ -63,6 +66,7 @@ impl Filter {
     /// Checks the values (pointers below `at`, e.g. `/filter`).
     pub fn validate(&self, at: &str, errs: &mut Invalids) {
         use crate::control::laws::{positive, positive_opt};
+        positive(errs, at, "wall_gain_factor", self.wall_gain_factor);
         if let Some(e) = self.min_lambda2 {
             check_finite(errs, || format!("{at}/min_lambda2"), e, MAX_COORD);
             if e < 0.0 {
@@ -142,6 +146,7 @@ impl Filter {
             keep_edges,
             range,
             min_lambda2: self.min_lambda2,
+            wall_gain_factor: self.wall_gain_factor,
         }
     }
 

@@ -153,6 +153,8 @@ pub struct Problem {
     pub range: Option<f64>,
     /// Keep lambda_2 of the smooth proximity graph (range R) above this.
     pub min_lambda2: Option<f64>,
+    /// f: wall rows use f gamma.
+    pub wall_gain_factor: f64,
 }
 
 impl Default for Problem {
@@ -170,6 +172,7 @@ impl Default for Problem {
             keep_edges: Vec::new(),
             range: None,
             min_lambda2: None,
+            wall_gain_factor: 1.0,
         }
     }
 }
@@ -297,7 +300,7 @@ impl Problem {
                 })
                 .collect(),
             workspace: self.workspace.map(|w| (lift(&w.min), lift(&w.max))),
-            wall_gain_factor: 1.0,
+            wall_gain_factor: self.wall_gain_factor,
             vertical_scale: 1.0,
             u_max: self.u_max,
             speed_norm: self.speed_norm,
