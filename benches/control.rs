@@ -79,7 +79,8 @@ fn in_process(c: &mut Criterion) {
     group.finish();
 }
 
-fn over_http(c: &mut Criterion) {
+/// A server on a loopback port, a runtime to drive it and the step URL.
+fn step_server() -> (tokio::runtime::Runtime, reqwest::Client, String) {
     let rt = tokio::runtime::Runtime::new().unwrap();
     let listener = rt
         .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
@@ -90,8 +91,37 @@ fn over_http(c: &mut Criterion) {
         Config::default(),
         std::future::pending(),
     ));
-    let client = reqwest::Client::new();
-    let url = format!("http://{addr}/v1/control/step");
+    (
+        rt,
+        reqwest::Client::new(),
+        format!("http://{addr}/v1/control/step"),
+    )
+}
+
+/// One step over HTTP; panics unless it is a 200.
+fn post(
+    rt: &tokio::runtime::Runtime,
+    client: &reqwest::Client,
+    url: &str,
+    body: &str,
+) -> bytes::Bytes {
+    rt.block_on(async {
+        let r = client
+            .post(url)
+            .header("content-type", "application/json")
+            .body(body.to_string())
+            .send()
+            .await
+            .unwrap();
+        let status = r.status();
+        let bytes = r.bytes().await.unwrap();
+        assert_eq!(status, 200, "{}", String::from_utf8_lossy(&bytes));
+        bytes
+    })
+}
+
+fn over_http(c: &mut Criterion) {
+    let (rt, client, url) = step_server();
     let mut group = c.benchmark_group("control_step_http");
     group
         .sample_size(10)
@@ -101,21 +131,7 @@ fn over_http(c: &mut Criterion) {
         for kind in KINDS.iter().copied().filter(|&k| k != "sum") {
             let body = request(kind, n).to_string();
             group.bench_with_input(BenchmarkId::new(kind, n), &body, |b, body| {
-                b.iter(|| {
-                    rt.block_on(async {
-                        let r = client
-                            .post(&url)
-                            .header("content-type", "application/json")
-                            .body(body.clone())
-                            .send()
-                            .await
-                            .unwrap();
-                        let status = r.status();
-                        let bytes = r.bytes().await.unwrap();
-                        assert_eq!(status, 200, "{}", String::from_utf8_lossy(&bytes));
-                        black_box(bytes)
-                    })
-                })
+                b.iter(|| black_box(post(&rt, &client, &url, body)))
             });
         }
     }
@@ -126,18 +142,7 @@ fn over_http(c: &mut Criterion) {
 /// double-integrator team over HTTP (target: unicycles within 1.5x of the
 /// single integrators, same run).
 fn models_over_http(c: &mut Criterion) {
-    let rt = tokio::runtime::Runtime::new().unwrap();
-    let listener = rt
-        .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
-        .unwrap();
-    let addr = listener.local_addr().unwrap();
-    rt.spawn(connctl::api::serve(
-        listener,
-        Config::default(),
-        std::future::pending(),
-    ));
-    let client = reqwest::Client::new();
-    let url = format!("http://{addr}/v1/control/step");
+    let (rt, client, url) = step_server();
     let mut group = c.benchmark_group("control_step_models_http");
     group
         .sample_size(10)
@@ -164,19 +169,7 @@ fn models_over_http(c: &mut Criterion) {
         ] {
             let body = body.to_string();
             group.bench_with_input(BenchmarkId::new(model, kind), &body, |b, body| {
-                b.iter(|| {
-                    rt.block_on(async {
-                        let r = client
-                            .post(&url)
-                            .header("content-type", "application/json")
-                            .body(body.clone())
-                            .send()
-                            .await
-                            .unwrap();
-                        assert_eq!(r.status(), 200);
-                        black_box(r.bytes().await.unwrap())
-                    })
-                })
+                b.iter(|| black_box(post(&rt, &client, &url, body)))
             });
         }
     }

@@ -48,6 +48,71 @@ pub enum PerAgent {
     Each(Vec<f64>),
 }
 
+impl PerAgent {
+    /// One positive value per agent (pointers at `at`).
+    pub fn resolve(&self, errs: &mut Invalids, at: &str, n: usize) -> Vec<f64> {
+        match self {
+            Self::One(a) => {
+                positive(errs, at, *a);
+                vec![*a; n]
+            }
+            Self::Each(v) => {
+                if v.len() != n {
+                    errs.push(
+                        at,
+                        format!("has {} entries, expected one per agent ({n})", v.len()),
+                    );
+                }
+                for (i, &a) in v.iter().enumerate() {
+                    positive(errs, &format!("{at}/{i}"), a);
+                }
+                v.clone()
+            }
+        }
+    }
+}
+
+/// A unicycle model on the wire (the safety filter's and the step's).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnicycleWire {
+    /// l (m).
+    pub projection_distance: Option<f64>,
+    /// |v| limit (m/s).
+    pub v_max: Option<f64>,
+    /// |omega| limit (rad/s).
+    pub omega_max: Option<f64>,
+    /// Wheel limits.
+    pub wheel: Option<WheelWire>,
+}
+
+impl UnicycleWire {
+    /// The validated model (pointers below `/model`).
+    pub fn model(&self, errs: &mut Invalids) -> Unicycle {
+        let l = self
+            .projection_distance
+            .unwrap_or(uni::DEFAULT_PROJECTION_DISTANCE);
+        positive(errs, "/model/projection_distance", l);
+        optional_positive(errs, "/model/v_max", self.v_max);
+        optional_positive(errs, "/model/omega_max", self.omega_max);
+        if let Some(w) = self.wheel {
+            positive(errs, "/model/wheel/radius", w.radius);
+            positive(errs, "/model/wheel/base_length", w.base_length);
+            positive(errs, "/model/wheel/max_speed", w.max_speed);
+        }
+        Unicycle {
+            projection_distance: l,
+            v_max: self.v_max,
+            omega_max: self.omega_max,
+            wheels: self.wheel.map(|w| Wheels {
+                radius: w.radius,
+                base_length: w.base_length,
+                max_speed: w.max_speed,
+            }),
+        }
+    }
+}
+
 /// The second-order barrier on the wire.
 #[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -66,16 +131,7 @@ pub enum ModelWire {
     /// u = dp/dt.
     SingleIntegrator,
     /// Poses [x, y, theta], inputs [v, omega].
-    Unicycle {
-        /// l (m).
-        projection_distance: Option<f64>,
-        /// |v| limit (m/s).
-        v_max: Option<f64>,
-        /// |omega| limit (rad/s).
-        omega_max: Option<f64>,
-        /// Wheel limits.
-        wheel: Option<WheelWire>,
-    },
+    Unicycle(UnicycleWire),
     /// Inputs a = dv/dt.
     DoubleIntegrator {
         /// Acceleration bound(s) (m/s^2).
@@ -268,7 +324,7 @@ impl Kind {
     fn of(m: &Option<ModelWire>) -> Self {
         match m {
             None | Some(ModelWire::SingleIntegrator) => Self::Single,
-            Some(ModelWire::Unicycle { .. }) => Self::Unicycle,
+            Some(ModelWire::Unicycle(_)) => Self::Unicycle,
             Some(ModelWire::DoubleIntegrator { .. }) => Self::Double,
         }
     }
@@ -577,12 +633,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
             optional_positive(&mut errs, "/u_max", req.u_max);
             Filter::Single(team)
         }
-        ModelWire::Unicycle {
-            projection_distance,
-            v_max,
-            omega_max,
-            wheel,
-        } => {
+        ModelWire::Unicycle(wire) => {
             absent(
                 &mut errs,
                 "/u_max",
@@ -590,25 +641,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
                 kind,
                 "limit v_max, omega_max or the wheels in the model",
             );
-            let l = projection_distance.unwrap_or(uni::DEFAULT_PROJECTION_DISTANCE);
-            positive(&mut errs, "/model/projection_distance", l);
-            optional_positive(&mut errs, "/model/v_max", v_max);
-            optional_positive(&mut errs, "/model/omega_max", omega_max);
-            if let Some(w) = wheel {
-                positive(&mut errs, "/model/wheel/radius", w.radius);
-                positive(&mut errs, "/model/wheel/base_length", w.base_length);
-                positive(&mut errs, "/model/wheel/max_speed", w.max_speed);
-            }
-            let model = Unicycle {
-                projection_distance: l,
-                v_max,
-                omega_max,
-                wheels: wheel.map(|w| Wheels {
-                    radius: w.radius,
-                    base_length: w.base_length,
-                    max_speed: w.max_speed,
-                }),
-            };
+            let model = wire.model(&mut errs);
             let poses = pts.to_vec();
             let nom = nominal.iter().map(|u| [u[0], u[1]]).collect();
             Filter::Unicycle(model, team, poses, nom)
@@ -632,24 +665,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
                     "kept edges and the lambda_2 barrier are first-order rows: filter velocities (a single-integrator or unicycle team), not accelerations",
                 );
             }
-            let bounds = match a_max {
-                PerAgent::One(a) => {
-                    positive(&mut errs, "/model/a_max", a);
-                    vec![a; n]
-                }
-                PerAgent::Each(v) => {
-                    if v.len() != n {
-                        errs.push(
-                            "/model/a_max",
-                            format!("has {} entries, expected one per agent ({n})", v.len()),
-                        );
-                    }
-                    for (i, &a) in v.iter().enumerate() {
-                        positive(&mut errs, &format!("/model/a_max/{i}"), a);
-                    }
-                    v
-                }
-            };
+            let bounds = a_max.resolve(&mut errs, "/model/a_max", n);
             optional_positive(&mut errs, "/model/v_max", v_max);
             let form = match barrier {
                 FormWire::Braking => {
@@ -788,19 +804,10 @@ pub fn safe_velocity_response(
         }
         Filter::Double(m) => {
             let d = m.team.dim;
-            let o = m.solve(&settings, deadline);
-            Report {
-                kind: Kind::Double,
-                dim: d,
-                controls: o.controls.map(|c| rows(c, d)),
-                objective: o.objective,
-                info: o.info,
-                active: o.active,
-                slacks: o.slacks,
-                pairs_considered: o.pairs_considered,
-                lambda2: None,
-                statuses: o.statuses,
-            }
+            let mut o = m.solve(&settings, deadline);
+            let c = o.controls.take().map(|c| rows(c, d));
+            let objective = o.objective;
+            Report::of_team(Kind::Double, d, c, objective, o)
         }
     };
     Ok(report.wire())

@@ -15,9 +15,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::optimize::positive;
-use super::safe_velocity::{PerAgent, WheelWire};
+use super::safe_velocity::{PerAgent, UnicycleWire};
 use crate::optimize::team::limit_norm;
-use crate::optimize::unicycle::{self as uni, Unicycle, Wheels};
+use crate::optimize::unicycle::Unicycle;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
 
 /// The tracking layer's default gain k_v (1/s), a connctl choice.
@@ -30,16 +30,7 @@ pub enum StepModelWire {
     /// u = dp/dt: the law's output as it is.
     SingleIntegrator,
     /// Poses in, [v, omega] out.
-    Unicycle {
-        /// l (m).
-        projection_distance: Option<f64>,
-        /// |v| limit (m/s).
-        v_max: Option<f64>,
-        /// |omega| limit (rad/s).
-        omega_max: Option<f64>,
-        /// Wheel limits.
-        wheel: Option<WheelWire>,
-    },
+    Unicycle(UnicycleWire),
     /// Positions and velocities in, accelerations out.
     DoubleIntegrator {
         /// Acceleration bound(s) (m/s^2).
@@ -169,7 +160,7 @@ pub fn prepare(
     velocities: Option<&[Vec<f64>]>,
 ) -> (Vec<[f64; 2]>, Mapping) {
     let model = model.unwrap_or(&StepModelWire::SingleIntegrator);
-    let unicycle = matches!(model, StepModelWire::Unicycle { .. });
+    let unicycle = matches!(model, StepModelWire::Unicycle(_));
     if !unicycle && poses.is_some() {
         errs.push("/poses", "only unicycles have poses; send positions");
     }
@@ -178,12 +169,7 @@ pub fn prepare(
     }
     match model {
         StepModelWire::SingleIntegrator => (positions.to_vec(), Mapping::Identity),
-        StepModelWire::Unicycle {
-            projection_distance,
-            v_max,
-            omega_max,
-            wheel,
-        } => {
+        StepModelWire::Unicycle(wire) => {
             if !positions.is_empty() {
                 errs.push("/positions", "a unicycle team sends poses [x, y, theta]");
             }
@@ -192,28 +178,7 @@ pub fn prepare(
                 return (Vec::new(), Mapping::Identity);
             };
             let poses: Vec<[f64; 3]> = rows(errs, "/poses", poses, "[x, y, theta]");
-            let l = projection_distance.unwrap_or(uni::DEFAULT_PROJECTION_DISTANCE);
-            positive(errs, "/model/projection_distance", l);
-            for (at, v) in [("/model/v_max", v_max), ("/model/omega_max", omega_max)] {
-                if let Some(x) = v {
-                    positive(errs, at, *x);
-                }
-            }
-            if let Some(w) = wheel {
-                positive(errs, "/model/wheel/radius", w.radius);
-                positive(errs, "/model/wheel/base_length", w.base_length);
-                positive(errs, "/model/wheel/max_speed", w.max_speed);
-            }
-            let m = Unicycle {
-                projection_distance: l,
-                v_max: *v_max,
-                omega_max: *omega_max,
-                wheels: wheel.map(|w| Wheels {
-                    radius: w.radius,
-                    base_length: w.base_length,
-                    max_speed: w.max_speed,
-                }),
-            };
+            let m = wire.model(errs);
             let points = poses.iter().map(|&p| {
                 let q = m.point(p);
                 [q[0], q[1]]
@@ -242,24 +207,7 @@ pub fn prepare(
             };
             let gain = velocity_gain.unwrap_or(DEFAULT_VELOCITY_GAIN);
             positive(errs, "/model/velocity_gain", gain);
-            let bounds = match a_max {
-                PerAgent::One(a) => {
-                    positive(errs, "/model/a_max", *a);
-                    vec![*a; n]
-                }
-                PerAgent::Each(v) => {
-                    if v.len() != n {
-                        errs.push(
-                            "/model/a_max",
-                            format!("has {} entries, expected one per agent ({n})", v.len()),
-                        );
-                    }
-                    for (i, &a) in v.iter().enumerate() {
-                        positive(errs, &format!("/model/a_max/{i}"), a);
-                    }
-                    v.clone()
-                }
-            };
+            let bounds = a_max.resolve(errs, "/model/a_max", n);
             (
                 positions.to_vec(),
                 Mapping::Tracking {

@@ -29,8 +29,8 @@
 use super::barrier_qp::{self as qp, Ball, Constraint, Program};
 use super::decentralized;
 use super::safe_velocity::{Barrier, Limit, Row};
-use super::team::{limit_norm, Team, P3};
-use super::{RunInfo, Settings, SolveStatus};
+use super::team::{dot, limit_norm, sub, Team, TeamOutcome, P3};
+use super::Settings;
 use crate::deadline::Deadline;
 
 /// The velocity barrier's gain gamma_v (1/s).
@@ -70,37 +70,10 @@ pub struct DoubleIntegrators {
     pub form: SecondOrder,
 }
 
-/// What the filter returns.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DoubleOutcome {
-    /// Accelerations within every bound exactly, or none.
-    pub controls: Option<Vec<P3>>,
-    /// How the solve ended.
-    pub info: RunInfo,
-    /// ||a - a^||^2.
-    pub objective: Option<f64>,
-    /// Active rows.
-    pub active: Vec<Row>,
-    /// Relaxed rows with their slacks.
-    pub slacks: Vec<(Row, f64)>,
-    /// Pair rows kept.
-    pub pairs_considered: usize,
-    /// Each agent's status (decentralized).
-    pub statuses: Option<Vec<SolveStatus>>,
-}
-
-fn sub(a: P3, b: P3) -> P3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: P3, b: P3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 /// The braking row's right side for a gap `g` closing at `s` with
 /// authority `a`, curvature `kappa`: (b, h), or None when g <= 0.
 fn braking(
-    gamma_alpha: impl Fn(f64) -> f64,
+    gamma_alpha: &dyn Fn(f64) -> f64,
     a: f64,
     g: f64,
     s: f64,
@@ -124,6 +97,42 @@ fn braking(
 }
 
 impl DoubleIntegrators {
+    /// The row keeping `dp` (velocity `dv`) at least `keep` long: its
+    /// coefficient on the acceleration difference and its right side, with
+    /// braking authority `authority`; None when the cones (|c . a| <=
+    /// `bound`) already imply it.
+    fn separation(
+        &self,
+        ga: &dyn Fn(f64) -> f64,
+        dp: P3,
+        dv: P3,
+        keep: f64,
+        authority: f64,
+        bound: f64,
+    ) -> Option<(P3, f64)> {
+        let dist = dot(dp, dp).sqrt();
+        match self.form {
+            SecondOrder::Braking => {
+                let nrm = if dist > 0.0 {
+                    dp.map(|x| x / dist)
+                } else {
+                    [1.0, 0.0, 0.0]
+                };
+                let s = dot(nrm, dv);
+                let kappa = (dot(dv, dv) - s * s) / dist.max(1e-300);
+                let b =
+                    braking(ga, authority, dist - keep, s, kappa).map_or(-authority, |(b, _)| b);
+                (b < bound).then_some((nrm, b))
+            }
+            SecondOrder::Ecbf { p1, p2 } => {
+                let (k1, k0) = (p1 + p2, p1 * p2);
+                let h = dot(dp, dp) - keep * keep;
+                let b = 2.0 * dot(dv, dv) + 2.0 * k1 * dot(dp, dv) + k0 * h;
+                (b < 2.0 * dist * bound).then_some((dp.map(|x| 2.0 * x), b))
+            }
+        }
+    }
+
     /// Pairs whose row the cones may not imply: farther than the radius here
     /// (in scaled coordinates), b >= the left side's largest value.
     fn candidates(&self, scaled: &dyn Fn(P3) -> P3) -> Vec<(usize, usize)> {
@@ -192,98 +201,35 @@ impl DoubleIntegrators {
         let scaled = |x: P3| [x[0] * root_s[0], x[1] * root_s[1], x[2] * root_s[2]];
         let mut pairs = 0;
         for (i, j) in self.candidates(&scaled) {
-            {
-                let dp = scaled(sub(t.positions[i], t.positions[j]));
-                let dv = scaled(sub(self.velocities[i], self.velocities[j]));
-                let big_a = self.a_max[i] + self.a_max[j];
-                let dist = dot(dp, dp).sqrt();
-                let dij = t.radii[i] + t.radii[j];
-                // Row on a in scaled coordinates: coefficient c_k sqrt(S_k).
-                let (c, b): (P3, f64) = match self.form {
-                    SecondOrder::Braking => {
-                        let nrm = if dist > 0.0 {
-                            dp.map(|x| x / dist)
-                        } else {
-                            [1.0, 0.0, 0.0]
-                        };
-                        let s = dot(nrm, dv);
-                        let authority = big_a / cz;
-                        let b = match braking(
-                            ga,
-                            authority,
-                            dist - dij,
-                            s,
-                            (dot(dv, dv) - s * s) / dist.max(1e-300),
-                        ) {
-                            Some((b, _)) => b,
-                            None => -authority,
-                        };
-                        // |n . (a_i - a_j)| <= A whatever the scaling.
-                        if b >= big_a {
-                            continue;
-                        }
-                        (nrm, b)
-                    }
-                    SecondOrder::Ecbf { p1, p2 } => {
-                        let (k1, k0) = (p1 + p2, p1 * p2);
-                        let h = dot(dp, dp) - dij * dij;
-                        let b = 2.0 * dot(dv, dv) + 2.0 * k1 * dot(dp, dv) + k0 * h;
-                        if b >= 2.0 * dist * big_a {
-                            continue;
-                        }
-                        (dp.map(|x| 2.0 * x), b)
-                    }
-                };
-                pairs += 1;
-                p.barriers.push(Constraint {
-                    label: Row::Pair(i, j),
-                    a: (0..d)
-                        .flat_map(|k| {
-                            let ck = c[k] * root_s[k];
-                            [(col(i, k), -ck), (col(j, k), ck)]
-                        })
-                        .collect(),
-                    b,
-                });
-            }
+            let dp = scaled(sub(t.positions[i], t.positions[j]));
+            let dv = scaled(sub(self.velocities[i], self.velocities[j]));
+            let big_a = self.a_max[i] + self.a_max[j];
+            let dij = t.radii[i] + t.radii[j];
+            // In scaled coordinates the authority is A / c_z; |n . (a_i - a_j)| <= A
+            // whatever the scaling. The row on a: coefficient c_k sqrt(S_k).
+            let Some((c, b)) = self.separation(&ga, dp, dv, dij, big_a / cz, big_a) else {
+                continue;
+            };
+            pairs += 1;
+            p.barriers.push(Constraint {
+                label: Row::Pair(i, j),
+                a: (0..d)
+                    .flat_map(|k| {
+                        let ck = c[k] * root_s[k];
+                        [(col(i, k), -ck), (col(j, k), ck)]
+                    })
+                    .collect(),
+                b,
+            });
         }
         for (o_idx, o) in t.obstacles.iter().enumerate() {
             for i in 0..n {
                 let dp = sub(t.positions[i], o.center);
                 let dv = sub(self.velocities[i], o.velocity);
-                let dist = dot(dp, dp).sqrt();
                 let margin = o.radius + t.radii[i];
                 let big_a = self.a_max[i];
-                let (c, b): (P3, f64) = match self.form {
-                    SecondOrder::Braking => {
-                        let nrm = if dist > 0.0 {
-                            dp.map(|x| x / dist)
-                        } else {
-                            [1.0, 0.0, 0.0]
-                        };
-                        let s = dot(nrm, dv);
-                        let b = braking(
-                            ga,
-                            big_a,
-                            dist - margin,
-                            s,
-                            (dot(dv, dv) - s * s) / dist.max(1e-300),
-                        )
-                        .map_or(-big_a, |(b, _)| b);
-                        if b >= big_a {
-                            continue;
-                        }
-                        (nrm, b)
-                    }
-                    SecondOrder::Ecbf { p1, p2 } => {
-                        let (k1, k0) = (p1 + p2, p1 * p2);
-                        let h = dot(dp, dp) - margin * margin;
-                        let b = 2.0 * dot(dv, dv) + 2.0 * k1 * dot(dp, dv) + k0 * h;
-                        if b >= 2.0 * dist * big_a {
-                            continue;
-                        }
-                        (dp.map(|x| 2.0 * x), b)
-                    }
+                let Some((c, b)) = self.separation(&ga, dp, dv, margin, big_a, big_a) else {
+                    continue;
                 };
                 p.barriers.push(Constraint {
                     label: Row::Obstacle {
@@ -308,7 +254,7 @@ impl DoubleIntegrators {
                     ] {
                         let b = match self.form {
                             SecondOrder::Braking => {
-                                braking(fga, aw, g, s, 0.0).map_or(-aw, |(b, _)| b)
+                                braking(&fga, aw, g, s, 0.0).map_or(-aw, |(b, _)| b)
                             }
                             SecondOrder::Ecbf { p1, p2 } => p1 * p2 * g + (p1 + p2) * s,
                         };
@@ -353,7 +299,7 @@ impl DoubleIntegrators {
     }
 
     /// Solves the filter.
-    pub fn solve(&self, settings: &Settings, deadline: &Deadline) -> DoubleOutcome {
+    pub fn solve(&self, settings: &Settings, deadline: &Deadline) -> TeamOutcome {
         let d = self.team.dim;
         let (program, pairs_considered) = self.rows();
         // A braking pair row splits by braking authority, an ECBF one in halves.
@@ -385,7 +331,7 @@ impl DoubleIntegrators {
                 }
             }
         }
-        DoubleOutcome {
+        TeamOutcome {
             objective: controls.as_ref().map(|c| {
                 c.iter()
                     .zip(&self.team.nominal)
@@ -397,6 +343,7 @@ impl DoubleIntegrators {
             active,
             slacks: ans.slacks,
             pairs_considered,
+            lambda2: None,
             statuses,
         }
     }

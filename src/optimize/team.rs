@@ -111,11 +111,13 @@ pub struct TeamOutcome {
     pub statuses: Option<Vec<SolveStatus>>,
 }
 
-fn sub(a: P3, b: P3) -> P3 {
+/// a - b.
+pub(crate) fn sub(a: P3, b: P3) -> P3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-fn dot(a: P3, b: P3) -> f64 {
+/// a . b.
+pub(crate) fn dot(a: P3, b: P3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
