@@ -1614,7 +1614,7 @@ components:
     PlaybackScene:
       type: object
       description: The fixed world a comparison ran in, for drawing it.
-      required: [range, safety_distance, obstacles, goal, edges, directed]
+      required: [range, safety_distance, obstacles, goal, goals, edges, directed]
       properties:
         range:
           type: number
@@ -1625,7 +1625,8 @@ components:
             exp((R^2 - d^2)^2 ln 2 / R^4) - 1 (1 at d = 0, 0 at R), the weight lambda_2 uses.
         safety_distance: {type: number, minimum: 0}
         obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}}
-        goal: {oneOf: [{$ref: '#/components/schemas/Vec2Out'}, {type: 'null'}]}
+        goal: {oneOf: [{$ref: '#/components/schemas/Vec2Out'}, {type: 'null'}], description: 'The goal (with per-agent goals, their centroid).'}
+        goals: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}, description: 'One goal per agent, when the scenario gives them.'}
         edges: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Edge'}, description: The task graph's fixed edges, when the scenario gives them.}
         directed: {type: boolean}
       additionalProperties: false

@@ -12,6 +12,7 @@ function worldBox(trajectories, scene) {
     pts.push([o.center[0] - o.radius, o.center[1] - o.radius], [o.center[0] + o.radius, o.center[1] + o.radius]);
   }
   if (scene.goal) pts.push(scene.goal);
+  for (const g of scene.goals || []) pts.push(g);
   return bounds(pts, Math.max(0.2, scene.safety_distance));
 }
 
@@ -39,11 +40,13 @@ function panel(name, k, traj, scene, f) {
       fill: "#c9ced4", stroke: "#57606a", "stroke-width": 1.5, class: "obstacle",
     }));
   }
-  if (scene.goal) {
-    const [gx, gy] = [f.x(scene.goal[0]), f.y(scene.goal[1])];
+  // Per-agent goals: a cross per robot, labelled with its index; else the team's goal.
+  const goals = scene.goals ? scene.goals.map((g, i) => [g, `goal ${i}`]) : scene.goal ? [[scene.goal, "goal"]] : [];
+  for (const [g, label] of goals) {
+    const [gx, gy] = [f.x(g[0]), f.y(g[1])];
     svg.append(s("g", { class: "goal" },
       s("path", { d: `M${gx - 7},${gy - 7}L${gx + 7},${gy + 7}M${gx - 7},${gy + 7}L${gx + 7},${gy - 7}`, stroke: "#1a7f37", "stroke-width": 3 }),
-      s("text", { x: gx + 9, y: gy - 6, text: "goal" })));
+      s("text", { x: gx + 9, y: gy - 6, text: label })));
   }
   const n = traj.positions[0]?.length || 0;
   const tracks = s("g", { class: "tracks" });

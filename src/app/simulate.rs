@@ -300,8 +300,10 @@ pub struct SceneWire {
     pub safety_distance: f64,
     /// Obstacles.
     pub obstacles: Vec<crate::optimize::safe_velocity::Obstacle>,
-    /// The goal point.
+    /// The goal point (with per-agent goals, their centroid).
     pub goal: Option<P2>,
+    /// One goal per agent, when the scenario gives them.
+    pub goals: Option<Vec<P2>>,
     /// The fixed edges of the task graph, when the scenario gives them.
     pub edges: Option<Vec<[usize; 2]>>,
     /// Whether those edges are directed.
@@ -319,6 +321,7 @@ impl SceneWire {
             safety_distance: sc.safety_distance,
             obstacles: sc.scene.obstacles.clone(),
             goal: sc.scene.goal,
+            goals: sc.scene.goals.clone(),
             edges: fixed.map(|g| g.edges().to_vec()),
             directed: fixed.is_some_and(|g| g.is_directed()),
         }

@@ -296,3 +296,16 @@ def test_a_drawn_graph_survives_its_url(page):
     doc = json.loads(page.locator("#graph-json").input_value())
     assert doc["directed"] is True and doc["edges"] == FIG1["edges"] and doc["n"] == 5
     assert page.locator("#graph-directed").is_checked()
+
+
+def test_per_agent_goals_are_drawn_one_per_robot(page, api):
+    scenario = api.get("/v1/scenarios/stress_split")
+    n = 6
+    scenario["goal"] = [[0.5 * i, 1.0] for i in range(n)]
+    scenario["horizon"] = 2.0
+    q = urllib.parse.urlencode({"scenario_json": json.dumps(scenario), "laws": "goal"})
+    open_compare(page, q)
+    assert page.locator("#compare-error").is_hidden(), page.locator("#compare-error").inner_text()
+    goals = page.locator("#playback svg.playback g.goal")
+    assert goals.count() == n
+    assert goals.nth(3).text_content() == "goal 3"
