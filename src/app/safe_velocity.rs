@@ -338,24 +338,17 @@ impl Kind {
     }
 }
 
-/// Checks rows of one width; returns them padded to 3.
-fn rows_of(errs: &mut Invalids, at: &str, rows: &[Vec<f64>], width: usize, why: &str) -> Vec<P3> {
+/// Checks rows of one width (pointers `{at}/{i}`); returns them padded to 3.
+pub(crate) fn rows_of(
+    errs: &mut Invalids,
+    at: &str,
+    rows: &[Vec<f64>],
+    width: usize,
+    why: &str,
+) -> Vec<P3> {
     rows.iter()
         .enumerate()
-        .map(|(i, r)| {
-            if r.len() != width {
-                errs.push(
-                    format!("{at}/{i}"),
-                    format!("has {} entries, expected {width} ({why})", r.len()),
-                );
-            }
-            let mut p = [0.0; 3];
-            for (k, &x) in r.iter().take(3).enumerate() {
-                check_finite(errs, || format!("{at}/{i}/{k}"), x, MAX_COORD);
-                p[k] = x;
-            }
-            p
-        })
+        .map(|(i, r)| vector(errs, &format!("{at}/{i}"), r, width, why))
         .collect()
 }
 
@@ -717,6 +710,13 @@ struct Report {
 }
 
 impl Report {
+    /// A report whose controls are the outcome's own (velocities or accelerations).
+    fn of_inputs(kind: Kind, dim: usize, mut o: TeamOutcome) -> Self {
+        let c = o.controls.take().map(|c| rows(c, dim));
+        let objective = o.objective;
+        Self::of_team(kind, dim, c, objective, o)
+    }
+
     fn of_team(
         kind: Kind,
         dim: usize,
@@ -790,10 +790,7 @@ pub fn safe_velocity_response(
     let report = match filter {
         Filter::Single(team) => {
             let d = team.dim;
-            let mut o = team.solve(&settings, deadline);
-            let c = o.controls.take().map(|c| rows(c, d));
-            let objective = o.objective;
-            Report::of_team(Kind::Single, d, c, objective, o)
+            Report::of_inputs(Kind::Single, d, team.solve(&settings, deadline))
         }
         Filter::Unicycle(model, team, poses, nominal) => {
             let o = model.solve(&team, &poses, &nominal, &settings, deadline);
@@ -803,11 +800,7 @@ pub fn safe_velocity_response(
             Report::of_team(Kind::Unicycle, 2, c, o.objective, o.points)
         }
         Filter::Double(m) => {
-            let d = m.team.dim;
-            let mut o = m.solve(&settings, deadline);
-            let c = o.controls.take().map(|c| rows(c, d));
-            let objective = o.objective;
-            Report::of_team(Kind::Double, d, c, objective, o)
+            Report::of_inputs(Kind::Double, m.team.dim, m.solve(&settings, deadline))
         }
     };
     Ok(report.wire())

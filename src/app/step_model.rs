@@ -15,10 +15,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::optimize::positive;
-use super::safe_velocity::{PerAgent, UnicycleWire};
+use super::safe_velocity::{rows_of, PerAgent, UnicycleWire};
 use crate::optimize::team::limit_norm;
 use crate::optimize::unicycle::Unicycle;
-use crate::validate::{check_finite, Invalids, MAX_COORD};
+use crate::validate::Invalids;
 
 /// The tracking layer's default gain k_v (1/s), a connctl choice.
 pub const DEFAULT_VELOCITY_GAIN: f64 = 2.0;
@@ -125,31 +125,6 @@ impl Mapping {
     }
 }
 
-fn rows<const K: usize>(
-    errs: &mut Invalids,
-    at: &str,
-    rows: &[Vec<f64>],
-    what: &str,
-) -> Vec<[f64; K]> {
-    rows.iter()
-        .enumerate()
-        .map(|(i, r)| {
-            if r.len() != K {
-                errs.push(
-                    format!("{at}/{i}"),
-                    format!("has {} entries, expected {K} ({what})", r.len()),
-                );
-            }
-            let mut p = [0.0; K];
-            for (k, &x) in r.iter().take(K).enumerate() {
-                check_finite(errs, || format!("{at}/{i}/{k}"), x, MAX_COORD);
-                p[k] = x;
-            }
-            p
-        })
-        .collect()
-}
-
 /// Checks the model's state and returns the points the law runs at (the
 /// projection points for unicycles) with the mapping out.
 pub fn prepare(
@@ -177,7 +152,7 @@ pub fn prepare(
                 errs.push("/poses", "is required by the unicycle model");
                 return (Vec::new(), Mapping::Identity);
             };
-            let poses: Vec<[f64; 3]> = rows(errs, "/poses", poses, "[x, y, theta]");
+            let poses = rows_of(errs, "/poses", poses, 3, "[x, y, theta]");
             let m = wire.model(errs);
             let points = poses.iter().map(|&p| {
                 let q = m.point(p);
@@ -198,7 +173,8 @@ pub fn prepare(
                             format!("has {} rows, expected one per agent ({n})", v.len()),
                         );
                     }
-                    rows(errs, "/velocities", v, "a planar velocity")
+                    let v = rows_of(errs, "/velocities", v, 2, "a planar velocity");
+                    v.into_iter().map(|p| [p[0], p[1]]).collect()
                 }
                 None => {
                     errs.push("/velocities", "is required by the double_integrator model");

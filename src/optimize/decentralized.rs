@@ -46,7 +46,7 @@ pub fn solve_as<L: Copy + Send + Sync>(
     match mode {
         Mode::Centralized => (qp::solve(p, settings, deadline), None),
         Mode::Decentralized => {
-            let (a, s) = solve(p, weights.len(), width, weights, settings, deadline);
+            let (a, s) = solve(p, width, weights, settings, deadline);
             (a, Some(s))
         }
     }
@@ -88,11 +88,7 @@ impl Index {
 }
 
 /// Agent `i`'s program: its `width` columns, its rows and its share of each.
-pub fn part<L: Copy>(p: &Program<L>, i: usize, width: usize, weights: &[f64]) -> Program<L> {
-    part_indexed(p, &Index::of(p, weights.len(), width), i, width, weights)
-}
-
-fn part_indexed<L: Copy>(
+fn part<L: Copy>(
     p: &Program<L>,
     index: &Index,
     i: usize,
@@ -187,16 +183,16 @@ fn rank(s: SolveStatus) -> u8 {
 
 /// The team's answer from one QP per agent, solved in parallel; `statuses`
 /// holds each agent's status and `info.status` the worst. Controls are
-/// returned only when every agent has one.
+/// returned only when every agent has one. `weights` has one entry per agent.
 pub fn solve<L: Copy + Send + Sync>(
     p: &Program<L>,
-    agents: usize,
     width: usize,
     weights: &[f64],
     settings: &Settings,
     deadline: &Deadline,
 ) -> (Answer<L>, Vec<SolveStatus>) {
     let start = Instant::now();
+    let agents = weights.len();
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(agents.max(1));
@@ -209,7 +205,7 @@ pub fn solve<L: Copy + Send + Sync>(
             scope.spawn(move || {
                 for (k, out) in slot.iter_mut().enumerate() {
                     let i = c * chunk + k;
-                    let mine = part_indexed(p, index, i, width, weights);
+                    let mine = part(p, index, i, width, weights);
                     *out = Some(solve_part(&mine, settings, deadline));
                 }
             });

@@ -215,7 +215,8 @@ pub enum Row {
 /// The actuator limits of the robot models (`dynamics.md` §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Limit {
-    /// |v| <= v_max (unicycle), or the velocity barrier (double integrator).
+    /// |v| <= v_max (unicycle; a double integrator's v_max is a relaxable
+    /// `Row::Speed` barrier).
     LinearSpeed,
     /// |omega| <= omega_max.
     AngularSpeed,
