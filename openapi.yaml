@@ -952,8 +952,8 @@ components:
         centroid to the goals' centroid, and a scenario's `time_to_goal` is
         when every agent is within `goal_tolerance` of its own goal.
       oneOf:
-        - {$ref: '#/components/schemas/Vec2'}
-        - {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}}
+        - {$ref: '#/components/schemas/Vec'}
+        - {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec'}}
     Vec:
       type: array
       description: A point or vector of the team's dimension d (2 or 3), set by the first state row.
@@ -1032,12 +1032,27 @@ components:
       additionalProperties: false
     TrackedDoubleIntegratorModel:
       type: object
-      description: 'A double integrator driven by a velocity law through a = k_v (u - v).'
+      description: |
+        A double integrator driven by a velocity law through a = k_v (u - v),
+        scaled into ||a_i|| <= a_max,i. With a request-level `filter`, the
+        second-order filter of /v1/control/safe-velocity runs on a: `barrier`
+        (`braking` or `ecbf` with `poles`), `gamma` (braking gain, default 5,
+        alpha linear) and `v_max` are its rows' parameters; the filter's
+        `safety_distance`, `workspace`, `wall_gain_factor` and `settings`
+        apply, its first-order `gamma` and `barrier` do not.
       required: [kind, a_max]
       properties:
         kind: {const: double_integrator}
         a_max: {$ref: '#/components/schemas/AccelerationBound'}
         velocity_gain: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 2}
+        v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
+        barrier: {type: [string, 'null'], enum: [braking, ecbf, null], default: braking}
+        poles:
+          type: [array, 'null']
+          items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
+          minItems: 2
+          maxItems: 2
+        gamma: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 5}
       additionalProperties: false
     SafeVelocityRequest:
       type: object
@@ -1336,10 +1351,20 @@ components:
       additionalProperties: false
     StepObstacle:
       type: object
+      description: A disc (a ball in 3-D), optionally moving at a constant velocity; `center` and `velocity` have the team's dimension.
       required: [center, radius]
       properties:
-        center: {$ref: '#/components/schemas/Vec2'}
+        center: {$ref: '#/components/schemas/Vec'}
         radius: {type: number, minimum: 0, maximum: 1.0e+9, description: 0 for a point obstacle.}
+        velocity: {oneOf: [{$ref: '#/components/schemas/Vec'}, {type: 'null'}], description: 'm/s; absent is static. Scenarios move the obstacle along it.'}
+      additionalProperties: false
+    ObstacleOut:
+      type: object
+      required: [center, radius, velocity]
+      properties:
+        center: {$ref: '#/components/schemas/VecOut'}
+        radius: {type: number, minimum: 0}
+        velocity: {$ref: '#/components/schemas/VecOut'}
       additionalProperties: false
     LawState:
       type: object
@@ -1363,17 +1388,27 @@ components:
       type: object
       required: [law]
       description: |
-        Every law computes planar velocities; `model` maps them to the
-        robots' inputs (`dynamics.md` §1). `unicycle`: send `poses`
+        The team's dimension d (2 or 3) is the width of `positions`; `goal`,
+        `formation`, obstacles and the filter's workspace have it too (else
+        422). Every law holds in R^3 (each is built from differences of
+        positions: consensus, pursuit, formations, goals, repulsion, the
+        tangent cone, the connectivity potentials, tension, hybrid links,
+        the lambda_2 barrier, ascent and Kim & Mesbahi's SDP with d
+        variables per agent); cyclic pursuit in space is pursuit of the next
+        agent, not a planar rotation.
+        Every law computes velocities for points; `model` maps them to the
+        robots' inputs (`dynamics.md` §1). `unicycle` (planar): send `poses`
         [x, y, theta]; the law runs at the projection points
         p = (x, y) + l e(theta) and its velocities leave as v = e . u,
         omega = e_perp . u / l, scaled into the actuator limits.
         `double_integrator`: send `positions` and `velocities`; the law runs at
         the positions and a = k_v (u - v) (`velocity_gain` k_v, default 2 1/s)
         leaves, scaled into ||a_i|| <= a_max,i. The response's `velocities`
-        are the law's output before the mapping. Neither mapping certifies
-        safety for the model: pass the inputs through
-        `/v1/control/safe-velocity` with the same `model` for that.
+        are the law's output before the mapping. A mapping alone certifies
+        nothing: with `filter`, a single-integrator team's velocities pass the
+        safe-velocity QP, and a unicycle or double-integrator team's inputs
+        pass the model's own filter (the rows of /v1/control/safe-velocity
+        with the same `model`, reported in `diagnostics.qp`).
       properties:
         model:
           oneOf:
@@ -1381,16 +1416,16 @@ components:
             - {$ref: '#/components/schemas/UnicycleModel'}
             - {$ref: '#/components/schemas/TrackedDoubleIntegratorModel'}
             - {type: 'null'}
-        positions: {type: [array, 'null'], minItems: 1, items: {$ref: '#/components/schemas/Vec2'}, description: 'n x 2 (m); unicycles send poses instead.'}
+        positions: {type: [array, 'null'], minItems: 1, items: {$ref: '#/components/schemas/Vec'}, description: 'n x d (m); unicycles send poses instead.'}
         poses:
           type: [array, 'null']
           minItems: 1
           description: 'Unicycles: n x [x, y, theta] (m, rad).'
           items: {type: array, items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}, minItems: 3, maxItems: 3}
-        velocities: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Double integrators: n x 2 (m/s).'}
+        velocities: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec'}, description: 'Double integrators: n x d (m/s).'}
         law: {$ref: '#/components/schemas/LawSpec'}
         goal: {oneOf: [{$ref: '#/components/schemas/Goal'}, {type: 'null'}]}
-        formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}, description: 'Target shape, one point per agent.'}
+        formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec'}, description: 'Target shape, one point per agent.'}
         obstacles: {type: [array, 'null'], items: {$ref: '#/components/schemas/StepObstacle'}}
         graph: {oneOf: [{$ref: '#/components/schemas/GraphRule'}, {type: 'null'}]}
         u_max: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], description: Speed limit (m/s) every law's output is scaled into.}
@@ -1411,7 +1446,7 @@ components:
       required: [status, controls, model, mapping, velocities, edges, directed, lambda2, diagnostics, events, state]
       properties:
         status: {type: string, description: '`ok`, or the failed solve''s status.'}
-        controls: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}, description: 'The model''s inputs: velocities, [v, omega] or accelerations.'}
+        controls: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}, description: 'The model''s inputs: velocities (n x d), [v, omega] or accelerations (n x d).'}
         model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
         mapping:
           type: ['object', 'null']
@@ -1421,7 +1456,7 @@ components:
             projection_distance: {type: number}
             velocity_gain: {type: number}
           additionalProperties: false
-        velocities: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}, description: 'The law''s velocities before the mapping (other models than single integrators).'}
+        velocities: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}, description: 'The law''s velocities before the mapping (other models than single integrators).'}
         edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: The graph the law used.}
         directed: {type: boolean}
         lambda2: {type: ['number', 'null'], description: lambda_2 of `edges` with unit weights (null when directed).}
@@ -1464,13 +1499,19 @@ components:
         state: {$ref: '#/components/schemas/LawState'}
       additionalProperties: false
     Initial:
-      description: Initial positions, explicit or generated.
+      description: Initial positions, explicit or generated; their width (2 or 3) is the team's dimension. Generated unicycle starts face +x; double integrators start at rest unless `velocities` are given.
       oneOf:
         - type: object
-          required: [kind, positions]
+          required: [kind]
+          description: '`positions` (n x d), or `poses` [x, y, theta] for unicycles; double integrators may add `velocities`.'
           properties:
             kind: {const: explicit}
-            positions: {type: array, minItems: 1, items: {$ref: '#/components/schemas/Vec2'}}
+            positions: {type: [array, 'null'], minItems: 1, items: {$ref: '#/components/schemas/Vec'}}
+            poses:
+              type: [array, 'null']
+              minItems: 1
+              items: {type: array, items: {type: number, minimum: -1.0e+9, maximum: 1.0e+9}, minItems: 3, maxItems: 3}
+            velocities: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec'}}
           additionalProperties: false
         - type: object
           description: n points uniform in the box, seeded (ChaCha8), at least min_separation apart.
@@ -1478,17 +1519,17 @@ components:
           properties:
             kind: {const: random}
             n: {type: integer, minimum: 1}
-            min: {$ref: '#/components/schemas/Vec2'}
-            max: {$ref: '#/components/schemas/Vec2'}
+            min: {$ref: '#/components/schemas/Vec'}
+            max: {$ref: '#/components/schemas/Vec'}
             seed: {type: [integer, 'null'], minimum: 0, default: 0}
             min_separation: {type: [number, 'null'], minimum: 0, maximum: 1.0e+9, default: 0}
           additionalProperties: false
         - type: object
-          description: Four agents on the corners of a square, counter-clockwise from the lower left.
+          description: Four agents on the corners of a square, counter-clockwise from the lower left, level with its centre.
           required: [kind, side]
           properties:
             kind: {const: square}
-            center: {anyOf: [{$ref: '#/components/schemas/Vec2'}, {type: 'null'}], default: [0, 0]}
+            center: {anyOf: [{$ref: '#/components/schemas/Vec'}, {type: 'null'}], default: [0, 0]}
             side: {$ref: '#/components/schemas/PositiveNumber'}
           additionalProperties: false
         - type: object
@@ -1497,8 +1538,8 @@ components:
           properties:
             kind: {const: line}
             n: {type: integer, minimum: 1}
-            start: {$ref: '#/components/schemas/Vec2'}
-            end: {$ref: '#/components/schemas/Vec2'}
+            start: {$ref: '#/components/schemas/Vec'}
+            end: {$ref: '#/components/schemas/Vec'}
           additionalProperties: false
     Scenario:
       type: object
@@ -1508,8 +1549,15 @@ components:
         name: {type: [string, 'null']}
         description: {type: [string, 'null']}
         initial: {$ref: '#/components/schemas/Initial'}
+        model:
+          description: 'The robot model (default single integrator). Unicycles and double integrators move exactly under inputs held over each period; with `filter`, the model''s own filter runs on its inputs.'
+          oneOf:
+            - {$ref: '#/components/schemas/SingleIntegratorModel'}
+            - {$ref: '#/components/schemas/UnicycleModel'}
+            - {$ref: '#/components/schemas/TrackedDoubleIntegratorModel'}
+            - {type: 'null'}
         goal: {oneOf: [{$ref: '#/components/schemas/Goal'}, {type: 'null'}]}
-        formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec2'}}
+        formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec'}}
         obstacles: {type: [array, 'null'], items: {$ref: '#/components/schemas/StepObstacle'}}
         graph: {oneOf: [{$ref: '#/components/schemas/GraphRule'}, {type: 'null'}]}
         u_max: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
@@ -1567,11 +1615,11 @@ components:
       additionalProperties: false
     Workspace:
       type: object
-      description: Axis-aligned rectangle (m) the agents' discs stay in; wider than the safety distance on both axes.
+      description: Axis-aligned box (m) the agents' discs (balls) stay in, one entry per axis of the team; wider than the safety distance on every axis.
       required: [min, max]
       properties:
-        min: {$ref: '#/components/schemas/Vec2'}
-        max: {$ref: '#/components/schemas/Vec2'}
+        min: {$ref: '#/components/schemas/Vec'}
+        max: {$ref: '#/components/schemas/Vec'}
       additionalProperties: false
     RunSummary:
       type: object
@@ -1587,9 +1635,11 @@ components:
       additionalProperties: false
     SimulateResponse:
       type: object
-      required: [name, law, ending, truncated, failure, detail, periods, metrics, trajectory, plot]
+      required: [name, model, dim, law, ending, truncated, failure, detail, periods, metrics, trajectory, plot, altitude_plot]
       properties:
         name: {type: string}
+        model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
+        dim: {type: integer, enum: [2, 3]}
         law: {type: string}
         ending: {$ref: '#/components/schemas/Ending'}
         truncated: {type: boolean}
@@ -1598,7 +1648,8 @@ components:
         periods: {type: integer, minimum: 0}
         metrics: {$ref: '#/components/schemas/Metrics'}
         trajectory: {$ref: '#/components/schemas/Trajectory'}
-        plot: {type: ['string', 'null'], description: SVG of the trajectories (with `plot`).}
+        plot: {type: ['string', 'null'], description: 'SVG of the trajectories (with `plot`; a top view in 3-D).'}
+        altitude_plot: {type: ['string', 'null'], description: 'SVG of every agent''s altitude over time (3-D teams, with `plot`).'}
       additionalProperties: false
     Trajectory:
       type: object
@@ -1606,15 +1657,15 @@ components:
       required: [t, positions, controls, lambda2, min_distance]
       properties:
         t: {type: array, items: {type: number}}
-        positions: {type: array, items: {type: array, items: {$ref: '#/components/schemas/Vec2Out'}}, description: samples x n x 2.}
-        controls: {type: array, items: {type: array, items: {$ref: '#/components/schemas/Vec2Out'}}, description: 'samples x n x 2 (the last sample: empty).'}
+        positions: {type: array, items: {type: array, items: {$ref: '#/components/schemas/VecOut'}}, description: 'samples x n x d (unicycles: their centres).'}
+        controls: {type: array, items: {type: array, items: {$ref: '#/components/schemas/VecOut'}}, description: 'samples x n of the inputs applied: velocities, or the model''s own ([v, omega], accelerations); the last sample: empty.'}
         lambda2: {type: array, items: {type: ['number', 'null']}}
         min_distance: {type: array, items: {type: number, minimum: 0}}
       additionalProperties: false
     PlaybackScene:
       type: object
       description: The fixed world a comparison ran in, for drawing it.
-      required: [range, safety_distance, obstacles, goal, goals, edges, directed]
+      required: [range, safety_distance, model, dim, obstacles, goal, goals, edges, directed]
       properties:
         range:
           type: number
@@ -1624,9 +1675,11 @@ components:
             communication radius, else 1 m). A pair at distance d < R is a link of weight
             exp((R^2 - d^2)^2 ln 2 / R^4) - 1 (1 at d = 0, 0 at R), the weight lambda_2 uses.
         safety_distance: {type: number, minimum: 0}
-        obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}}
-        goal: {oneOf: [{$ref: '#/components/schemas/Vec2Out'}, {type: 'null'}], description: 'The goal (with per-agent goals, their centroid).'}
-        goals: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Vec2Out'}, description: 'One goal per agent, when the scenario gives them.'}
+        model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
+        dim: {type: integer, enum: [2, 3]}
+        obstacles: {type: array, items: {$ref: '#/components/schemas/ObstacleOut'}, description: Obstacles where they start and their velocities.}
+        goal: {oneOf: [{$ref: '#/components/schemas/VecOut'}, {type: 'null'}], description: 'The goal (with per-agent goals, their centroid).'}
+        goals: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}, description: 'One goal per agent, when the scenario gives them.'}
         edges: {type: ['array', 'null'], items: {$ref: '#/components/schemas/Edge'}, description: The task graph's fixed edges, when the scenario gives them.}
         directed: {type: boolean}
       additionalProperties: false
@@ -1648,11 +1701,12 @@ components:
         table: {type: array, items: {$ref: '#/components/schemas/RunSummary'}}
         plots:
           type: ['object', 'null']
-          required: [trajectories, lambda2, min_distance]
+          required: [trajectories, lambda2, min_distance, altitude]
           properties:
-            trajectories: {type: string}
+            trajectories: {type: string, description: One panel per law (top views in 3-D).}
             lambda2: {type: string}
             min_distance: {type: string}
+            altitude: {type: ['string', 'null'], description: 'Each agent''s altitude over time, one panel per law (3-D teams).'}
           additionalProperties: false
         trajectories:
           type: ['array', 'null']

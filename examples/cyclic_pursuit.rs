@@ -12,6 +12,7 @@ use connctl::plot::{series, trajectories, Panel};
 fn panel<'a>(title: &'a str, o: &'a connctl::scenario::Outcome) -> Panel<'a> {
     Panel {
         title,
+        t: &o.trajectory.t,
         positions: &o.trajectory.positions,
     }
 }

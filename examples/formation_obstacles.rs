@@ -15,6 +15,7 @@ fn main() {
     );
     let panel = Panel {
         title: "formation with obstacle avoidance",
+        t: &out.trajectory.t,
         positions: &out.trajectory.positions,
     };
     support::save(

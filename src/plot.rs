@@ -3,22 +3,27 @@
 //!
 //! - [`trajectories`]: one panel per run side by side, on common axes: each
 //!   agent's path (one 2-px polyline per agent and panel), hollow start and
-//!   filled end markers, obstacles as grey discs, the goal as a cross;
+//!   filled end markers, obstacles as grey discs where they start, the goal
+//!   as a cross; a team in space is drawn from above (x, y);
 //! - [`series`]: several time series on one axis with a legend (lambda_2(t)
-//!   per law, minimum distance over time).
+//!   per law, minimum distance over time);
+//! - [`altitudes`]: for teams in space, one panel per run of each agent's
+//!   altitude z(t), beside the top view of [`trajectories`].
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::control::P2;
-use crate::optimize::safe_velocity::Obstacle;
+use crate::control::Obstacle;
+use crate::control::P3;
 
 /// One panel: a title and the sampled positions (steps x n).
 pub struct Panel<'a> {
     /// The figure's title.
     pub title: &'a str,
+    /// Sample times (s).
+    pub t: &'a [f64],
     /// Positions over time: samples x agents.
-    pub positions: &'a [Vec<P2>],
+    pub positions: &'a [Vec<P3>],
 }
 
 const PANEL: (u32, u32) = (420, 420);
@@ -29,9 +34,9 @@ fn color(i: usize) -> RGBColor {
 }
 
 /// Common bounds of every panel, obstacle and goal, with a 5 % margin, made square.
-fn bounds(panels: &[Panel], obstacles: &[Obstacle], goal: Option<P2>) -> ([f64; 2], [f64; 2]) {
+fn bounds(panels: &[Panel], obstacles: &[Obstacle], goal: Option<P3>) -> ([f64; 2], [f64; 2]) {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    let mut see = |p: P2, r: f64| {
+    let mut see = |p: P3, r: f64| {
         for k in 0..2 {
             lo[k] = lo[k].min(p[k] - r);
             hi[k] = hi[k].max(p[k] + r);
@@ -60,7 +65,7 @@ fn draw_panel<'a>(
     area: &DrawingArea<SVGBackend<'a>, Shift>,
     panel: &Panel,
     obstacles: &[Obstacle],
-    goal: Option<P2>,
+    goal: Option<P3>,
     (xr, yr): ([f64; 2], [f64; 2]),
 ) -> Result<(), Box<dyn std::error::Error + 'a>> {
     let mut chart = ChartBuilder::on(area)
@@ -114,7 +119,7 @@ fn draw_panel<'a>(
 
 /// Side-by-side trajectory panels (module docs). Hollow circles mark
 /// starts, filled ones the ends.
-pub fn trajectories(panels: &[Panel], obstacles: &[Obstacle], goal: Option<P2>) -> String {
+pub fn trajectories(panels: &[Panel], obstacles: &[Obstacle], goal: Option<P3>) -> String {
     let mut svg = String::new();
     let k = panels.len().max(1) as u32;
     {
@@ -129,6 +134,64 @@ pub fn trajectories(panels: &[Panel], obstacles: &[Obstacle], goal: Option<P2>) 
         let _ = root.present();
     }
     svg
+}
+
+/// Each agent's altitude over time, one panel per run side by side on
+/// common axes (the companion of a 3-D team's top view).
+pub fn altitudes(panels: &[Panel]) -> String {
+    let mut svg = String::new();
+    let k = panels.len().max(1) as u32;
+    {
+        let root = SVGBackend::with_string(&mut svg, (PANEL.0 * k, 300)).into_drawing_area();
+        let _ = root.fill(&WHITE);
+        let zs = panels
+            .iter()
+            .flat_map(|p| p.positions.iter().flatten().map(|q| q[2]));
+        let (lo, hi) = zs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| {
+            (a.min(z), b.max(z))
+        });
+        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
+        let pad = ((hi - lo) * 0.05).max(1e-3);
+        let t1 = panels
+            .iter()
+            .flat_map(|p| p.t.last().copied())
+            .fold(1e-9, f64::max);
+        for (area, panel) in root.split_evenly((1, k as usize)).iter().zip(panels) {
+            let _ = draw_altitude(area, panel, t1, (lo - pad, hi + pad));
+        }
+        let _ = root.present();
+    }
+    svg
+}
+
+fn draw_altitude<'a>(
+    area: &DrawingArea<SVGBackend<'a>, Shift>,
+    panel: &Panel,
+    t1: f64,
+    (z0, z1): (f64, f64),
+) -> Result<(), Box<dyn std::error::Error + 'a>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(panel.title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(40)
+        .build_cartesian_2d(0.0..t1, z0..z1)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc("z (m)")
+        .light_line_style(WHITE)
+        .draw()?;
+    let n = panel.positions.first().map_or(0, Vec::len);
+    for i in 0..n {
+        let line = panel
+            .t
+            .iter()
+            .zip(panel.positions)
+            .map(|(&t, x)| (t, x[i][2]));
+        chart.draw_series(LineSeries::new(line, color(i).stroke_width(2)))?;
+    }
+    Ok(())
 }
 
 /// Named time series (t, value) on one axis, with a legend.

@@ -8,22 +8,24 @@ use connctl::control::laws::{
     Lambda2Barrier, Lambda2Max as KimMesbahi, ObstacleRepulsion as Repulsion, TangentCone,
 };
 use connctl::control::{
-    disk_graph, Controller, Event, GoalMode, GraphRule, Law, LawState, PotentialVariant, Scene, P2,
+    disk_graph, Controller, Event, GoalMode, GraphRule, Law, LawState, PotentialVariant, Scene, P3,
 };
 use connctl::deadline::Deadline;
 use connctl::graph::builders::ProximityWeight;
 use connctl::graph::{Graph, GraphLimits};
-use connctl::optimize::safe_velocity::{Barrier, Obstacle};
+use connctl::optimize::safe_velocity::Barrier;
 use connctl::sim::{simulate, Ending, Integrator, Record, SimOptions};
 use rand::{Rng, SeedableRng};
 
 mod common;
+mod planar;
 use common::geom::{centroid, diameter, dist};
+use planar::obstacle;
 
-fn random_points(n: usize, side: f64, seed: u64) -> Vec<P2> {
+fn random_points(n: usize, side: f64, seed: u64) -> Vec<P3> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     (0..n)
-        .map(|_| [rng.random::<f64>() * side, rng.random::<f64>() * side])
+        .map(|_| [rng.random::<f64>() * side, rng.random::<f64>() * side, 0.0])
         .collect()
 }
 
@@ -31,11 +33,11 @@ fn random_points(n: usize, side: f64, seed: u64) -> Vec<P2> {
 fn run(
     law: Law,
     scene: Scene,
-    x0: &[P2],
+    x0: &[P3],
     dt: f64,
     steps: usize,
     check: impl FnMut(&Record),
-) -> (Vec<Vec<P2>>, Ending) {
+) -> (Vec<Vec<P3>>, Ending) {
     run_with(
         Integrator::Rk4 { substeps: 1 },
         law,
@@ -51,11 +53,11 @@ fn run_with(
     integrator: Integrator,
     law: Law,
     scene: Scene,
-    x0: &[P2],
+    x0: &[P3],
     dt: f64,
     steps: usize,
     mut check: impl FnMut(&Record),
-) -> (Vec<Vec<P2>>, Ending) {
+) -> (Vec<Vec<P3>>, Ending) {
     let ctrl = Controller::new(law, scene, x0.len()).expect("valid law");
     let mut xs = Vec::new();
     let opts = SimOptions {
@@ -78,7 +80,7 @@ fn run_with(
     (xs, out.ending)
 }
 
-fn smooth_lambda2(x: &[P2], range: f64) -> f64 {
+fn smooth_lambda2(x: &[P3], range: f64) -> f64 {
     let g = disk_graph(x, range, ProximityWeight::Smooth);
     connctl::spectral::fiedler(&g, &Deadline::never())
         .unwrap()
@@ -118,7 +120,12 @@ fn cyclic_pursuit_keeps_the_centroid_and_rendezvous_there() {
 
 #[test]
 fn a_square_stays_a_square_under_cyclic_pursuit() {
-    let x0 = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let x0 = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
     let (xs, _) = run(
         Law::CyclicPursuit(CyclicPursuit::default()),
         Scene::default(),
@@ -147,7 +154,12 @@ fn a_square_stays_a_square_under_cyclic_pursuit() {
 
 #[test]
 fn adding_the_edge_1_3_makes_pursuit_converge_faster() {
-    let x0 = vec![[0.0, 0.0], [3.0, 0.5], [2.5, 2.0], [-0.5, 2.5]];
+    let x0 = vec![
+        [0.0, 0.0, 0.0],
+        [3.0, 0.5, 0.0],
+        [2.5, 2.0, 0.0],
+        [-0.5, 2.5, 0.0],
+    ];
     let cycle = digraph(4, &[[0, 1], [1, 2], [2, 3], [3, 0]]);
     let added = digraph(4, &[[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]]);
     let scene = |g: Graph| Scene {
@@ -193,7 +205,13 @@ fn undirected_consensus_keeps_the_average() {
 
 #[test]
 fn displacement_formation_converges_to_the_shape_up_to_translation() {
-    let f: Vec<P2> = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 1.5]];
+    let f: Vec<P3> = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.5, 1.5, 0.0],
+    ];
     let x0 = random_points(5, 5.0, 3);
     let scene = Scene {
         graph: GraphRule::Edges(connctl::graph::builders::cycle(5)),
@@ -211,7 +229,7 @@ fn displacement_formation_converges_to_the_shape_up_to_translation() {
     let last = xs.last().unwrap();
     let offset = [last[0][0] - f[0][0], last[0][1] - f[0][1]];
     for (p, q) in last.iter().zip(&f) {
-        assert!(dist(*p, [q[0] + offset[0], q[1] + offset[1]]) < 1e-4);
+        assert!(dist(*p, [q[0] + offset[0], q[1] + offset[1], 0.0]) < 1e-4);
     }
     // The centroid is invariant (the law is a Laplacian flow of x - f).
     assert!(dist(centroid(last), centroid(&x0)) < 1e-9);
@@ -220,7 +238,12 @@ fn displacement_formation_converges_to_the_shape_up_to_translation() {
 #[test]
 fn distance_formation_on_a_rigid_graph_reaches_the_distances() {
     // A triangulated square: rigid (2n - 3 = 5 edges, Laman).
-    let f: Vec<P2> = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let f: Vec<P3> = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
     let g = Graph::new(
         4,
         vec![[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]],
@@ -229,7 +252,12 @@ fn distance_formation_on_a_rigid_graph_reaches_the_distances() {
         &GraphLimits::default(),
     )
     .unwrap();
-    let x0 = vec![[0.1, -0.2], [1.3, 0.1], [0.8, 1.2], [-0.2, 0.9]];
+    let x0 = vec![
+        [0.1, -0.2, 0.0],
+        [1.3, 0.1, 0.0],
+        [0.8, 1.2, 0.0],
+        [-0.2, 0.9, 0.0],
+    ];
     let scene = Scene {
         graph: GraphRule::Edges(g.clone()),
         formation: Some(f.clone()),
@@ -251,7 +279,12 @@ fn distance_formation_on_a_rigid_graph_reaches_the_distances() {
 
 #[test]
 fn distance_formation_on_a_flexible_graph_warns_and_names_the_edges() {
-    let f: Vec<P2> = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let f: Vec<P3> = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
     let scene = Scene {
         graph: GraphRule::Edges(connctl::graph::builders::cycle(4)),
         formation: Some(f),
@@ -263,7 +296,12 @@ fn distance_formation_on_a_flexible_graph_warns_and_names_the_edges() {
         4,
     )
     .unwrap();
-    let x = vec![[0.0, 0.0], [1.0, 0.1], [1.1, 1.0], [0.0, 0.9]];
+    let x = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.1, 0.0],
+        [1.1, 1.0, 0.0],
+        [0.0, 0.9, 0.0],
+    ];
     let step = ctrl
         .step(&x, LawState::default(), 0.05, &Deadline::never())
         .unwrap();
@@ -277,7 +315,7 @@ fn distance_formation_on_a_flexible_graph_warns_and_names_the_edges() {
 
 #[test]
 fn goal_terms_reach_their_targets() {
-    let g = [3.0, -1.0];
+    let g = [3.0, -1.0, 0.0];
     let x0 = random_points(4, 2.0, 4);
     let scene = Scene {
         goal: Some(g),
@@ -317,16 +355,13 @@ fn goal_terms_reach_their_targets() {
 
 #[test]
 fn obstacle_repulsion_pushes_agents_out_of_its_reach() {
-    let o = Obstacle {
-        center: [0.0, 0.0],
-        radius: 0.3,
-    };
+    let o = obstacle([0.0, 0.0], 0.3);
     let scene = Scene {
         obstacles: vec![o],
         ..Scene::default()
     };
     let law = Law::ObstacleRepulsion(Repulsion::default());
-    let x0 = vec![[0.35, 0.0], [0.0, -0.5], [2.0, 2.0]];
+    let x0 = vec![[0.35, 0.0, 0.0], [0.0, -0.5, 0.0], [2.0, 2.0, 0.0]];
     let (xs, _) = run(law, scene, &x0, 0.01, 200, |_| {});
     let last = xs.last().unwrap();
     for p in &last[..2] {
@@ -337,12 +372,9 @@ fn obstacle_repulsion_pushes_agents_out_of_its_reach() {
 
 #[test]
 fn tangent_cone_avoidance_never_enters_the_obstacle() {
-    let o = Obstacle {
-        center: [2.0, 0.05],
-        radius: 0.5,
-    };
+    let o = obstacle([2.0, 0.05], 0.5);
     let scene = Scene {
-        goal: Some([4.0, 0.0]),
+        goal: Some([4.0, 0.0, 0.0]),
         obstacles: vec![o],
         ..Scene::default()
     };
@@ -350,7 +382,7 @@ fn tangent_cone_avoidance_never_enters_the_obstacle() {
         nominal: Box::new(Law::Goal(Goal::default())),
         band: 0.2,
     });
-    let x0 = vec![[0.0, 0.0], [0.0, 0.2], [0.0, -0.3]];
+    let x0 = vec![[0.0, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, -0.3, 0.0]];
     let mut closest = f64::INFINITY;
     let (xs, _) = run(law, scene, &x0, 0.01, 1000, |r| {
         for p in r.x {
@@ -372,9 +404,15 @@ fn tangent_cone_avoidance_never_enters_the_obstacle() {
 }
 
 /// A nominal law that tears the team apart: a formation far larger than the range.
-fn tearing_scene(range: f64) -> (Vec<P2>, Scene) {
-    let x0 = vec![[0.0, 0.0], [0.6, 0.0], [1.2, 0.0], [1.8, 0.0], [2.4, 0.0]];
-    let f: Vec<P2> = (0..5).map(|i| [3.0 * i as f64, 0.0]).collect();
+fn tearing_scene(range: f64) -> (Vec<P3>, Scene) {
+    let x0 = vec![
+        [0.0, 0.0, 0.0],
+        [0.6, 0.0, 0.0],
+        [1.2, 0.0, 0.0],
+        [1.8, 0.0, 0.0],
+        [2.4, 0.0, 0.0],
+    ];
+    let f: Vec<P3> = (0..5).map(|i| [3.0 * i as f64, 0.0, 0.0]).collect();
     let scene = Scene {
         graph: GraphRule::Radius(range),
         formation: Some(f),
@@ -460,7 +498,7 @@ fn edge_tension_never_loses_an_edge_that_started_within_delta_minus_eps() {
 fn hybrid_links_never_disconnect_and_their_events_are_consistent() {
     let (_, scene) = tearing_scene(1.0);
     // Close enough that the initial links include shortcuts to delete.
-    let x0: Vec<P2> = (0..5).map(|i| [0.3 * i as f64, 0.0]).collect();
+    let x0: Vec<P3> = (0..5).map(|i| [0.3 * i as f64, 0.0, 0.0]).collect();
     let law = Law::HybridLinks(HybridLinks {
         range: Some(1.0),
         nominal: Some(tearing_nominal()),
@@ -594,7 +632,7 @@ fn lambda2_ascent_keeps_the_team_connected_against_the_nominal() {
             .state;
     }
     let sigma = 1.0 / 3.0;
-    let truth = |x: &[P2]| {
+    let truth = |x: &[P3]| {
         let g = ascent::gaussian_graph(x, 1.0, sigma);
         connctl::spectral::fiedler(&g, &Deadline::never())
             .unwrap()
@@ -673,7 +711,7 @@ fn the_same_input_gives_the_same_run_bit_for_bit() {
     });
     let a = run(law.clone(), scene.clone(), &x0, 0.02, 50, |_| {}).0;
     let b = run(law, scene, &x0, 0.02, 50, |_| {}).0;
-    let bits = |v: &Vec<Vec<P2>>| -> Vec<u64> {
+    let bits = |v: &Vec<Vec<P3>>| -> Vec<u64> {
         v.iter().flatten().flatten().map(|x| x.to_bits()).collect()
     };
     assert_eq!(bits(&a), bits(&b));

@@ -10,12 +10,15 @@ use connctl::control::laws::{
     TangentCone,
 };
 use connctl::control::{
-    Controller, Event, Falloff, GoalMode, GraphRule, Law, LawState, PotentialVariant, Scene, P2,
+    Controller, Event, Falloff, GoalMode, GraphRule, Law, LawState, PotentialVariant, Scene,
 };
 use connctl::deadline::Deadline;
 use connctl::graph::{Graph, GraphLimits};
-use connctl::optimize::safe_velocity::{Barrier, Obstacle};
+use connctl::optimize::safe_velocity::Barrier;
 use nalgebra::{DMatrix, SymmetricEigen};
+
+mod planar;
+use planar::{lift, obstacle, p3, planar, P2};
 
 const TOL: f64 = 1e-9;
 
@@ -31,9 +34,9 @@ fn step(
 ) -> (Vec<P2>, Vec<Event>, LawState) {
     let ctrl = Controller::new(law.into(), scene, x.len()).expect("a valid law");
     let s = ctrl
-        .step(x, state, 0.05, &Deadline::never())
+        .step(&lift(x), state, 0.05, &Deadline::never())
         .expect("a step");
-    (s.eval.u.expect("controls"), s.events, s.state)
+    (planar(&s.eval.u.expect("controls")), s.events, s.state)
 }
 
 fn close(a: &[P2], b: &[P2], tol: f64) {
@@ -137,7 +140,7 @@ fn displacement_formation_is_the_error_laplacian() {
         }
     }
     let mut scene = edges_scene(5, &edges, None, false);
-    scene.formation = Some(f);
+    scene.formation = Some(lift(&f));
     close(
         &controls(FormationDisplacement { gain: k }, scene, &x),
         &expect,
@@ -160,7 +163,7 @@ fn distance_formation_is_the_squared_distance_error() {
         }
     }
     let mut scene = edges_scene(5, &edges, None, false);
-    scene.formation = Some(f);
+    scene.formation = Some(lift(&f));
     close(
         &controls(FormationDistance { gain: k }, scene, &x),
         &expect,
@@ -172,7 +175,7 @@ fn distance_formation_is_the_squared_distance_error() {
 fn goal_terms_in_every_mode_and_their_saturation() {
     let (x, g) = (x5(), [2.0, -1.0]);
     let scene = Scene {
-        goal: Some(g),
+        goal: Some(p3(g)),
         ..Scene::default()
     };
     let k = 0.6;
@@ -235,10 +238,7 @@ fn goal_terms_in_every_mode_and_their_saturation() {
 
 #[test]
 fn repulsion_acts_within_its_influence_with_either_falloff() {
-    let o = Obstacle {
-        center: [0.0, 0.0],
-        radius: 0.4,
-    };
+    let o = obstacle([0.0, 0.0], 0.4);
     let scene = Scene {
         obstacles: vec![o],
         ..Scene::default()
@@ -273,13 +273,10 @@ fn repulsion_acts_within_its_influence_with_either_falloff() {
 
 #[test]
 fn tangent_cone_removes_the_inward_part_only_inside_its_band() {
-    let o = Obstacle {
-        center: [0.0, 0.0],
-        radius: 0.5,
-    };
+    let o = obstacle([0.0, 0.0], 0.5);
     let g = [-5.0, 0.3];
     let scene = Scene {
-        goal: Some(g),
+        goal: Some(p3(g)),
         obstacles: vec![o],
         ..Scene::default()
     };
@@ -465,7 +462,7 @@ fn connectivity_potential_is_minus_k_grad_phi_plus_the_nominal() {
     let x: Vec<P2> = vec![[0.0, 0.0], [0.5, 0.2], [0.9, 0.6], [0.3, 0.8]];
     let (r, k, kg, g) = (1.2, 0.07, 0.3, [1.0, 1.0]);
     let scene = Scene {
-        goal: Some(g),
+        goal: Some(p3(g)),
         ..Scene::default()
     };
     let n = x.len();
@@ -510,9 +507,9 @@ fn kim_mesbahi_step_is_dx_over_tau_within_the_trust_region() {
     };
     let ctrl = Controller::new(law.into(), Scene::default(), x.len()).unwrap();
     let s = ctrl
-        .step(&x, LawState::default(), 0.05, &Deadline::never())
+        .step(&lift(&x), LawState::default(), 0.05, &Deadline::never())
         .unwrap();
-    let u = s.eval.u.unwrap();
+    let u = planar(&s.eval.u.unwrap());
     let (info, t) = s.eval.diagnostics.sdp.unwrap();
     assert_eq!(info.status.name(), "solved");
     let dx: Vec<P2> = u.iter().map(|v| [v[0] * tau, v[1] * tau]).collect();
@@ -562,7 +559,7 @@ fn lambda2_barrier_passes_the_nominal_when_inactive_and_is_tight_when_active() {
     // holds while they separate).
     let x: Vec<P2> = vec![[0.0, 0.0], [0.8, 0.0]];
     let scene = |g: P2| Scene {
-        goal: Some(g),
+        goal: Some(p3(g)),
         ..Scene::default()
     };
     // A gentle pull that keeps lambda_2 well above eps: u = u_nom.
@@ -603,7 +600,7 @@ fn lambda2_barrier_passes_the_nominal_when_inactive_and_is_tight_when_active() {
 fn sum_adds_its_terms() {
     let (x, g) = (x5(), [1.0, 2.0]);
     let scene = Scene {
-        goal: Some(g),
+        goal: Some(p3(g)),
         ..Scene::default()
     };
     let a = controls(CyclicPursuit { gain: 0.5 }, scene.clone(), &x);

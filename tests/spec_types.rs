@@ -10,9 +10,10 @@
 
 use std::collections::BTreeSet;
 
+use connctl::app::safe_velocity::ObstacleWire;
 use connctl::control::filter::Filter;
+use connctl::control::filter::Workspace;
 use connctl::control::laws::Law;
-use connctl::optimize::safe_velocity::{Obstacle, Workspace};
 use connctl::optimize::Settings;
 use schemars::{JsonSchema, SchemaGenerator};
 use serde_json::Value;
@@ -194,7 +195,7 @@ fn shared_parameter_schemas_match_their_types() {
         ("Filter", derived::<Filter>()),
         ("SolverSettings", derived::<Settings>()),
         ("Workspace", derived::<Workspace>()),
-        ("StepObstacle", derived::<Obstacle>()),
+        ("StepObstacle", derived::<ObstacleWire>()),
     ] {
         compare(name, spec_schema(&spec, name), &derived, &mut problems);
     }

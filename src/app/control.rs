@@ -5,22 +5,23 @@ use serde::{Deserialize, Serialize};
 
 use super::graph_input::{edges_of, EdgeWire};
 use super::optimize::micros;
-use super::safe_velocity::{outcome_wire, SafeVelocityResponse};
-use super::step_model::{prepare, Mapping, MappingWire, StepModelWire};
+use super::safe_velocity::{
+    obstacles_of, rows_of, team_wire, vector, ObstacleWire, SafeVelocityResponse,
+};
+use super::step_model::{mapping_wire, prepare, MappingWire, StateRows, StepModelWire, Team};
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;
 use crate::control::filter::Filter;
 use crate::control::laws::{CostScene, LawSpec};
+use crate::control::model::Model;
 use crate::control::StepError;
-use crate::control::{ControlError, Controller, Event, GraphRule, Law, LawState, Scene, P2};
+use crate::control::{ControlError, Controller, Event, GraphRule, Law, LawState, Scene, P3};
 use crate::cost::{human_count, Cost};
 use crate::deadline::Deadline;
 use crate::graph::crowding::Crowding;
 use crate::graph::{Graph, GraphLimits};
-use crate::optimize::safe_velocity::Obstacle;
-use crate::validate::{check_finite, Invalids};
-use crate::validate::{points, MAX_COORD};
+use crate::validate::{check_finite, Invalids, MAX_COORD};
 
 /// The graph the task laws use: explicit edges, or a disk graph.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -42,9 +43,9 @@ pub struct GraphRuleWire {
 #[serde(untagged)]
 pub enum GoalWire {
     /// Every agent's (or the centroid's) goal.
-    One([f64; 2]),
+    One(Vec<f64>),
     /// Agent i's goal is the i-th point.
-    Each(Vec<[f64; 2]>),
+    Each(Vec<Vec<f64>>),
 }
 
 /// The scene fields shared by `/v1/control/step` and scenarios.
@@ -53,9 +54,9 @@ pub struct SceneWire {
     /// The goal: one point, or one per agent.
     pub goal: Option<GoalWire>,
     /// The target shape, one point per agent.
-    pub formation: Option<Vec<[f64; 2]>>,
-    /// Obstacles (radius 0: points).
-    pub obstacles: Vec<Obstacle>,
+    pub formation: Option<Vec<Vec<f64>>>,
+    /// Obstacles (radius 0: points), optionally moving.
+    pub obstacles: Vec<ObstacleWire>,
     /// The graph the task laws use (absent: complete).
     pub graph: Option<GraphRuleWire>,
     /// Speed limit (m/s).
@@ -63,15 +64,13 @@ pub struct SceneWire {
 }
 
 impl SceneWire {
-    /// Validates the scene for `n` agents (pointers at the request's top level).
-    pub fn build(self, errs: &mut Invalids, n: usize, config: &Config) -> Scene {
+    /// Validates the scene for `n` agents of a `dim`-D team (pointers at
+    /// the request's top level).
+    pub fn build(self, errs: &mut Invalids, n: usize, dim: usize, config: &Config) -> Scene {
+        let why = format!("the team is {dim}-D");
         let (goal, goals) = match self.goal {
             None => (None, None),
-            Some(GoalWire::One(g)) => {
-                check_finite(errs, || "/goal/0".into(), g[0], MAX_COORD);
-                check_finite(errs, || "/goal/1".into(), g[1], MAX_COORD);
-                (Some(g), None)
-            }
+            Some(GoalWire::One(g)) => (Some(vector(errs, "/goal", &g, dim, &why)), None),
             Some(GoalWire::Each(gs)) => {
                 if gs.len() != n {
                     errs.push(
@@ -82,21 +81,19 @@ impl SceneWire {
                         ),
                     );
                 }
-                points(errs, "/goal", &gs);
+                let gs = rows_of(errs, "/goal", &gs, dim, &why);
                 let m = gs.len().max(1) as f64;
                 let c = gs
                     .iter()
-                    .fold([0.0, 0.0], |a, p| [a[0] + p[0] / m, a[1] + p[1] / m]);
+                    .fold([0.0; 3], |a, p| crate::control::mean_step(a, *p, m));
                 (Some(c), (gs.len() == n).then_some(gs))
             }
         };
-        if let Some(f) = &self.formation {
-            points(errs, "/formation", f);
-        }
-        for (k, o) in self.obstacles.iter().enumerate() {
-            o.validate(&format!("/obstacles/{k}"), errs);
-        }
-        let obstacles = self.obstacles;
+        let formation = self
+            .formation
+            .as_ref()
+            .map(|f| rows_of(errs, "/formation", f, dim, &why));
+        let obstacles = obstacles_of(errs, &self.obstacles, dim);
         if let Some(u) = self.u_max {
             check_finite(errs, || "/u_max".into(), u, MAX_COORD);
             if u <= 0.0 {
@@ -146,10 +143,11 @@ impl SceneWire {
             },
         };
         Scene {
+            dim,
             graph,
             goal,
             goals,
-            formation: self.formation,
+            formation,
             obstacles,
             u_max: self.u_max,
         }
@@ -237,9 +235,8 @@ impl StateWire {
 pub struct StepRequest {
     /// The robot model (default single integrator).
     pub model: Option<StepModelWire>,
-    /// Agent positions (m), one row per agent (not for unicycles).
-    #[serde(default)]
-    pub positions: Vec<[f64; 2]>,
+    /// Agent positions (m), one row of 2 or 3 per agent (not for unicycles).
+    pub positions: Option<Vec<Vec<f64>>>,
     /// Unicycles: poses [x, y, theta].
     pub poses: Option<Vec<Vec<f64>>>,
     /// Double integrators: velocities (m/s).
@@ -249,15 +246,16 @@ pub struct StepRequest {
     /// The goal: one point for the team, or one per agent.
     pub goal: Option<GoalWire>,
     /// The target shape, one point per agent.
-    pub formation: Option<Vec<[f64; 2]>>,
-    /// Obstacles (radius 0: points).
+    pub formation: Option<Vec<Vec<f64>>>,
+    /// Obstacles (radius 0: points), optionally moving.
     #[serde(default)]
-    pub obstacles: Vec<Obstacle>,
+    pub obstacles: Vec<ObstacleWire>,
     /// The graph the task laws use (absent: complete).
     pub graph: Option<GraphRuleWire>,
     /// Speed limit (m/s) every output is scaled into.
     pub u_max: Option<f64>,
-    /// A safe-velocity filter run on the law's output.
+    /// The safety filter: the safe-velocity QP on the law's output for
+    /// single integrators, the model's own filter on its inputs otherwise.
     pub filter: Option<Filter>,
     /// The state the previous step returned.
     pub state: Option<StateWire>,
@@ -366,7 +364,7 @@ pub struct StepResponse {
     pub mapping: Option<MappingWire>,
     /// The law's velocities before the mapping (unicycles: at the projection
     /// points), other models than single integrators.
-    pub velocities: Option<Vec<[f64; 2]>>,
+    pub velocities: Option<Vec<Vec<f64>>>,
     /// The graph the law used.
     pub edges: Vec<[usize; 2]>,
     /// Whether `edges` are directed.
@@ -383,16 +381,16 @@ pub struct StepResponse {
 
 /// Validated step input.
 pub struct StepInput {
-    /// The controller of the (filtered) law.
+    /// The controller of the law (single integrators: filtered).
     pub controller: Controller,
-    /// Agent positions.
-    pub positions: Vec<P2>,
+    /// The team: dimension, model and state.
+    pub team: Team,
+    /// The model's own filter (other models than single integrators).
+    pub model_filter: Option<Filter>,
     /// The state sent back, checked.
     pub state: LawState,
     /// Time until the next step (s).
     pub dt: f64,
-    /// How the law's velocities become the model's inputs.
-    pub mapping: Mapping,
 }
 
 /// A validated law, the request-level filter to wrap around it, and the
@@ -452,7 +450,7 @@ pub fn check_law(
 const GRAPH_EDGE_BYTES: f64 = 64.0;
 
 /// Edges of the task graph at `x` under the wire rule (absent: complete).
-pub fn task_graph_edges(x: &[P2], rule: Option<&GraphRuleWire>) -> f64 {
+pub fn task_graph_edges(x: &[P3], rule: Option<&GraphRuleWire>) -> f64 {
     match rule {
         Some(GraphRuleWire { edges: Some(e), .. }) => e.len() as f64,
         Some(GraphRuleWire {
@@ -469,7 +467,7 @@ pub fn task_graph_edges(x: &[P2], rule: Option<&GraphRuleWire>) -> f64 {
 pub fn admit_step(
     config: &Config,
     at: &str,
-    x: &[P2],
+    x: &[P3],
     law: &Law,
     scene: &CostScene,
     graph_edges: f64,
@@ -491,13 +489,19 @@ pub fn admit_step(
     )
 }
 
-/// Validates the agents, the law, the request-level filter and the scene.
+/// Validates the agents, the law, the request-level filter and the scene
+/// for a `dim`-D team at `positions` (where the law runs). `wrap` puts the
+/// filter around the law (single integrators); otherwise the model applies
+/// it to its own inputs.
+#[allow(clippy::too_many_arguments)]
 pub fn controller_parts(
     config: &Config,
     errs: &mut Invalids,
-    positions: &[P2],
+    positions: &[P3],
+    dim: usize,
     spec: LawSpec,
     filter: Option<Filter>,
+    wrap: bool,
     scene: SceneWire,
 ) -> Option<Parts> {
     let n = positions.len();
@@ -510,24 +514,23 @@ pub fn controller_parts(
             format!("{n} agents exceed the limit of {}", config.max_agents),
         );
     }
-    points(errs, "/positions", positions);
     let law = spec.validated("/law", errs);
     if let Some(f) = &filter {
         f.validate("/filter", errs);
     }
-    let scene = scene.build(errs, n, config);
+    let scene = scene.build(errs, n, dim, config);
+    if let Some(f) = &filter {
+        f.require("/filter", &scene, errs);
+    }
     if !errs.is_empty() {
         return None;
     }
-    let controller = check_law(
-        config,
-        errs,
-        n,
-        &law.clone().filtered(filter.as_ref()),
-        &scene,
-        "/law",
-        "",
-    )?;
+    let wrapped = if wrap {
+        law.clone().filtered(filter.as_ref())
+    } else {
+        law.clone()
+    };
+    let controller = check_law(config, errs, n, &wrapped, &scene, "/law", "")?;
     errs.is_empty().then_some(Parts {
         law,
         filter,
@@ -535,16 +538,17 @@ pub fn controller_parts(
     })
 }
 
-/// [`controller_parts`] assembled into the controller of the filtered law.
-pub fn controller(
-    config: &Config,
-    errs: &mut Invalids,
-    positions: &[P2],
-    spec: LawSpec,
-    filter: Option<Filter>,
-    scene: SceneWire,
-) -> Option<Controller> {
-    controller_parts(config, errs, positions, spec, filter, scene).map(|p| p.controller)
+/// A model's filter: double integrators have no first-order rows (kept
+/// edges, the lambda_2 barrier), as on the safe-velocity endpoint.
+pub fn check_model_filter(errs: &mut Invalids, model: &Model, filter: Option<&Filter>, at: &str) {
+    if let (Model::DoubleIntegrator(_), Some(f)) = (model, filter) {
+        if f.min_lambda2.is_some() || f.keep_graph_edges {
+            errs.push(
+                at,
+                "kept edges and the lambda_2 barrier are first-order rows: a double-integrator team's filter keeps its pairs, obstacles and walls (nest a lambda2_barrier law to shape its velocities)",
+            );
+        }
+    }
 }
 
 fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceError> {
@@ -553,13 +557,10 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
     if req.dt <= 0.0 {
         errs.push("/dt", format!("must be positive, got {}", req.dt));
     }
-    let (points, mapping) = prepare(
-        &mut errs,
-        req.model.as_ref(),
-        &req.positions,
-        req.poses.as_deref(),
-        req.velocities.as_deref(),
-    );
+    if matches!(req.model, Some(StepModelWire::DoubleIntegrator(_))) && req.velocities.is_none() {
+        errs.push("/velocities", "is required by the double_integrator model");
+    }
+    let team = prepare(&mut errs, req.model.as_ref(), state_rows(&req));
     if !errs.is_empty() {
         // The model's state is wrong: the law has nothing to run on.
         return Err(ServiceError::Invalid(errs));
@@ -575,15 +576,30 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
         graph: req.graph,
         u_max: req.u_max,
     };
-    let ctrl = controller(config, &mut errs, &points, req.law, req.filter, scene);
+    let si = team.model == Model::SingleIntegrator;
+    check_model_filter(&mut errs, &team.model, req.filter.as_ref(), "/filter");
+    let points = team.model.points(&team.body);
+    let parts = controller_parts(
+        config, &mut errs, &points, team.dim, req.law, req.filter, si, scene,
+    );
     errs.into_result()?;
+    let parts = parts.expect("no errors");
     Ok(StepInput {
-        controller: ctrl.expect("no errors"),
-        positions: points,
+        controller: parts.controller,
+        model_filter: parts.filter.filter(|_| !si),
+        team,
         state,
         dt: req.dt,
-        mapping,
     })
+}
+
+/// The request's state rows with their pointers.
+fn state_rows(req: &StepRequest) -> StateRows<'_> {
+    StateRows {
+        positions: Some(("/positions", req.positions.as_deref().unwrap_or_default())),
+        poses: req.poses.as_deref().map(|p| ("/poses", p)),
+        velocities: req.velocities.as_deref().map(|v| ("/velocities", v)),
+    }
 }
 
 /// Maps a law's refusal to the API error.
@@ -595,6 +611,13 @@ pub fn control_error(config: &Config, e: ControlError) -> ServiceError {
     }
 }
 
+fn finite_rows(rows: &[P3], width: usize) -> Option<Vec<Vec<f64>>> {
+    rows.iter()
+        .flat_map(|r| &r[..width])
+        .all(|v| v.is_finite())
+        .then(|| rows.iter().map(|r| r[..width].to_vec()).collect())
+}
+
 /// The step endpoint without HTTP.
 pub fn step_response(
     config: &Config,
@@ -602,7 +625,9 @@ pub fn step_response(
     deadline: &Deadline,
 ) -> Result<StepResponse, ServiceError> {
     let input = step_input(config, req)?;
-    let x = &input.positions;
+    let (model, body, dim) = (&input.team.model, &input.team.body, input.team.dim);
+    let points = model.points(body);
+    let x = &points;
     let step = input
         .controller
         .step(x, input.state, input.dt, deadline)
@@ -634,22 +659,61 @@ pub fn step_response(
             lambda2_true: truth,
         }
     });
-    let controls = eval.u.filter(|u| u.iter().flatten().all(|v| v.is_finite()));
+    let velocities = eval.u.filter(|u| u.iter().flatten().all(|v| v.is_finite()));
+    let input_width = match model {
+        Model::Unicycle(_) => 2,
+        _ => dim,
+    };
+    // The model's inputs, through its own filter when the request has one.
+    let mut qp =
+        d.qp.map(|o| team_wire(&Model::SingleIntegrator, dim, dim, o, None));
+    let mut model_failure = None;
+    let inputs = velocities.as_deref().and_then(|u| {
+        let unfiltered = model.inputs(body, u);
+        let Some(f) = &input.model_filter else {
+            return Some(unfiltered);
+        };
+        let range = f.needs_range().then(|| input.controller.range(f.range));
+        let safe = model.safe(
+            f,
+            input.controller.scene(),
+            body,
+            &unfiltered,
+            range,
+            deadline,
+        );
+        if safe.inputs.is_none() {
+            model_failure = Some(("model_filter", safe.outcome.info.status.name()));
+        }
+        qp = Some(team_wire(
+            model,
+            dim,
+            input_width,
+            safe.outcome,
+            safe.inputs.clone(),
+        ));
+        safe.inputs
+    });
+    let controls = inputs.as_deref().and_then(|c| finite_rows(c, input_width));
     let failure = eval
         .failure
+        .or(model_failure)
         .or_else(|| controls.is_none().then_some(("law", "numerical_error")));
-    let moved = input.mapping != Mapping::Identity;
+    let moved = *model != Model::SingleIntegrator;
     Ok(StepResponse {
         status: failure.map_or("ok", |f| f.1),
-        model: input.mapping.model(),
-        mapping: input.mapping.wire(),
-        controls: controls.as_deref().map(|u| input.mapping.apply(u)),
-        velocities: controls.filter(|_| moved),
+        model: model.name(),
+        mapping: mapping_wire(model),
+        controls,
+        velocities: velocities
+            .as_deref()
+            .filter(|_| moved)
+            .and_then(|u| finite_rows(u, dim)),
         edges: step.edges,
         directed: step.directed,
         lambda2: lambda2.filter(|v: &f64| v.is_finite()),
         diagnostics: DiagnosticsWire {
-            qp: d.qp.map(outcome_wire),
+            qp,
             sdp: d.sdp.map(|(info, t)| SdpWire {
                 status: info.status.name(),
                 iterations: info.iterations,
@@ -677,22 +741,23 @@ impl super::UseCase for Step {
 
     fn cost(config: &Config, req: &StepRequest) -> Result<Cost, ServiceError> {
         // The points the law runs at; a bad model state costs nothing here.
-        let (points, _) = prepare(
+        let team = prepare(
             &mut Invalids::default(),
             req.model.as_ref(),
-            &req.positions,
-            req.poses.as_deref(),
-            req.velocities.as_deref(),
+            state_rows(req),
         );
+        let points = team.model.points(&team.body);
         if points.len() > config.max_agents {
             // Validation names the agent limit before anything is built.
             return Ok(Cost::default());
         }
         let scene = CostScene {
+            dim: team.dim,
             range: req.graph.as_ref().and_then(|g| g.communication_radius),
             u_max: req.u_max,
             obstacles: req.obstacles.len(),
         };
+        // A model's own filter costs what the same rows cost at the points.
         let law = req.law.law.clone().filtered(req.filter.as_ref());
         let edges = task_graph_edges(&points, req.graph.as_ref());
         admit_step(config, "/positions", &points, &law, &scene, edges)

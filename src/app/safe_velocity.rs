@@ -18,7 +18,7 @@ use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::crowding::Crowding;
 use crate::optimize::decentralized::Mode;
-use crate::optimize::double_integrator::{self as di, DoubleIntegrators, SecondOrder};
+use crate::optimize::double_integrator::{self as di, DoubleIntegrators};
 use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::safe_velocity::{self as sv, Barrier, Limit, Row, SpeedNorm};
 use crate::optimize::team::{MovingObstacle, Team, TeamOutcome, P3};
@@ -147,7 +147,7 @@ pub enum ModelWire {
 }
 
 /// An obstacle on the wire: a disc or ball, optionally moving.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleWire {
     /// Centre (m), d entries.
@@ -156,6 +156,38 @@ pub struct ObstacleWire {
     pub radius: f64,
     /// Constant velocity (m/s), d entries; absent is static.
     pub velocity: Option<Vec<f64>>,
+}
+
+/// The obstacles of a `d`-D team (pointers `/obstacles/k/...`): centres and
+/// velocities of width d, finite radii >= 0 (0 is a point).
+pub(crate) fn obstacles_of(
+    errs: &mut Invalids,
+    wires: &[ObstacleWire],
+    d: usize,
+) -> Vec<MovingObstacle> {
+    let why = format!("the team is {d}-D");
+    let mut obstacles = Vec::with_capacity(wires.len());
+    for (k, o) in wires.iter().enumerate() {
+        let at = format!("/obstacles/{k}");
+        let c = vector(errs, &format!("{at}/center"), &o.center, d, &why);
+        let v = o
+            .velocity
+            .as_ref()
+            .map(|v| vector(errs, &format!("{at}/velocity"), v, d, &why));
+        check_finite(errs, || format!("{at}/radius"), o.radius, MAX_COORD);
+        if o.radius < 0.0 {
+            errs.push(
+                format!("{at}/radius"),
+                format!("must be nonnegative, got {}", o.radius),
+            );
+        }
+        obstacles.push(MovingObstacle {
+            center: c,
+            radius: o.radius,
+            velocity: v.unwrap_or([0.0; 3]),
+        });
+    }
+    obstacles
 }
 
 /// An axis-aligned box on the wire.
@@ -353,7 +385,7 @@ pub(crate) fn rows_of(
 }
 
 /// One vector of `width` entries at `at` (a centre, a velocity, a corner).
-fn vector(errs: &mut Invalids, at: &str, v: &[f64], width: usize, why: &str) -> P3 {
+pub(crate) fn vector(errs: &mut Invalids, at: &str, v: &[f64], width: usize, why: &str) -> P3 {
     if v.len() != width {
         errs.push(
             at,
@@ -531,28 +563,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
     };
     let gamma = req.gamma.unwrap_or(gamma_default);
     positive(&mut errs, "/gamma", gamma);
-    let mut obstacles = Vec::with_capacity(req.obstacles.len());
-    for (k, o) in req.obstacles.iter().enumerate() {
-        let at = format!("/obstacles/{k}");
-        let why = format!("the team is {d}-D");
-        let c = vector(&mut errs, &format!("{at}/center"), &o.center, d, &why);
-        let v = o
-            .velocity
-            .as_ref()
-            .map(|v| vector(&mut errs, &format!("{at}/velocity"), v, d, &why));
-        check_finite(&mut errs, || format!("{at}/radius"), o.radius, MAX_COORD);
-        if o.radius < 0.0 {
-            errs.push(
-                format!("{at}/radius"),
-                format!("must be nonnegative, got {}", o.radius),
-            );
-        }
-        obstacles.push(MovingObstacle {
-            center: c,
-            radius: o.radius,
-            velocity: v.unwrap_or([0.0; 3]),
-        });
-    }
+    let obstacles = obstacles_of(&mut errs, &req.obstacles, d);
     let workspace = req.workspace.as_ref().map(|w| {
         let why = format!("the team is {d}-D");
         let lo = vector(&mut errs, "/workspace/min", &w.min, d, &why);
@@ -660,24 +671,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
             }
             let bounds = a_max.resolve(&mut errs, "/model/a_max", n);
             optional_positive(&mut errs, "/model/v_max", v_max);
-            let form = match barrier {
-                FormWire::Braking => {
-                    absent(
-                        &mut errs,
-                        "/model/poles",
-                        &poles,
-                        kind,
-                        "poles belong to the ecbf barrier",
-                    );
-                    SecondOrder::Braking
-                }
-                FormWire::Ecbf => {
-                    let [p1, p2] = poles.unwrap_or([di::DEFAULT_POLE; 2]);
-                    positive(&mut errs, "/model/poles/0", p1);
-                    positive(&mut errs, "/model/poles/1", p2);
-                    SecondOrder::Ecbf { p1, p2 }
-                }
-            };
+            let form = super::step_model::form_of(&mut errs, "/model", barrier, poles);
             Filter::Double(DoubleIntegrators {
                 team,
                 velocities: velocities.unwrap_or_default(),
@@ -806,24 +800,25 @@ pub fn safe_velocity_response(
     Ok(report.wire())
 }
 
-/// The wire form of a planar single-integrator outcome (the step endpoint's
-/// filter report).
-pub(crate) fn outcome_wire(out: sv::Outcome) -> SafeVelocityResponse {
-    Report {
-        kind: Kind::Single,
-        dim: 2,
-        controls: out
-            .controls
-            .map(|c| c.into_iter().map(|u| u.to_vec()).collect()),
-        objective: out.objective,
-        info: out.info,
-        active: out.active,
-        slacks: out.slacks,
-        pairs_considered: out.pairs_considered,
-        lambda2: out.lambda2,
-        statuses: None,
-    }
-    .wire()
+/// The wire form of a filter's outcome inside a step's diagnostics: the
+/// law's QP (single-integrator rows at the points) or a model's filter,
+/// whose `controls` are the model's inputs (width `input` entries).
+pub(crate) fn team_wire(
+    model: &crate::control::model::Model,
+    dim: usize,
+    input: usize,
+    mut out: TeamOutcome,
+    controls: Option<Vec<P3>>,
+) -> SafeVelocityResponse {
+    let kind = match model {
+        crate::control::model::Model::SingleIntegrator => Kind::Single,
+        crate::control::model::Model::Unicycle(_) => Kind::Unicycle,
+        crate::control::model::Model::DoubleIntegrator(_) => Kind::Double,
+    };
+    let own = out.controls.take();
+    let c = controls.or(own).map(|c| rows(c, input));
+    let objective = out.objective;
+    Report::of_team(kind, dim, c, objective, out).wire()
 }
 
 /// `POST /v1/control/safe-velocity`.

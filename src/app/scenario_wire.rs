@@ -3,35 +3,42 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::control::{check_law, controller_parts, GraphRuleWire, SceneWire};
+use super::control::{check_law, check_model_filter, controller_parts, GraphRuleWire, SceneWire};
 use super::optimize::positive;
+use super::safe_velocity::{rows_of, vector, ObstacleWire};
+use super::step_model::{dimension, prepare, StateRows, StepModelWire};
 use crate::config::Config;
 use crate::control::filter::Filter;
 use crate::control::laws::LawSpec;
-use crate::control::{Law, P2};
-use crate::optimize::safe_velocity::Obstacle;
+use crate::control::model::Model;
+use crate::control::{Law, P3};
 use crate::scenario::{Initial, Metrics, Scenario};
 use crate::sim::{DopriOptions, Ending, Integrator};
-use crate::validate::points;
 use crate::validate::{check_finite, Invalids};
 
-/// Initial positions as scenarios spell them.
+/// Initial positions as scenarios spell them: points of 2 or 3 entries,
+/// which set the team's dimension.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InitialWire {
-    /// These positions.
+    /// These positions (or, for unicycles, poses; double integrators may
+    /// add velocities, else they start at rest).
     Explicit {
         /// One row per agent (m).
-        positions: Vec<[f64; 2]>,
+        positions: Option<Vec<Vec<f64>>>,
+        /// Unicycles: [x, y, theta] per agent.
+        poses: Option<Vec<Vec<f64>>>,
+        /// Double integrators: initial velocities (m/s).
+        velocities: Option<Vec<Vec<f64>>>,
     },
     /// Seeded uniform positions in a box.
     Random {
         /// Agents.
         n: usize,
         /// Lower corner.
-        min: [f64; 2],
+        min: Vec<f64>,
         /// Upper corner.
-        max: [f64; 2],
+        max: Vec<f64>,
         /// Seed (ChaCha8).
         #[serde(default)]
         seed: u64,
@@ -39,11 +46,11 @@ pub enum InitialWire {
         #[serde(default)]
         min_separation: f64,
     },
-    /// Four agents on a square's corners.
+    /// Four agents on a square's corners (level with its centre).
     Square {
         /// Centre.
-        #[serde(default)]
-        center: [f64; 2],
+        #[serde(default = "origin")]
+        center: Vec<f64>,
         /// Side (m).
         side: f64,
     },
@@ -52,10 +59,14 @@ pub enum InitialWire {
         /// Agents.
         n: usize,
         /// First agent.
-        start: [f64; 2],
+        start: Vec<f64>,
         /// Last agent.
-        end: [f64; 2],
+        end: Vec<f64>,
     },
+}
+
+fn origin() -> Vec<f64> {
+    vec![0.0, 0.0]
 }
 
 /// The integrator a scenario asks for.
@@ -83,18 +94,21 @@ pub struct ScenarioWire {
     pub initial: InitialWire,
     /// The goal: one point for the team, or one per agent.
     pub goal: Option<super::control::GoalWire>,
+    /// The robot model (default single integrator).
+    pub model: Option<StepModelWire>,
     /// The target shape.
-    pub formation: Option<Vec<[f64; 2]>>,
-    /// Obstacles.
+    pub formation: Option<Vec<Vec<f64>>>,
+    /// Obstacles, optionally moving.
     #[serde(default)]
-    pub obstacles: Vec<Obstacle>,
+    pub obstacles: Vec<ObstacleWire>,
     /// The graph the task laws use.
     pub graph: Option<GraphRuleWire>,
     /// Speed limit (m/s).
     pub u_max: Option<f64>,
     /// The scenario's law (default consensus).
     pub law: Option<LawSpec>,
-    /// A filter every law runs through.
+    /// A filter every law runs through (the model's own for unicycles and
+    /// double integrators).
     pub filter: Option<Filter>,
     /// Simulated time (s).
     pub horizon: f64,
@@ -131,7 +145,23 @@ fn default_tolerance() -> f64 {
     0.05
 }
 
-fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Initial {
+/// A corner or end point of a generated start: its width sets the
+/// dimension, which every other point must share.
+fn corner(errs: &mut Invalids, at: &str, v: &[f64], dim: &mut Option<usize>) -> P3 {
+    let d = *dim.get_or_insert_with(|| if v.len() == 3 { 3 } else { 2 });
+    vector(errs, at, v, d, &format!("the team is {d}-D"))
+}
+
+/// The generated or explicit start, its dimension, and the explicit rows
+/// (poses, velocities) the model reads.
+struct Start {
+    initial: Initial,
+    dim: usize,
+    poses: Option<Vec<Vec<f64>>>,
+    velocities: Option<Vec<Vec<f64>>>,
+}
+
+fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Start {
     let count = |errs: &mut Invalids, n: usize| {
         if n == 0 || n > max_agents {
             errs.push(
@@ -140,10 +170,41 @@ fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Initial {
             );
         }
     };
-    match w {
-        InitialWire::Explicit { positions } => {
-            points(errs, "/initial/positions", &positions);
-            Initial::Explicit(positions)
+    let mut dim = None;
+    let (initial, poses, velocities) = match w {
+        InitialWire::Explicit {
+            positions,
+            poses,
+            velocities,
+        } => {
+            let x = match (&positions, &poses) {
+                (Some(p), None) => {
+                    let d = dimension(errs, "/initial/positions", p);
+                    dim = Some(d);
+                    rows_of(
+                        errs,
+                        "/initial/positions",
+                        p,
+                        d,
+                        &format!("the team is {d}-D"),
+                    )
+                }
+                (None, Some(p)) => rows_of(errs, "/initial/poses", p, 3, "[x, y, theta]")
+                    .into_iter()
+                    .map(|q| [q[0], q[1], 0.0])
+                    .collect(),
+                _ => {
+                    errs.push("/initial", "give positions, or poses for unicycles");
+                    Vec::new()
+                }
+            };
+            if x.is_empty() || x.len() > max_agents {
+                errs.push(
+                    "/initial",
+                    format!("must have 1..={max_agents} agents, got {}", x.len()),
+                );
+            }
+            (Initial::Explicit(x), poses, velocities)
         }
         InitialWire::Random {
             n,
@@ -153,10 +214,10 @@ fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Initial {
             min_separation,
         } => {
             count(errs, n);
-            points(errs, "/initial/min", &[min]);
-            points(errs, "/initial/max", &[max]);
-            for k in 0..2 {
-                if min[k] > max[k] {
+            let lo = corner(errs, "/initial/min", &min, &mut dim);
+            let hi = corner(errs, "/initial/max", &max, &mut dim);
+            for k in 0..min.len().min(max.len()).min(3) {
+                if lo[k] > hi[k] {
                     errs.push(format!("/initial/max/{k}"), "must be at least min");
                 }
             }
@@ -169,25 +230,41 @@ fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Initial {
             if min_separation < 0.0 {
                 errs.push("/initial/min_separation", "must be nonnegative");
             }
-            Initial::Random {
+            let random = Initial::Random {
                 n,
-                min,
-                max,
+                min: lo,
+                max: hi,
+                dim: dim.unwrap_or(2),
                 seed,
                 min_separation,
-            }
+            };
+            (random, None, None)
         }
         InitialWire::Square { center, side } => {
-            points(errs, "/initial/center", &[center]);
+            let c = corner(errs, "/initial/center", &center, &mut dim);
             positive(errs, "/initial/side", side);
-            Initial::Square { center, side }
+            (Initial::Square { center: c, side }, None, None)
         }
         InitialWire::Line { n, start, end } => {
             count(errs, n);
-            points(errs, "/initial/start", &[start]);
-            points(errs, "/initial/end", &[end]);
-            Initial::Line { n, start, end }
+            let a = corner(errs, "/initial/start", &start, &mut dim);
+            let b = corner(errs, "/initial/end", &end, &mut dim);
+            (
+                Initial::Line {
+                    n,
+                    start: a,
+                    end: b,
+                },
+                None,
+                None,
+            )
         }
+    };
+    Start {
+        initial,
+        dim: dim.unwrap_or(2),
+        poses,
+        velocities,
     }
 }
 
@@ -195,9 +272,33 @@ impl ScenarioWire {
     /// Validates the scenario (pointers relative to the scenario object).
     pub fn build(self, config: &Config) -> Result<Scenario, Invalids> {
         let mut errs = Invalids::default();
-        let init = initial(&mut errs, self.initial, config.max_agents);
+        let start = initial(&mut errs, self.initial, config.max_agents);
         errs.clone().into_result()?;
-        let x0: Vec<P2> = init.positions()?;
+        let x0: Vec<P3> = start.initial.positions()?;
+        let rows: Vec<Vec<f64>> = x0.iter().map(|p| p[..start.dim].to_vec()).collect();
+        let unicycle = matches!(self.model, Some(StepModelWire::Unicycle(_)));
+        if unicycle && start.dim == 3 {
+            errs.push(
+                "/model",
+                "unicycles are planar; the initial positions are 3-D",
+            );
+        }
+        // Generated unicycle starts face +x.
+        let headings: Vec<Vec<f64>> = x0.iter().map(|p| vec![p[0], p[1], 0.0]).collect();
+        let poses = start.poses.or_else(|| unicycle.then_some(headings));
+        let team = prepare(
+            &mut errs,
+            self.model.as_ref(),
+            StateRows {
+                positions: (!unicycle).then_some(("/initial/positions", rows.as_slice())),
+                poses: poses.as_deref().map(|p| ("/initial/poses", p)),
+                velocities: start
+                    .velocities
+                    .as_deref()
+                    .map(|v| ("/initial/velocities", v)),
+            },
+        );
+        errs.clone().into_result()?;
         positive(&mut errs, "/horizon", self.horizon);
         positive(&mut errs, "/dt", self.dt);
         positive(&mut errs, "/safety_distance", self.safety_distance);
@@ -228,13 +329,27 @@ impl ScenarioWire {
         let spec = self
             .law
             .unwrap_or_else(|| LawSpec::named("consensus").expect("a law"));
-        let parts = controller_parts(config, &mut errs, &x0, spec, self.filter, scene);
+        let si = team.model == Model::SingleIntegrator;
+        check_model_filter(&mut errs, &team.model, self.filter.as_ref(), "/filter");
+        let points = team.model.points(&team.body);
+        let parts = controller_parts(
+            config,
+            &mut errs,
+            &points,
+            team.dim,
+            spec,
+            self.filter,
+            si,
+            scene,
+        );
         errs.into_result()?;
         let parts = parts.expect("validated");
         Ok(Scenario {
             name: self.name,
             range: Scenario::communication_range(parts.controller.scene()),
-            x0,
+            x0: team.model.centres(&team.body),
+            model: team.model,
+            body: team.body,
             law: parts.law,
             filter: parts.filter,
             scene: parts.controller.scene().clone(),

@@ -13,7 +13,8 @@ use super::ServiceError;
 use crate::config::Config;
 use crate::control::laws::CostScene;
 use crate::control::laws::LawSpec;
-use crate::control::{GraphRule, Law, P2};
+use crate::control::model::Model;
+use crate::control::{GraphRule, Law, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::crowding::Crowding;
@@ -45,10 +46,11 @@ pub struct SimulateRequest {
 pub struct TrajectoryWire {
     /// Sample times (s).
     pub t: Vec<f64>,
-    /// Positions, samples x n.
-    pub positions: Vec<Vec<P2>>,
-    /// Controls, samples x n.
-    pub controls: Vec<Vec<P2>>,
+    /// Positions (unicycles: centres), samples x n x dim.
+    pub positions: Vec<Vec<Vec<f64>>>,
+    /// The inputs applied from each sample on, samples x n: velocities, or
+    /// the model's own ([v, omega], accelerations).
+    pub controls: Vec<Vec<Vec<f64>>>,
     /// lambda_2 at each sample.
     pub lambda2: Vec<Option<f64>>,
     /// Smallest pairwise distance at each sample.
@@ -88,13 +90,19 @@ pub struct RunSummary {
 pub struct SimulateResponse {
     /// The scenario's name.
     pub name: String,
+    /// The robot model.
+    pub model: &'static str,
+    /// 2 or 3.
+    pub dim: usize,
     /// The run.
     #[serde(flatten)]
     pub run: RunSummary,
     /// The sampled trajectory.
     pub trajectory: TrajectoryWire,
-    /// SVG of the trajectories.
+    /// SVG of the trajectories (a top view in 3-D).
     pub plot: Option<String>,
+    /// SVG of each agent's altitude over time (3-D teams, with `plot`).
+    pub altitude_plot: Option<String>,
 }
 
 fn budget(deadline: &Deadline) -> Deadline {
@@ -130,6 +138,7 @@ fn runs_cost(
     // Positions and controls per sample, plus lambda_2 and the distance.
     let trajectory = crate::cost::json_numbers(samples * (4.0 * n + 3.0));
     let scene = CostScene {
+        dim: sc.scene.dim,
         range: match sc.scene.graph {
             GraphRule::Radius(r) => Some(r),
             _ => None,
@@ -200,11 +209,25 @@ fn summary(name: String, out: &Outcome, sc: &Scenario) -> RunSummary {
     }
 }
 
-fn trajectory_wire(t: scenario::Trajectory) -> TrajectoryWire {
+fn cut(rows: Vec<Vec<P3>>, width: usize) -> Vec<Vec<Vec<f64>>> {
+    rows.into_iter()
+        .map(|r| r.into_iter().map(|p| p[..width].to_vec()).collect())
+        .collect()
+}
+
+/// The width of a model's inputs: [v, omega] for unicycles, else dim.
+fn input_width(sc: &Scenario) -> usize {
+    match sc.model {
+        Model::Unicycle(_) => 2,
+        _ => sc.scene.dim,
+    }
+}
+
+fn trajectory_wire(sc: &Scenario, t: scenario::Trajectory) -> TrajectoryWire {
     TrajectoryWire {
         t: t.t,
-        positions: t.positions,
-        controls: t.controls,
+        positions: cut(t.positions, sc.scene.dim),
+        controls: cut(t.controls, input_width(sc)),
         lambda2: t
             .lambda2
             .into_iter()
@@ -253,21 +276,23 @@ pub fn simulate_with_progress(
         progress(k, total)
     })?;
     let name = law.as_ref().unwrap_or(&sc.law).kind().to_string();
-    let plot = req.plot.then(|| {
-        plot::trajectories(
-            &[Panel {
-                title: &name,
-                positions: &out.trajectory.positions,
-            }],
-            &sc.scene.obstacles,
-            sc.scene.goal,
-        )
-    });
+    let panels = [Panel {
+        title: &name,
+        t: &out.trajectory.t,
+        positions: &out.trajectory.positions,
+    }];
+    let plot = req
+        .plot
+        .then(|| plot::trajectories(&panels, &sc.scene.obstacles, sc.scene.goal));
+    let altitude_plot = (req.plot && sc.scene.dim == 3).then(|| plot::altitudes(&panels));
     Ok(SimulateResponse {
         name: sc.name.clone(),
+        model: sc.model.name(),
+        dim: sc.scene.dim,
         run: summary(name, &out, &sc),
-        trajectory: trajectory_wire(out.trajectory),
+        trajectory: trajectory_wire(&sc, out.trajectory),
         plot,
+        altitude_plot,
     })
 }
 
@@ -298,16 +323,31 @@ pub struct SceneWire {
     pub range: f64,
     /// Centre distance (m) that counts as a collision.
     pub safety_distance: f64,
-    /// Obstacles.
-    pub obstacles: Vec<crate::optimize::safe_velocity::Obstacle>,
+    /// The robot model.
+    pub model: &'static str,
+    /// 2 or 3.
+    pub dim: usize,
+    /// Obstacles where they start.
+    pub obstacles: Vec<ObstacleOut>,
     /// The goal point (with per-agent goals, their centroid).
-    pub goal: Option<P2>,
+    pub goal: Option<Vec<f64>>,
     /// One goal per agent, when the scenario gives them.
-    pub goals: Option<Vec<P2>>,
+    pub goals: Option<Vec<Vec<f64>>>,
     /// The fixed edges of the task graph, when the scenario gives them.
     pub edges: Option<Vec<[usize; 2]>>,
     /// Whether those edges are directed.
     pub directed: bool,
+}
+
+/// An obstacle in a playback scene.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObstacleOut {
+    /// Centre at t = 0 (m).
+    pub center: Vec<f64>,
+    /// Radius (m).
+    pub radius: f64,
+    /// Constant velocity (m/s).
+    pub velocity: Vec<f64>,
 }
 
 impl SceneWire {
@@ -316,12 +356,28 @@ impl SceneWire {
             GraphRule::Edges(g) => Some(g),
             _ => None,
         };
+        let d = sc.scene.dim;
         Self {
             range: sc.range,
             safety_distance: sc.safety_distance,
-            obstacles: sc.scene.obstacles.clone(),
-            goal: sc.scene.goal,
-            goals: sc.scene.goals.clone(),
+            model: sc.model.name(),
+            dim: d,
+            obstacles: sc
+                .scene
+                .obstacles
+                .iter()
+                .map(|o| ObstacleOut {
+                    center: o.center[..d].to_vec(),
+                    radius: o.radius,
+                    velocity: o.velocity[..d].to_vec(),
+                })
+                .collect(),
+            goal: sc.scene.goal.map(|g| g[..d].to_vec()),
+            goals: sc
+                .scene
+                .goals
+                .as_ref()
+                .map(|gs| gs.iter().map(|g| g[..d].to_vec()).collect()),
             edges: fixed.map(|g| g.edges().to_vec()),
             directed: fixed.is_some_and(|g| g.is_directed()),
         }
@@ -337,6 +393,8 @@ pub struct PlotsWire {
     pub lambda2: String,
     /// Minimum pairwise distance over time.
     pub min_distance: String,
+    /// Each agent's altitude over time, one panel per law (3-D teams).
+    pub altitude: Option<String>,
 }
 
 /// The `CompareResponse` document.
@@ -415,6 +473,7 @@ pub fn compare_plots(sc: &Scenario, names: &[String], outs: &[Outcome]) -> Plots
         .zip(outs)
         .map(|(n, o)| Panel {
             title: n,
+            t: &o.trajectory.t,
             positions: &o.trajectory.positions,
         })
         .collect();
@@ -443,6 +502,7 @@ pub fn compare_plots(sc: &Scenario, names: &[String], outs: &[Outcome]) -> Plots
             "distance (m)",
             &lines(&|t| &t.min_distance),
         ),
+        altitude: (sc.scene.dim == 3).then(|| plot::altitudes(&panels)),
     }
 }
 
@@ -459,7 +519,7 @@ pub fn compare_response(
         answer.scene = Some(SceneWire::of(&sc));
         answer.trajectories = Some(
             outs.into_iter()
-                .map(|o| trajectory_wire(o.trajectory))
+                .map(|o| trajectory_wire(&sc, o.trajectory))
                 .collect(),
         );
     }

@@ -1,27 +1,39 @@
-//! The robot model of a `control/step` request (`dynamics.md` §1): every law
-//! computes velocities for points in the plane, and a model maps them to its
-//! own inputs.
+//! The robot model of a `control/step` request or a scenario on the wire
+//! (`api.md` "Robot models"): the model's state rows in, a validated
+//! [`Model`] and [`Body`] out. What the models do is
+//! [`crate::control::model`]'s.
 //!
-//! - `unicycle`: the law runs at the projection points p = (x, y) + l e(theta)
-//!   of the `poses`, and its velocities leave through the near-identity map
-//!   v = e . u, omega = e_perp . u / l, scaled into the actuator limits.
-//! - `double_integrator`: the law runs at `positions`, and the documented
-//!   tracking layer a = k_v (u - v) (k_v = `velocity_gain`, 2 1/s) turns its
-//!   velocities into accelerations, scaled into ||a_i|| <= a_max,i.
-//!
-//! Neither mapping certifies safety for the model; the model's own filter
-//! (`/v1/control/safe-velocity` with the same `model`) does.
+//! The dimension is the width of the first state row (2 or 3; unicycles are
+//! planar), and every per-agent row must have it.
 
 use serde::{Deserialize, Serialize};
 
 use super::optimize::positive;
-use super::safe_velocity::{rows_of, PerAgent, UnicycleWire};
-use crate::optimize::team::limit_norm;
-use crate::optimize::unicycle::Unicycle;
+use super::safe_velocity::{rows_of, FormWire, PerAgent, UnicycleWire};
+use crate::control::model::{Body, Model, Tracking, DEFAULT_VELOCITY_GAIN};
+use crate::control::P3;
+use crate::optimize::double_integrator::{self as di, SecondOrder};
 use crate::validate::Invalids;
 
-/// The tracking layer's default gain k_v (1/s), a connctl choice.
-pub const DEFAULT_VELOCITY_GAIN: f64 = 2.0;
+/// A double-integrator team on the wire: its tracking layer and the
+/// second-order filter a request-level `filter` turns on.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackingWire {
+    /// Acceleration bound(s) (m/s^2).
+    pub a_max: PerAgent,
+    /// k_v (1/s).
+    pub velocity_gain: Option<f64>,
+    /// Speed bound the filter keeps (m/s).
+    pub v_max: Option<f64>,
+    /// `braking` or `ecbf`.
+    #[serde(default)]
+    pub barrier: FormWire,
+    /// ECBF poles [p1, p2] (1/s).
+    pub poles: Option<[f64; 2]>,
+    /// The braking barrier's gain gamma (1/s).
+    pub gamma: Option<f64>,
+}
 
 /// The model on the wire (`kind`).
 #[derive(Debug, Clone, Deserialize)]
@@ -32,30 +44,7 @@ pub enum StepModelWire {
     /// Poses in, [v, omega] out.
     Unicycle(UnicycleWire),
     /// Positions and velocities in, accelerations out.
-    DoubleIntegrator {
-        /// Acceleration bound(s) (m/s^2).
-        a_max: PerAgent,
-        /// k_v (1/s).
-        velocity_gain: Option<f64>,
-    },
-}
-
-/// How the law's velocities become the model's inputs.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Mapping {
-    /// Single integrators.
-    Identity,
-    /// Unicycles at these poses.
-    NearIdentity(Unicycle, Vec<[f64; 3]>),
-    /// Double integrators with these velocities.
-    Tracking {
-        /// k_v.
-        gain: f64,
-        /// Per-agent bounds.
-        a_max: Vec<f64>,
-        /// Current velocities.
-        velocities: Vec<[f64; 2]>,
-    },
+    DoubleIntegrator(TrackingWire),
 }
 
 /// The mapping on the wire.
@@ -71,127 +60,187 @@ pub struct MappingWire {
     pub velocity_gain: Option<f64>,
 }
 
-impl Mapping {
-    /// The model's name.
-    pub fn model(&self) -> &'static str {
-        match self {
-            Self::Identity => "single_integrator",
-            Self::NearIdentity(..) => "unicycle",
-            Self::Tracking { .. } => "double_integrator",
-        }
+/// How the law's velocities became the model's inputs, as the response
+/// reports it (none for single integrators).
+pub fn mapping_wire(model: &Model) -> Option<MappingWire> {
+    match model {
+        Model::SingleIntegrator => None,
+        Model::Unicycle(m) => Some(MappingWire {
+            kind: "near_identity",
+            projection_distance: Some(m.projection_distance),
+            velocity_gain: None,
+        }),
+        Model::DoubleIntegrator(t) => Some(MappingWire {
+            kind: "velocity_tracking",
+            projection_distance: None,
+            velocity_gain: Some(t.gain),
+        }),
     }
+}
 
-    /// The mapping as the response reports it.
-    pub fn wire(&self) -> Option<MappingWire> {
-        match self {
-            Self::Identity => None,
-            Self::NearIdentity(m, _) => Some(MappingWire {
-                kind: "near_identity",
-                projection_distance: Some(m.projection_distance),
-                velocity_gain: None,
-            }),
-            Self::Tracking { gain, .. } => Some(MappingWire {
-                kind: "velocity_tracking",
-                projection_distance: None,
-                velocity_gain: Some(*gain),
-            }),
+/// The second-order barrier form (pointers below `at`, the model's).
+pub fn form_of(
+    errs: &mut Invalids,
+    at: &str,
+    barrier: FormWire,
+    poles: Option<[f64; 2]>,
+) -> SecondOrder {
+    match barrier {
+        FormWire::Braking => {
+            if poles.is_some() {
+                errs.push(format!("{at}/poles"), "poles belong to the ecbf barrier");
+            }
+            SecondOrder::Braking
         }
-    }
-
-    /// The model's inputs for the law's velocities `u` (one per agent).
-    pub fn apply(&self, u: &[[f64; 2]]) -> Vec<Vec<f64>> {
-        match self {
-            Self::Identity => u.iter().map(|v| v.to_vec()).collect(),
-            Self::NearIdentity(m, poses) => poses
-                .iter()
-                .zip(u)
-                .map(|(&p, &v)| m.clamp(m.lower(p, [v[0], v[1], 0.0])).to_vec())
-                .collect(),
-            Self::Tracking {
-                gain,
-                a_max,
-                velocities,
-            } => u
-                .iter()
-                .zip(velocities)
-                .zip(a_max)
-                .map(|((w, v), &m)| {
-                    let mut a = [gain * (w[0] - v[0]), gain * (w[1] - v[1]), 0.0];
-                    limit_norm(&mut a, m);
-                    vec![a[0], a[1]]
-                })
-                .collect(),
+        FormWire::Ecbf => {
+            let [p1, p2] = poles.unwrap_or([di::DEFAULT_POLE; 2]);
+            positive(errs, &format!("{at}/poles/0"), p1);
+            positive(errs, &format!("{at}/poles/1"), p2);
+            SecondOrder::Ecbf { p1, p2 }
         }
     }
 }
 
-/// Checks the model's state and returns the points the law runs at (the
-/// projection points for unicycles) with the mapping out.
-pub fn prepare(
-    errs: &mut Invalids,
-    model: Option<&StepModelWire>,
-    positions: &[[f64; 2]],
-    poses: Option<&[Vec<f64>]>,
-    velocities: Option<&[Vec<f64>]>,
-) -> (Vec<[f64; 2]>, Mapping) {
+impl TrackingWire {
+    /// The validated tracking layer for `n` agents.
+    pub fn tracking(&self, errs: &mut Invalids, n: usize) -> Tracking {
+        let gain = self.velocity_gain.unwrap_or(DEFAULT_VELOCITY_GAIN);
+        positive(errs, "/model/velocity_gain", gain);
+        if let Some(v) = self.v_max {
+            positive(errs, "/model/v_max", v);
+        }
+        let gamma = self.gamma.unwrap_or(di::DEFAULT_GAMMA);
+        positive(errs, "/model/gamma", gamma);
+        Tracking {
+            gain,
+            a_max: self.a_max.resolve(errs, "/model/a_max", n),
+            v_max: self.v_max,
+            form: form_of(errs, "/model", self.barrier, self.poles),
+            gamma,
+            barrier: di::DEFAULT_BARRIER,
+        }
+    }
+}
+
+/// The state rows of a request: positions (integrators), poses
+/// (unicycles), velocities (double integrators), each at its pointer.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StateRows<'a> {
+    /// `positions` and its pointer.
+    pub positions: Option<(&'a str, &'a [Vec<f64>])>,
+    /// `poses` and its pointer.
+    pub poses: Option<(&'a str, &'a [Vec<f64>])>,
+    /// `velocities` and its pointer.
+    pub velocities: Option<(&'a str, &'a [Vec<f64>])>,
+}
+
+/// A validated team: its dimension, model and state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Team {
+    /// 2 or 3.
+    pub dim: usize,
+    /// The model.
+    pub model: Model,
+    /// Its state.
+    pub body: Body,
+}
+
+/// The width of the first row, which sets the team's dimension (2 or 3).
+pub fn dimension(errs: &mut Invalids, at: &str, rows: &[Vec<f64>]) -> usize {
+    let dim = rows.first().map_or(2, Vec::len);
+    if !(dim == 2 || dim == 3) {
+        errs.push(
+            format!("{at}/0"),
+            format!("has {dim} entries; positions are 2-D or 3-D"),
+        );
+        return 2;
+    }
+    dim
+}
+
+/// Checks the model's state rows and returns the team.
+pub fn prepare(errs: &mut Invalids, model: Option<&StepModelWire>, rows: StateRows) -> Team {
     let model = model.unwrap_or(&StepModelWire::SingleIntegrator);
     let unicycle = matches!(model, StepModelWire::Unicycle(_));
-    if !unicycle && poses.is_some() {
-        errs.push("/poses", "only unicycles have poses; send positions");
+    if let (false, Some((at, _))) = (unicycle, rows.poses) {
+        errs.push(at, "only unicycles have poses; send positions");
     }
-    if !matches!(model, StepModelWire::DoubleIntegrator { .. }) && velocities.is_some() {
-        errs.push("/velocities", "only double integrators have velocities");
+    if let (false, Some((at, _))) = (
+        matches!(model, StepModelWire::DoubleIntegrator(_)),
+        rows.velocities,
+    ) {
+        errs.push(at, "only double integrators have velocities");
     }
-    match model {
-        StepModelWire::SingleIntegrator => (positions.to_vec(), Mapping::Identity),
-        StepModelWire::Unicycle(wire) => {
-            if !positions.is_empty() {
-                errs.push("/positions", "a unicycle team sends poses [x, y, theta]");
+    let positions = |errs: &mut Invalids| -> (usize, Vec<P3>) {
+        match rows.positions {
+            Some((at, p)) => {
+                if p.is_empty() {
+                    errs.push(at, "needs at least one agent");
+                }
+                let dim = dimension(errs, at, p);
+                let why = format!("the team is {dim}-D, set by {at}/0");
+                (dim, rows_of(errs, at, p, dim, &why))
             }
-            let Some(poses) = poses else {
-                errs.push("/poses", "is required by the unicycle model");
-                return (Vec::new(), Mapping::Identity);
-            };
-            let poses = rows_of(errs, "/poses", poses, 3, "[x, y, theta]");
-            let m = wire.model(errs);
-            let points = poses.iter().map(|&p| {
-                let q = m.point(p);
-                [q[0], q[1]]
-            });
-            (points.collect(), Mapping::NearIdentity(m, poses))
+            None => {
+                errs.push("/positions", "is required");
+                (2, Vec::new())
+            }
         }
-        StepModelWire::DoubleIntegrator {
-            a_max,
-            velocity_gain,
-        } => {
-            let n = positions.len();
-            let velocities: Vec<[f64; 2]> = match velocities {
-                Some(v) => {
-                    if v.len() != n {
-                        errs.push(
-                            "/velocities",
-                            format!("has {} rows, expected one per agent ({n})", v.len()),
-                        );
+    };
+    match model {
+        StepModelWire::SingleIntegrator => {
+            let (dim, x) = positions(errs);
+            Team {
+                dim,
+                model: Model::SingleIntegrator,
+                body: Body { x, v: Vec::new() },
+            }
+        }
+        StepModelWire::Unicycle(wire) => {
+            if let Some((at, p)) = rows.positions {
+                if !p.is_empty() {
+                    errs.push(at, "a unicycle team sends poses [x, y, theta]");
+                }
+            }
+            let m = wire.model(errs);
+            let x = match rows.poses {
+                Some((at, p)) => {
+                    if p.is_empty() {
+                        errs.push(at, "needs at least one agent");
                     }
-                    let v = rows_of(errs, "/velocities", v, 2, "a planar velocity");
-                    v.into_iter().map(|p| [p[0], p[1]]).collect()
+                    rows_of(errs, at, p, 3, "[x, y, theta]")
                 }
                 None => {
-                    errs.push("/velocities", "is required by the double_integrator model");
+                    errs.push("/poses", "is required by the unicycle model");
                     Vec::new()
                 }
             };
-            let gain = velocity_gain.unwrap_or(DEFAULT_VELOCITY_GAIN);
-            positive(errs, "/model/velocity_gain", gain);
-            let bounds = a_max.resolve(errs, "/model/a_max", n);
-            (
-                positions.to_vec(),
-                Mapping::Tracking {
-                    gain,
-                    a_max: bounds,
-                    velocities,
-                },
-            )
+            Team {
+                dim: 2,
+                model: Model::Unicycle(m),
+                body: Body { x, v: Vec::new() },
+            }
+        }
+        StepModelWire::DoubleIntegrator(wire) => {
+            let (dim, x) = positions(errs);
+            let n = x.len();
+            let v = match rows.velocities {
+                Some((at, v)) => {
+                    if v.len() != n {
+                        errs.push(
+                            at,
+                            format!("has {} rows, expected one per agent ({n})", v.len()),
+                        );
+                    }
+                    rows_of(errs, at, v, dim, &format!("the team is {dim}-D"))
+                }
+                None => vec![[0.0; 3]; n],
+            };
+            Team {
+                dim,
+                model: Model::DoubleIntegrator(wire.tracking(errs, n)),
+                body: Body { x, v },
+            }
         }
     }
 }

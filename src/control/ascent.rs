@@ -14,7 +14,7 @@
 
 use super::estimator::EstimatorState;
 use super::laws::Lambda2Ascent;
-use super::{axpy, disk_graph, norm2, sub, P2};
+use super::{axpy, disk_graph, norm2, sub, P3};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
 
@@ -22,7 +22,7 @@ use crate::graph::Graph;
 pub const MIN_MARGIN: f64 = 1e-3;
 
 /// The Gaussian-weighted proximity graph.
-pub fn gaussian_graph(x: &[P2], range: f64, sigma: f64) -> Graph {
+pub fn gaussian_graph(x: &[P3], range: f64, sigma: f64) -> Graph {
     let g = disk_graph(x, range, ProximityWeight::Constant);
     let w: Vec<f64> = g
         .edges()
@@ -38,8 +38,8 @@ pub fn gaussian_graph(x: &[P2], range: f64, sigma: f64) -> Graph {
 
 /// sum_j (d a_ij / d x_i)(v_i - v_j)^2 for every i: grad lambda_2 when v is
 /// the unit Fiedler vector.
-pub fn lambda2_gradient(g: &Graph, x: &[P2], sigma: f64, v: &[f64]) -> Vec<P2> {
-    let mut grad = vec![[0.0; 2]; x.len()];
+pub fn lambda2_gradient(g: &Graph, x: &[P3], sigma: f64, v: &[f64]) -> Vec<P3> {
+    let mut grad = vec![[0.0; 3]; x.len()];
     for (&[i, j], &a) in g.edges().iter().zip(g.weights()) {
         let xij = sub(x[i], x[j]);
         let c = -a / (sigma * sigma) * (v[i] - v[j]).powi(2);
@@ -59,10 +59,10 @@ pub fn csch2(margin: f64) -> f64 {
 pub fn velocity(
     p: &Lambda2Ascent,
     g: &Graph,
-    x: &[P2],
+    x: &[P3],
     sigma: f64,
     s: &EstimatorState,
-    u: &mut [P2],
+    u: &mut [P3],
 ) {
     let n = x.len() as f64;
     let est = s.lambda2_estimates(&p.gains());

@@ -1,16 +1,69 @@
-//! The safety / connectivity filter: the safe-velocity QP of
-//! [`crate::optimize::safe_velocity`] run on a nominal law's output. With
+//! The safety / connectivity filter: the single-integrator safety QP of
+//! [`crate::optimize::team`] (discs in the plane, balls in space) run on a
+//! nominal law's output. With
 //! `min_lambda2` it is the centralized lambda_2 barrier law (Capelli &
 //! Sabattini 2020); without it, a collision and obstacle certificate.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{Scene, P2};
+use super::{Scene, P3};
 use crate::deadline::Deadline;
-use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm, Workspace};
+use crate::optimize::decentralized::Mode;
+use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm};
+use crate::optimize::team::{Team, TeamOutcome};
 use crate::optimize::Settings;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
+
+/// An axis-aligned box the agents' discs (balls) stay in: one entry per
+/// axis of the team (2 or 3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Workspace {
+    /// Lower corner (m).
+    pub min: Vec<f64>,
+    /// Upper corner (m).
+    pub max: Vec<f64>,
+}
+
+impl Workspace {
+    /// Checks the box for agents `width` across (pointers below `at`): 2
+    /// or 3 finite entries per corner, and wider than an agent on each axis.
+    pub fn validate(&self, at: &str, width: f64, errs: &mut Invalids) {
+        for (name, v) in [("min", &self.min), ("max", &self.max)] {
+            if v.len() != self.min.len() || !(2..=3).contains(&v.len()) {
+                errs.push(
+                    format!("{at}/{name}"),
+                    format!(
+                        "has {} entries; a workspace is 2-D or 3-D, min and max alike",
+                        v.len()
+                    ),
+                );
+            }
+            for (k, &c) in v.iter().enumerate() {
+                check_finite(errs, || format!("{at}/{name}/{k}"), c, MAX_COORD);
+            }
+        }
+        for (k, (lo, hi)) in self.min.iter().zip(&self.max).enumerate() {
+            if hi - lo <= width {
+                errs.push(
+                    format!("{at}/max/{k}"),
+                    "the workspace must be wider than the agents",
+                );
+            }
+        }
+    }
+
+    /// The corners, third entries 0 in the plane.
+    pub fn corners(&self) -> (P3, P3) {
+        (lift(&self.min), lift(&self.max))
+    }
+}
+
+/// A 2- or 3-entry vector as a point (absent entries 0).
+pub fn lift(v: &[f64]) -> P3 {
+    std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0))
+}
 
 /// QP parameters; the speed limit and obstacles come from the scene.
 /// Defaults: the Robotarium's D_s = 0.15 m, gamma = 100, cubic barrier;
@@ -79,10 +132,20 @@ impl Filter {
         positive(errs, at, "safety_distance", self.safety_distance);
         positive(errs, at, "gamma", self.gamma);
         positive_opt(errs, at, "range", self.range);
-        if let Some(w) = &self.workspace {
-            sv::check_workspace(errs, &format!("{at}/workspace"), w, self.safety_distance);
-        }
         self.settings.validate(&format!("{at}/settings"), errs);
+    }
+
+    /// Checks what depends on the team: a workspace with one entry per
+    /// axis of the scene (the pointer is where the filter sits).
+    pub fn require(&self, at: &str, scene: &Scene, errs: &mut Invalids) {
+        if let Some(w) = &self.workspace {
+            if w.min.len() != scene.dim {
+                errs.push(
+                    format!("{at}/workspace/min"),
+                    format!("has {} entries; the team is {}-D", w.min.len(), scene.dim),
+                );
+            }
+        }
     }
 
     /// Needs a range (kept edges or the lambda_2 barrier)?
@@ -94,7 +157,7 @@ impl Filter {
     /// and the Fiedler vector of the proximity graph for the lambda_2 row.
     pub fn cost(
         &self,
-        x: &[P2],
+        x: &[P3],
         scene: &crate::control::laws::CostScene,
         dense_max_nodes: usize,
     ) -> crate::cost::Cost {
@@ -122,7 +185,7 @@ impl Filter {
     }
 
     /// The QP instance for nominal `u` at `x`.
-    pub fn problem(&self, scene: &Scene, x: &[P2], u: &[P2], range: Option<f64>) -> sv::Problem {
+    pub fn team(&self, scene: &Scene, x: &[P3], u: &[P3], range: Option<f64>) -> Team {
         let keep_edges = match (self.keep_graph_edges, range) {
             (true, Some(r)) => scene
                 .graph_at(x)
@@ -133,20 +196,24 @@ impl Filter {
                 .collect(),
             _ => Vec::new(),
         };
-        sv::Problem {
+        Team {
+            dim: scene.dim,
             positions: x.to_vec(),
             nominal: u.to_vec(),
-            safety_distance: self.safety_distance,
+            radii: vec![self.safety_distance / 2.0; x.len()],
             gamma: self.gamma,
             barrier: self.barrier,
             obstacles: scene.obstacles.clone(),
+            workspace: self.workspace.as_ref().map(Workspace::corners),
+            wall_gain_factor: self.wall_gain_factor,
+            vertical_scale: 1.0,
             u_max: scene.u_max,
             speed_norm: self.speed_norm,
-            workspace: self.workspace,
+            speed_bound: None,
             keep_edges,
             range,
             min_lambda2: self.min_lambda2,
-            wall_gain_factor: self.wall_gain_factor,
+            mode: Mode::Centralized,
         }
     }
 
@@ -154,11 +221,12 @@ impl Filter {
     pub fn apply(
         &self,
         scene: &Scene,
-        x: &[P2],
-        u: &[P2],
+        x: &[P3],
+        u: &[P3],
         range: Option<f64>,
         deadline: &Deadline,
-    ) -> sv::Outcome {
-        sv::solve(&self.problem(scene, x, u, range), &self.settings, deadline)
+    ) -> TeamOutcome {
+        self.team(scene, x, u, range)
+            .solve(&self.settings, deadline)
     }
 }

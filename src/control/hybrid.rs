@@ -17,12 +17,12 @@
 //! The link set is the law's state (sorted pairs i < j). Without a state, the
 //! initial links are all pairs closer than R.
 
-use super::{axpy, disk_graph, norm2, pair, sub, Event, P2};
+use super::{axpy, disk_graph, norm2, pair, sub, Event, P3};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
 
 /// Initial links: every pair closer than `range`.
-pub fn initial_links(x: &[P2], range: f64) -> Vec<[usize; 2]> {
+pub fn initial_links(x: &[P3], range: f64) -> Vec<[usize; 2]> {
     let g = disk_graph(x, range, ProximityWeight::Constant);
     let mut links: Vec<[usize; 2]> = g
         .edges()
@@ -48,7 +48,7 @@ fn components(n: usize, links: &[[usize; 2]], skip: Option<usize>) -> usize {
 }
 
 /// One round (module docs): additions, then at most one granted deletion.
-pub fn update(x: &[P2], range: f64, add_radius: f64, links: &mut Vec<[usize; 2]>) -> Vec<Event> {
+pub fn update(x: &[P3], range: f64, add_radius: f64, links: &mut Vec<[usize; 2]>) -> Vec<Event> {
     let n = x.len();
     let mut events = Vec::new();
     links.retain(|&[i, j]| {
@@ -100,7 +100,7 @@ pub fn update(x: &[P2], range: f64, add_radius: f64, links: &mut Vec<[usize; 2]>
 }
 
 /// sum over links of psi (module docs).
-pub fn potential(x: &[P2], range: f64, add_radius: f64, links: &[[usize; 2]]) -> f64 {
+pub fn potential(x: &[P3], range: f64, add_radius: f64, links: &[[usize; 2]]) -> f64 {
     links
         .iter()
         .map(|&[i, j]| {
@@ -114,10 +114,10 @@ pub fn potential(x: &[P2], range: f64, add_radius: f64, links: &[[usize; 2]]) ->
 /// u -= k grad psi for every kept link shorter than R.
 pub fn velocity(
     gain: f64,
-    x: &[P2],
+    x: &[P3],
     (range, add_radius): (f64, f64),
     links: &[[usize; 2]],
-    u: &mut [P2],
+    u: &mut [P3],
 ) {
     let (rr, r2) = (range * range, add_radius * add_radius);
     for &[i, j] in links {

@@ -18,7 +18,7 @@
 use clarabel::solver::SupportedConeT;
 
 use super::laws::Lambda2Max;
-use super::{disk_graph, norm2, sub, P2};
+use super::{disk_graph, norm2, sub, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::ordering;
@@ -32,7 +32,7 @@ pub const PROXIMAL: f64 = 1e-4;
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepSdp {
     /// None when the solver found no usable step (see `info.status`).
-    pub dx: Option<Vec<P2>>,
+    pub dx: Option<Vec<P3>>,
     /// lambda_2 of the linearized Laplacian after the step (the SDP's t).
     pub lambda2_linearized: Option<f64>,
     /// How the SDP ended.
@@ -41,33 +41,37 @@ pub struct StepSdp {
 
 /// What one period's SDP costs at positions x (see [`crate::cost`]): the
 /// PSD block of order n - 1 at the bandwidth of the smooth proximity graph.
-pub fn cost(x: &[P2], range: f64) -> crate::cost::Cost {
+pub fn cost(x: &[P3], dim: usize, range: f64) -> crate::cost::Cost {
     let n = x.len();
     if n < 2 {
         return crate::cost::Cost::default();
     }
     let g = disk_graph(x, range, ProximityWeight::Smooth);
     let pos = ordering::reverse_cuthill_mckee(&g);
-    laplacian_sdp::cost(n - 1, ordering::bandwidth(&g, &pos), 2 * n + 1)
+    laplacian_sdp::cost(n - 1, ordering::bandwidth(&g, &pos), dim * n + 1)
 }
 
-/// Solves one period's SDP at positions x.
-pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepSdp {
+/// Solves one period's SDP at positions x of a `dim`-D team (2 or 3: the
+/// program has `dim` variables per agent).
+pub fn solve(p: &Lambda2Max, x: &[P3], dim: usize, range: f64, deadline: &Deadline) -> StepSdp {
     let n = x.len();
+    let d = dim;
     let g = disk_graph(x, range, ProximityWeight::Smooth);
     let pos = ordering::reverse_cuthill_mckee(&g);
-    let tvar = 2 * n;
+    let tvar = d * n;
     let mut a = Triplets::new(0, tvar + 1);
     let mut b = Vec::new();
     let mut cones = Vec::new();
     // Trust regions: (rho, dx_i) in the second-order cone.
     for i in 0..n {
         let base = a.rows();
-        a.set_rows(base + 3);
-        b.extend([p.trust_region, 0.0, 0.0]);
-        a.push(base + 1, 2 * i, -1.0);
-        a.push(base + 2, 2 * i + 1, -1.0);
-        cones.push(SupportedConeT::SecondOrderConeT(3));
+        a.set_rows(base + 1 + d);
+        b.push(p.trust_region);
+        b.extend(std::iter::repeat_n(0.0, d));
+        for c in 0..d {
+            a.push(base + 1 + c, d * i + c, -1.0);
+        }
+        cones.push(SupportedConeT::SecondOrderConeT(1 + d));
     }
     // Separation rows: -2 x_ij^T (dx_i - dx_j) <= ||x_ij||^2 - s^2.
     let near = disk_graph(
@@ -80,9 +84,9 @@ pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepS
         a.set_rows(base + near.m());
         for (k, &[i, j]) in near.edges().iter().enumerate() {
             let xij = sub(x[i], x[j]);
-            for (c, xc) in xij.iter().enumerate() {
-                a.push(base + k, 2 * i + c, -2.0 * xc);
-                a.push(base + k, 2 * j + c, 2.0 * xc);
+            for (c, xc) in xij.iter().take(d).enumerate() {
+                a.push(base + k, d * i + c, -2.0 * xc);
+                a.push(base + k, d * j + c, 2.0 * xc);
             }
             b.push(norm2(xij) - p.min_separation * p.min_separation);
         }
@@ -95,13 +99,13 @@ pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepS
         let xij = sub(x[i], x[j]);
         let da = ProximityWeight::Smooth.dweight_dd2(norm2(xij), range);
         fixed.push((e, w));
-        for (c, xc) in xij.iter().enumerate() {
-            variable.push((2 * i + c, e, 2.0 * da * xc));
-            variable.push((2 * j + c, e, -2.0 * da * xc));
+        for (c, xc) in xij.iter().take(d).enumerate() {
+            variable.push((d * i + c, e, 2.0 * da * xc));
+            variable.push((d * j + c, e, -2.0 * da * xc));
         }
     }
     laplacian_sdp::push_block(&mut a, &mut b, &mut cones, &pos, &variable, &fixed, tvar);
-    let quadratic: Vec<(usize, f64)> = (0..2 * n).map(|k| (k, PROXIMAL)).collect();
+    let quadratic: Vec<(usize, f64)> = (0..d * n).map(|k| (k, PROXIMAL)).collect();
     let (info, sol) = laplacian_sdp::maximize_t_regularized(
         a,
         &b,
@@ -119,7 +123,11 @@ pub fn solve(p: &Lambda2Max, x: &[P2], range: f64, deadline: &Deadline) -> StepS
         };
     }
     StepSdp {
-        dx: Some((0..n).map(|i| [sol[2 * i], sol[2 * i + 1]]).collect()),
+        dx: Some(
+            (0..n)
+                .map(|i| std::array::from_fn(|c| if c < d { sol[d * i + c] } else { 0.0 }))
+                .collect(),
+        ),
         lambda2_linearized: Some(sol[tvar]),
         info,
     }

@@ -2,9 +2,9 @@
 
 use super::estimator::{self, EstimatorState};
 use super::laws::{Lambda2Ascent, LinkLaw};
-use super::{ascent, saturate, ControlError, Event, GraphRule, Law, LawState, Scene, P2};
+use super::{ascent, saturate, ControlError, Event, GraphRule, Law, LawState, Scene, P3};
 use crate::deadline::Deadline;
-use crate::optimize::safe_velocity::Outcome;
+use crate::optimize::team::TeamOutcome;
 use crate::optimize::RunInfo;
 use crate::validate::Invalids;
 
@@ -20,7 +20,7 @@ pub struct Controller {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Diagnostics {
     /// The last safe-velocity QP solved (lambda2_barrier or a filter).
-    pub qp: Option<Outcome>,
+    pub qp: Option<TeamOutcome>,
     /// The Kim & Mesbahi SDP.
     pub sdp: Option<(RunInfo, Option<f64>)>,
     /// Per-agent lambda_2 estimates (lambda2_ascent).
@@ -41,7 +41,7 @@ pub struct Diagnostics {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eval {
     /// None when a solver found no usable control: `failure` says which.
-    pub u: Option<Vec<P2>>,
+    pub u: Option<Vec<P3>>,
     /// d/dt of the estimator state (lambda2_ascent), integrated with x.
     pub d_estimator: Option<EstimatorState>,
     /// What the evaluation reports besides the controls.
@@ -135,6 +135,11 @@ impl Controller {
         &self.scene
     }
 
+    /// Moves the scene's obstacles `dt` seconds along their velocities.
+    pub fn advance_scene(&mut self, dt: f64) {
+        self.scene.advance(dt);
+    }
+
     /// The team size.
     pub fn n(&self) -> usize {
         self.n
@@ -172,13 +177,13 @@ impl Controller {
     }
 
     /// The target shape, when the scene has one.
-    pub fn formation(&self) -> Option<&[P2]> {
+    pub fn formation(&self) -> Option<&[P3]> {
         self.scene.formation.as_deref()
     }
 
     /// The documented initial state at x, completed where `state` lacks parts;
     /// checks the sizes of what it has.
-    pub fn complete_state(&self, x: &[P2], mut state: LawState) -> Result<LawState, Invalids> {
+    pub fn complete_state(&self, x: &[P3], mut state: LawState) -> Result<LawState, Invalids> {
         let mut errs = Invalids::default();
         match self.links_law() {
             Some(law) => match &state.links {
@@ -224,7 +229,7 @@ impl Controller {
     }
 
     /// The discrete update of the link-state laws at x.
-    pub fn update(&self, x: &[P2], state: &mut LawState) -> Vec<Event> {
+    pub fn update(&self, x: &[P3], state: &mut LawState) -> Vec<Event> {
         match (state.links.as_mut(), self.links_law()) {
             (Some(links), Some(law)) => law.update_links(self, x, links),
             _ => Vec::new(),
@@ -234,7 +239,7 @@ impl Controller {
     /// The controls (and estimator derivative) at x in state `state`.
     pub fn evaluate(
         &self,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
         deadline: &Deadline,
     ) -> Result<Eval, ControlError> {
@@ -244,7 +249,7 @@ impl Controller {
             diagnostics: Diagnostics::default(),
             failure: None,
         };
-        let mut u = vec![[0.0; 2]; x.len()];
+        let mut u = vec![[0.0; 3]; x.len()];
         let filtered = self.accumulate(&self.law, x, state, &mut u, &mut eval, deadline)?;
         if eval.failure.is_none() {
             if !filtered {
@@ -260,9 +265,9 @@ impl Controller {
     pub fn accumulate(
         &self,
         law: &Law,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {
@@ -275,7 +280,7 @@ impl Controller {
 
     /// A bound on the estimator's fastest rate (1/s) at x, so integrators
     /// can pick a stable explicit step; None without an estimator.
-    pub fn estimator_rate(&self, x: &[P2], state: &LawState) -> Option<f64> {
+    pub fn estimator_rate(&self, x: &[P3], state: &LawState) -> Option<f64> {
         let (a, est) = (self.ascent_law()?, state.estimator.as_ref()?);
         let range = self.range(a.range);
         let g = ascent::gaussian_graph(x, range, a.sigma(range));
@@ -284,7 +289,7 @@ impl Controller {
 
     /// lambda_2 of the graph the estimator runs on (lambda2_ascent), to
     /// compare with the agents' estimates.
-    pub fn estimator_truth(&self, x: &[P2], deadline: &Deadline) -> Option<f64> {
+    pub fn estimator_truth(&self, x: &[P3], deadline: &Deadline) -> Option<f64> {
         let a = self.ascent_law()?;
         let range = self.range(a.range);
         let g = ascent::gaussian_graph(x, range, a.sigma(range));
@@ -292,7 +297,7 @@ impl Controller {
     }
 
     /// The graph the law acts on at x: its links, the pursuit cycle, or the scene graph.
-    pub fn edges(&self, x: &[P2], state: &LawState) -> (Vec<[usize; 2]>, bool) {
+    pub fn edges(&self, x: &[P3], state: &LawState) -> (Vec<[usize; 2]>, bool) {
         if let Some(l) = &state.links {
             return (l.clone(), false);
         }
@@ -306,7 +311,7 @@ impl Controller {
 
     /// Rigidity warnings for distance formations (the rigidity module's
     /// pebble game and greedy augmentation on the current graph).
-    fn rigidity_warning(&self, x: &[P2], diagnostics: &mut Diagnostics) {
+    fn rigidity_warning(&self, x: &[P3], diagnostics: &mut Diagnostics) {
         let mut distance = false;
         self.law
             .visit(&mut |l| distance |= l.behaviour().needs_rigidity());
@@ -337,7 +342,7 @@ impl Controller {
     /// then advance the estimator over `dt` with positions held.
     pub fn step(
         &self,
-        x: &[P2],
+        x: &[P3],
         state: LawState,
         dt: f64,
         deadline: &Deadline,

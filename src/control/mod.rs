@@ -28,6 +28,7 @@ pub mod hybrid;
 pub mod kim_mesbahi;
 mod law;
 pub mod laws;
+pub mod model;
 pub mod potential;
 pub mod task;
 pub mod tension;
@@ -35,14 +36,17 @@ pub mod tension;
 use crate::deadline::Deadline;
 use crate::graph::builders::{proximity, ProximityWeight};
 use crate::graph::Graph;
-use crate::optimize::safe_velocity::Obstacle;
+pub use crate::optimize::team::MovingObstacle as Obstacle;
 use crate::validate::Invalids;
 
 pub use law::{advance_estimator, Controller, Diagnostics, Eval, Step, StepError};
 pub use laws::{GoalMode, Law, KINDS};
 
-/// A planar position or velocity.
-pub type P2 = [f64; 2];
+/// A position or velocity. The laws are written once for the plane and for
+/// space: a planar team has every third entry 0, which every law keeps 0
+/// (each is built from differences of positions and the scene's points, so
+/// a zero third entry stays exactly zero).
+pub use crate::optimize::team::P3;
 
 /// Which graph the graph-based task laws use.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,15 +62,18 @@ pub enum GraphRule {
 /// What the laws may refer to besides positions: the fixed data of a scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// 2 (a planar team, third entries 0) or 3.
+    pub dim: usize,
     /// The graph the task laws use.
     pub graph: GraphRule,
     /// The goal point of the goal laws (with per-agent goals, their centroid).
-    pub goal: Option<P2>,
+    pub goal: Option<P3>,
     /// One goal per agent, when the scene gives them.
-    pub goals: Option<Vec<P2>>,
+    pub goals: Option<Vec<P3>>,
     /// Target shape: one point per agent; offsets z*_ij = f_i - f_j.
-    pub formation: Option<Vec<P2>>,
-    /// Circular obstacles (radius 0: points).
+    pub formation: Option<Vec<P3>>,
+    /// Discs or balls (radius 0: points), each with a constant velocity;
+    /// their centres are where they are at the scene's time.
     pub obstacles: Vec<Obstacle>,
     /// Speed limit (m/s): every law's output is scaled into it, agent by agent.
     pub u_max: Option<f64>,
@@ -75,6 +82,7 @@ pub struct Scene {
 impl Default for Scene {
     fn default() -> Self {
         Self {
+            dim: 2,
             graph: GraphRule::Complete,
             goal: None,
             goals: None,
@@ -86,8 +94,15 @@ impl Default for Scene {
 }
 
 impl Scene {
+    /// The scene `dt` seconds later: each obstacle moved along its velocity.
+    pub fn advance(&mut self, dt: f64) {
+        for o in &mut self.obstacles {
+            axpy(&mut o.center, dt, o.velocity);
+        }
+    }
+
     /// The graph the task laws use at these positions.
-    pub fn graph_at(&self, x: &[P2]) -> Graph {
+    pub fn graph_at(&self, x: &[P3]) -> Graph {
         let n = x.len();
         match &self.graph {
             GraphRule::Edges(g) => g.clone(),
@@ -98,7 +113,7 @@ impl Scene {
 }
 
 /// The proximity graph at `x` (no edge limit: laws run on validated sizes).
-pub fn disk_graph(x: &[P2], radius: f64, weight: ProximityWeight) -> Graph {
+pub fn disk_graph(x: &[P3], radius: f64, weight: ProximityWeight) -> Graph {
     let pts: Vec<Vec<f64>> = x.iter().map(|p| p.to_vec()).collect();
     proximity(&pts, radius, weight, usize::MAX)
         .unwrap_or_else(|_| Graph::from_parts_unchecked(x.len(), Vec::new(), Vec::new(), false))
@@ -222,18 +237,17 @@ impl From<Invalids> for ControlError {
 /// Scales each agent's control into the speed limit; returns how many were
 /// scaled. The limit holds exactly: a scaled vector whose rounded norm still
 /// exceeds it is shrunk by one ulp-sized step more.
-pub fn saturate(u: &mut [P2], u_max: Option<f64>) -> usize {
+pub fn saturate(u: &mut [P3], u_max: Option<f64>) -> usize {
     let Some(umax) = u_max else { return 0 };
     let mut count = 0;
     for ui in u.iter_mut() {
-        let s = ui[0].hypot(ui[1]);
+        let s = norm(*ui);
         if s > umax {
             let mut f = umax / s;
-            while (ui[0] * f).hypot(ui[1] * f) > umax {
+            while norm(scale(*ui, f)) > umax {
                 f *= 1.0 - f64::EPSILON;
             }
-            ui[0] *= f;
-            ui[1] *= f;
+            *ui = scale(*ui, f);
             count += 1;
         }
     }
@@ -241,10 +255,9 @@ pub fn saturate(u: &mut [P2], u_max: Option<f64>) -> usize {
 }
 
 /// Adds v to u, agent by agent.
-pub(crate) fn add(u: &mut [P2], v: &[P2]) {
+pub(crate) fn add(u: &mut [P3], v: &[P3]) {
     for (a, b) in u.iter_mut().zip(v) {
-        a[0] += b[0];
-        a[1] += b[1];
+        axpy(a, 1.0, *b);
     }
 }
 
@@ -253,18 +266,26 @@ pub(crate) fn pair(i: usize, j: usize) -> [usize; 2] {
     [i.min(j), i.max(j)]
 }
 
-pub(crate) fn sub(a: P2, b: P2) -> P2 {
-    [a[0] - b[0], a[1] - b[1]]
+pub(crate) use crate::optimize::team::{dot, sub};
+
+pub(crate) fn norm2(a: P3) -> f64 {
+    dot(a, a)
 }
 
-pub(crate) fn norm2(a: P2) -> f64 {
-    a[0] * a[0] + a[1] * a[1]
+/// ||a||, as hypot so a planar vector's norm is the 2-D hypot exactly.
+pub(crate) fn norm(a: P3) -> f64 {
+    a[0].hypot(a[1]).hypot(a[2])
+}
+
+pub(crate) fn scale(a: P3, k: f64) -> P3 {
+    [k * a[0], k * a[1], k * a[2]]
 }
 
 /// u += k v.
-pub fn axpy(u: &mut P2, k: f64, v: P2) {
+pub fn axpy(u: &mut P3, k: f64, v: P3) {
     u[0] += k * v[0];
     u[1] += k * v[1];
+    u[2] += k * v[2];
 }
 
 /// A deadline-aware lambda_2 of an undirected graph.
@@ -274,4 +295,9 @@ pub fn lambda2_of(g: &Graph, deadline: &Deadline) -> Result<f64, ControlError> {
         Err(crate::spectral::SpectralError::TimedOut) => Err(ControlError::OutOfTime),
         Err(e) => Err(ControlError::Numerical(e.to_string())),
     }
+}
+
+/// a + b / n: one term of a mean.
+pub(crate) fn mean_step(a: P3, b: P3, n: f64) -> P3 {
+    [a[0] + b[0] / n, a[1] + b[1] / n, a[2] + b[2] / n]
 }

@@ -15,7 +15,7 @@
 
 use faer::{Mat, Side};
 
-use super::{axpy, disk_graph, sub, ControlError, PotentialVariant, P2};
+use super::{axpy, disk_graph, norm2, sub, ControlError, PotentialVariant, P3};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::matrices::laplacian;
 use crate::spectral::gradient::lambda2_position_gradient;
@@ -24,9 +24,9 @@ use crate::spectral::zero_tolerance;
 /// phi and grad phi at x; `Err` when the graph is disconnected (phi = inf).
 pub fn value_and_gradient(
     variant: PotentialVariant,
-    x: &[P2],
+    x: &[P3],
     range: f64,
-) -> Result<(f64, Vec<P2>), ControlError> {
+) -> Result<(f64, Vec<P3>), ControlError> {
     let n = x.len();
     let g = disk_graph(x, range, ProximityWeight::Smooth);
     let l = laplacian(&g);
@@ -50,7 +50,7 @@ pub fn value_and_gradient(
             let phi = 1.0 / l2;
             let grad = gl
                 .iter()
-                .map(|r| [-r[0] / (l2 * l2), -r[1] / (l2 * l2)])
+                .map(|r| [-r[0] / (l2 * l2), -r[1] / (l2 * l2), -r[2] / (l2 * l2)])
                 .collect();
             Ok((phi, grad))
         }
@@ -58,14 +58,13 @@ pub fn value_and_gradient(
             let logdet: f64 = vals[1..].iter().map(|l| l.ln()).sum();
             let phi = (-logdet).exp();
             // Effective resistance of each link from L^+ = sum_{k>=1} v_k v_k^T / lambda_k.
-            let mut grad = vec![[0.0; 2]; n];
+            let mut grad = vec![[0.0; 3]; n];
             for &[i, j] in g.edges() {
                 let rij: f64 = (1..n)
                     .map(|k| (v[(i, k)] - v[(j, k)]).powi(2) / vals[k])
                     .sum();
                 let xij = sub(x[i], x[j]);
-                let da =
-                    ProximityWeight::Smooth.dweight_dd2(xij[0] * xij[0] + xij[1] * xij[1], range);
+                let da = ProximityWeight::Smooth.dweight_dd2(norm2(xij), range);
                 // d phi = -phi d log det.
                 let c = -phi * 2.0 * da * rij;
                 axpy(&mut grad[i], c, xij);
@@ -80,9 +79,9 @@ pub fn value_and_gradient(
 pub fn velocity(
     variant: PotentialVariant,
     gain: f64,
-    x: &[P2],
+    x: &[P3],
     range: f64,
-    u: &mut [P2],
+    u: &mut [P3],
 ) -> Result<f64, ControlError> {
     let (phi, grad) = value_and_gradient(variant, x, range)?;
     for (ui, gi) in u.iter_mut().zip(&grad) {

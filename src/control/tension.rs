@@ -14,11 +14,11 @@
 //! overshoot Delta. Such a link is dropped and reported as [`Event::Lost`].
 
 use super::laws::EdgeTension;
-use super::{axpy, disk_graph, norm2, pair, sub, Event, P2};
+use super::{axpy, disk_graph, norm2, pair, sub, Event, P3};
 use crate::graph::builders::ProximityWeight;
 
 /// e_ij and Delta_ij for one link (offsets: the target shape, if any).
-fn error(p: &EdgeTension, x: &[P2], f: Option<&[P2]>, [i, j]: [usize; 2]) -> (P2, f64) {
+fn error(p: &EdgeTension, x: &[P3], f: Option<&[P3]>, [i, j]: [usize; 2]) -> (P3, f64) {
     let xij = sub(x[i], x[j]);
     match f {
         Some(f) => {
@@ -33,8 +33,8 @@ fn error(p: &EdgeTension, x: &[P2], f: Option<&[P2]>, [i, j]: [usize; 2]) -> (P2
 /// links stretched to their range; `links` stays sorted.
 pub fn update(
     p: &EdgeTension,
-    x: &[P2],
-    f: Option<&[P2]>,
+    x: &[P3],
+    f: Option<&[P3]>,
     links: &mut Vec<[usize; 2]>,
 ) -> Vec<Event> {
     let mut events = Vec::new();
@@ -77,7 +77,7 @@ pub fn update(
 }
 
 /// Sum of the link potentials (m^2 / m = m): the function u descends.
-pub fn potential(p: &EdgeTension, x: &[P2], f: Option<&[P2]>, links: &[[usize; 2]]) -> f64 {
+pub fn potential(p: &EdgeTension, x: &[P3], f: Option<&[P3]>, links: &[[usize; 2]]) -> f64 {
     links
         .iter()
         .map(|&e| {
@@ -90,7 +90,7 @@ pub fn potential(p: &EdgeTension, x: &[P2], f: Option<&[P2]>, links: &[[usize; 2
 
 /// u += -k grad V (module docs). Links at or past their range are skipped:
 /// `update` drops them first.
-pub fn velocity(p: &EdgeTension, x: &[P2], f: Option<&[P2]>, links: &[[usize; 2]], u: &mut [P2]) {
+pub fn velocity(p: &EdgeTension, x: &[P3], f: Option<&[P3]>, links: &[[usize; 2]], u: &mut [P3]) {
     for &e in links {
         let (err, range) = error(p, x, f, e);
         let d = norm2(err).sqrt();

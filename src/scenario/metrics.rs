@@ -9,7 +9,7 @@
 //! evaluated at the same positions (laws without a nominal report none).
 
 use super::Scenario;
-use crate::control::{disk_graph, norm2, sub, Controller, Law, LawState, P2};
+use crate::control::{disk_graph, norm2, sub, Controller, Law, LawState, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
@@ -78,10 +78,12 @@ pub struct Accumulator<'a> {
     infeasible: usize,
     estimator_errors: Vec<f64>,
     invasiveness: f64,
+    model_invasiveness: f64,
+    model_filtered: bool,
 }
 
-fn dist(a: P2, b: P2) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+fn dist(a: P3, b: P3) -> f64 {
+    crate::control::norm(sub(a, b))
 }
 
 impl<'a> Accumulator<'a> {
@@ -103,13 +105,15 @@ impl<'a> Accumulator<'a> {
             infeasible: 0,
             estimator_errors: Vec::new(),
             invasiveness: 0.0,
+            model_invasiveness: 0.0,
+            model_filtered: false,
         }
     }
 
     /// Every pair within max(R, D_s), found once per configuration on the
     /// grid; the link graph, the smooth-weight graph and the close pairs are
     /// all subsets of it.
-    fn near(&self, x: &[P2]) -> Graph {
+    fn near(&self, x: &[P3]) -> Graph {
         disk_graph(
             x,
             self.sc.safety_distance.max(self.sc.range),
@@ -118,11 +122,11 @@ impl<'a> Accumulator<'a> {
     }
 
     /// lambda_2 (smooth weights) and the smallest pairwise distance at x.
-    pub fn sample(&self, x: &[P2], deadline: &Deadline) -> Sample {
+    pub fn sample(&self, x: &[P3], deadline: &Deadline) -> Sample {
         self.sample_near(x, &self.near(x), deadline)
     }
 
-    fn sample_near(&self, x: &[P2], near: &Graph, deadline: &Deadline) -> Sample {
+    fn sample_near(&self, x: &[P3], near: &Graph, deadline: &Deadline) -> Sample {
         let r = self.sc.range;
         let (mut edges, mut weights) = (Vec::new(), Vec::new());
         for &[i, j] in near.edges() {
@@ -192,7 +196,7 @@ impl<'a> Accumulator<'a> {
         let connected = crate::graph::components::components(&g).1 <= 1;
         let mut inside = std::collections::HashSet::new();
         for (i, p) in x.iter().enumerate() {
-            for (k, o) in sc.scene.obstacles.iter().enumerate() {
+            for (k, o) in r.obstacles.iter().enumerate() {
                 let c = dist(*p, o.center) - o.radius;
                 self.m.min_obstacle_clearance =
                     Some(self.m.min_obstacle_clearance.map_or(c, |m: f64| m.min(c)));
@@ -207,7 +211,7 @@ impl<'a> Accumulator<'a> {
             let n = x.len() as f64;
             let c = x
                 .iter()
-                .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                .fold([0.0; 3], |a, p| crate::control::mean_step(a, *p, n));
             // Per-agent goals: every agent at its own; else the centroid at the goal.
             let there = match &sc.scene.goals {
                 Some(gs) => x
@@ -226,10 +230,9 @@ impl<'a> Accumulator<'a> {
             self.m.time_disconnected += sc.dt;
         }
         if let Some(u) = &eval.u {
-            self.m.control_effort +=
-                u.iter().map(|v| v[0] * v[0] + v[1] * v[1]).sum::<f64>() * sc.dt;
+            self.m.control_effort += u.iter().map(|v| norm2(*v)).sum::<f64>() * sc.dt;
             if let Some(nom) = &self.nominal {
-                if let Ok(e) = nom.evaluate(x, &LawState::default(), deadline) {
+                if let Ok(e) = nom.evaluate(r.points, &LawState::default(), deadline) {
                     if let Some(un) = e.u {
                         let d: f64 = u.iter().zip(&un).map(|(a, b)| dist(*a, *b)).sum();
                         self.invasiveness += d * sc.dt;
@@ -237,14 +240,28 @@ impl<'a> Accumulator<'a> {
                 }
             }
         }
+        // A unicycle or double-integrator team's filter acts on its inputs:
+        // its invasiveness is how far it moved them.
+        let model_qp = r.driven.and_then(|d| {
+            let f = d.filter.as_ref()?;
+            let moved: f64 = d
+                .inputs
+                .iter()
+                .zip(&d.unfiltered)
+                .map(|(a, b)| dist(*a, *b))
+                .sum();
+            self.model_invasiveness += moved * sc.dt;
+            self.model_filtered = true;
+            Some(f)
+        });
         let d = &eval.diagnostics;
-        let solve =
-            d.qp.as_ref()
-                .map(|q| (q.info.solve_time, q.info.status))
-                .or(d
-                    .sdp
-                    .as_ref()
-                    .map(|(info, _)| (info.solve_time, info.status)));
+        let solve = model_qp
+            .or(d.qp.as_ref())
+            .map(|q| (q.info.solve_time, q.info.status))
+            .or(d
+                .sdp
+                .as_ref()
+                .map(|(info, _)| (info.solve_time, info.status)));
         if let Some((t, status)) = solve {
             self.solver_times.push(t.as_secs_f64() * 1e6);
             if matches!(
@@ -264,22 +281,20 @@ impl<'a> Accumulator<'a> {
     }
 
     /// The metrics at the final positions x.
-    pub fn finish(mut self, x: &[P2]) -> Metrics {
+    pub fn finish(mut self, x: &[P3]) -> Metrics {
         let sc = self.sc;
         if let Some(f) = &sc.scene.formation {
             let n = x.len() as f64;
             let cx = x
                 .iter()
-                .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                .fold([0.0; 3], |a, p| crate::control::mean_step(a, *p, n));
             let cf = f
                 .iter()
-                .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                .fold([0.0; 3], |a, p| crate::control::mean_step(a, *p, n));
             let sq: f64 = x
                 .iter()
                 .zip(f)
-                .map(|(p, q)| {
-                    dist([p[0] - cx[0], p[1] - cx[1]], [q[0] - cf[0], q[1] - cf[1]]).powi(2)
-                })
+                .map(|(p, q)| dist(sub(*p, cx), sub(*q, cf)).powi(2))
                 .sum();
             self.m.formation_error = Some((sq / n).sqrt());
         }
@@ -295,7 +310,9 @@ impl<'a> Accumulator<'a> {
                 self.estimator_errors.iter().sum::<f64>() / self.estimator_errors.len() as f64,
             );
         }
-        if self.nominal.is_some() {
+        if self.model_filtered {
+            self.m.invasiveness = Some(self.model_invasiveness);
+        } else if self.nominal.is_some() {
             self.m.invasiveness = Some(self.invasiveness);
         }
         if !self.m.lambda2_min.is_finite() {

@@ -5,9 +5,10 @@
 pub mod builtin;
 pub mod metrics;
 
-use crate::control::{Controller, GraphRule, Law, LawState, Scene, P2};
+use crate::control::model::{Body, Model};
+use crate::control::{Controller, GraphRule, Law, LawState, Scene, P3};
 use crate::deadline::Deadline;
-use crate::sim::{simulate, Ending, Integrator, SimOptions};
+use crate::sim::{simulate, simulate_model, Drive, Ending, Integrator, SimOptions};
 use crate::validate::Invalids;
 
 pub use metrics::Metrics;
@@ -16,26 +17,28 @@ pub use metrics::Metrics;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Initial {
     /// These positions.
-    Explicit(Vec<P2>),
+    Explicit(Vec<P3>),
     /// n points uniform in the box [min, max], seeded (ChaCha8), at least
     /// `min_separation` apart (rejection sampling, at most 1000 n draws).
     Random {
         /// Agents.
         n: usize,
         /// Lower corner of the box.
-        min: P2,
+        min: P3,
         /// Upper corner of the box.
-        max: P2,
+        max: P3,
+        /// 2 (third entries 0) or 3.
+        dim: usize,
         /// Seed of the ChaCha8 generator.
         seed: u64,
         /// Smallest distance between two agents.
         min_separation: f64,
     },
     /// Four agents on the corners of a square, counter-clockwise from the
-    /// lower left (the problem set's square).
+    /// lower left (the problem set's square), level with its centre.
     Square {
         /// The square's centre.
-        center: P2,
+        center: P3,
         /// Its side.
         side: f64,
     },
@@ -44,27 +47,28 @@ pub enum Initial {
         /// Agents.
         n: usize,
         /// First agent.
-        start: P2,
+        start: P3,
         /// Last agent.
-        end: P2,
+        end: P3,
     },
 }
 
 impl Initial {
     /// The positions; `Err` when a random draw cannot place the agents.
-    pub fn positions(&self) -> Result<Vec<P2>, Invalids> {
+    pub fn positions(&self) -> Result<Vec<P3>, Invalids> {
         match self {
             Self::Explicit(p) => Ok(p.clone()),
             Self::Random {
                 n,
                 min,
                 max,
+                dim,
                 seed,
                 min_separation,
             } => {
                 use rand::{Rng, SeedableRng};
                 let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(*seed);
-                let mut pts: Vec<P2> = Vec::with_capacity(*n);
+                let mut pts: Vec<P3> = Vec::with_capacity(*n);
                 let mut draws = 0usize;
                 while pts.len() < *n {
                     draws += 1;
@@ -76,14 +80,18 @@ impl Initial {
                             ),
                         ));
                     }
-                    let p = [
-                        rng.random_range(min[0]..=max[0]),
-                        rng.random_range(min[1]..=max[1]),
-                    ];
-                    if pts
-                        .iter()
-                        .all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= *min_separation)
-                    {
+                    // A planar draw takes two numbers, so planar scenarios
+                    // keep the positions their seeds always gave.
+                    let p: P3 = std::array::from_fn(|k| {
+                        if k < *dim {
+                            rng.random_range(min[k]..=max[k])
+                        } else {
+                            0.0
+                        }
+                    });
+                    if pts.iter().all(|&q| {
+                        crate::control::norm(crate::control::sub(p, q)) >= *min_separation
+                    }) {
                         pts.push(p);
                     }
                 }
@@ -92,10 +100,10 @@ impl Initial {
             Self::Square { center, side } => {
                 let h = side / 2.0;
                 Ok(vec![
-                    [center[0] - h, center[1] - h],
-                    [center[0] + h, center[1] - h],
-                    [center[0] + h, center[1] + h],
-                    [center[0] - h, center[1] + h],
+                    [center[0] - h, center[1] - h, center[2]],
+                    [center[0] + h, center[1] - h, center[2]],
+                    [center[0] + h, center[1] + h, center[2]],
+                    [center[0] - h, center[1] + h, center[2]],
                 ])
             }
             Self::Line { n, start, end } => Ok((0..*n)
@@ -105,10 +113,7 @@ impl Initial {
                     } else {
                         0.0
                     };
-                    [
-                        start[0] + s * (end[0] - start[0]),
-                        start[1] + s * (end[1] - start[1]),
-                    ]
+                    std::array::from_fn(|k| start[k] + s * (end[k] - start[k]))
                 })
                 .collect()),
         }
@@ -120,13 +125,20 @@ impl Initial {
 pub struct Scenario {
     /// The scenario's name.
     pub name: String,
-    /// Initial positions.
-    pub x0: Vec<P2>,
+    /// Initial positions (unicycles: centres).
+    pub x0: Vec<P3>,
+    /// The robot model.
+    pub model: Model,
+    /// Its initial state (poses for unicycles, velocities for double
+    /// integrators).
+    pub body: Body,
     /// Goal, formation, obstacles, graph and speed limit.
     pub scene: Scene,
     /// The scenario's own law, before the filter.
     pub law: Law,
-    /// A safety / connectivity filter every law of the scenario runs through.
+    /// A safety / connectivity filter every law of the scenario runs
+    /// through: around the law for single integrators, on the model's
+    /// inputs for the other models.
     pub filter: Option<crate::control::filter::Filter>,
     /// Control period (s) and number of periods.
     pub dt: f64,
@@ -144,9 +156,30 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// `law` through the scenario's filter, when it has one.
+    /// `law` through the scenario's filter, when it has one and the team
+    /// is single integrators (other models filter their own inputs).
     pub fn wrap(&self, law: Law) -> Law {
-        law.filtered(self.filter.as_ref())
+        match self.model {
+            Model::SingleIntegrator => law.filtered(self.filter.as_ref()),
+            _ => law,
+        }
+    }
+
+    /// The model, its filter and the filter's range, for teams that are
+    /// not single integrators.
+    fn drive(&self, ctrl: &Controller) -> Option<Drive> {
+        if self.model == Model::SingleIntegrator {
+            return None;
+        }
+        Some(Drive {
+            model: self.model.clone(),
+            filter: self.filter.clone(),
+            range: self
+                .filter
+                .as_ref()
+                .filter(|f| f.needs_range())
+                .map(|f| ctrl.range(f.range)),
+        })
     }
 
     /// The range the metrics watch: the communication radius, else 1 m.
@@ -164,9 +197,9 @@ pub struct Trajectory {
     /// Sample times (s).
     pub t: Vec<f64>,
     /// Positions at each sample.
-    pub positions: Vec<Vec<P2>>,
+    pub positions: Vec<Vec<P3>>,
     /// Controls applied from each sample on (the last sample has none: empty).
-    pub controls: Vec<Vec<P2>>,
+    pub controls: Vec<Vec<P3>>,
     /// lambda_2 at each sample.
     pub lambda2: Vec<f64>,
     /// Smallest pairwise distance at each sample.
@@ -198,9 +231,9 @@ pub fn run(
     let unfiltered = law.unwrap_or(&sc.law).clone();
     // Invasiveness is measured against the law before the filter, or
     // against the nominal inside a filtering law.
-    let nominal = match sc.filter {
-        Some(_) => Some(unfiltered.clone()),
-        None => metrics::nominal_of(&unfiltered),
+    let nominal = match (&sc.filter, &sc.model) {
+        (Some(_), Model::SingleIntegrator) => Some(unfiltered.clone()),
+        _ => metrics::nominal_of(&unfiltered),
     };
     let law = sc.wrap(unfiltered);
     let ctrl = Controller::new(law, sc.scene.clone(), sc.x0.len())?;
@@ -216,30 +249,52 @@ pub fn run(
     let mut acc = metrics::Accumulator::new(sc, &ctrl, nominal);
     let mut traj = Trajectory::default();
     let every = sample_every.max(1);
-    let run = simulate(&ctrl, &sc.x0, LawState::default(), &opts, deadline, |r| {
+    let observe = |r: &crate::sim::Record| {
         let sample = acc.observe(r, deadline);
         if r.step % every == 0 || r.eval.is_none() {
             traj.t.push(r.t);
             traj.positions.push(r.x.to_vec());
-            traj.controls
-                .push(r.eval.and_then(|e| e.u.clone()).unwrap_or_default());
+            // The model's inputs when it has its own ([v, omega, 0] or
+            // accelerations), else the law's velocities.
+            let applied = match r.driven {
+                Some(d) => Some(d.inputs.clone()),
+                None => r.eval.and_then(|e| e.u.clone()),
+            };
+            traj.controls.push(applied.unwrap_or_default());
             traj.lambda2.push(sample.lambda2);
             traj.min_distance.push(sample.min_distance);
         }
         progress(r.step);
         true
+    };
+    let run = match sc.drive(&ctrl) {
+        None => simulate(&ctrl, &sc.x0, LawState::default(), &opts, deadline, observe),
+        Some(drive) => simulate_model(
+            &ctrl,
+            &drive,
+            sc.body.clone(),
+            LawState::default(),
+            &opts,
+            deadline,
+            observe,
+        ),
+    };
+    // Where the run ended (unicycles: the centres of the final poses).
+    let end = sc.model.centres(&Body {
+        x: run.x.clone(),
+        v: Vec::new(),
     });
     // A truncated run still ends on its last configuration.
-    if run.ending != Ending::Completed && traj.positions.last() != Some(&run.x) {
-        let sample = acc.sample(&run.x, deadline);
+    if run.ending != Ending::Completed && traj.positions.last() != Some(&end) {
+        let sample = acc.sample(&end, deadline);
         traj.t.push(run.steps as f64 * sc.dt);
-        traj.positions.push(run.x.clone());
+        traj.positions.push(end.clone());
         traj.controls.push(Vec::new());
         traj.lambda2.push(sample.lambda2);
         traj.min_distance.push(sample.min_distance);
     }
     Ok(Outcome {
-        metrics: acc.finish(&run.x),
+        metrics: acc.finish(&end),
         trajectory: traj,
         ending: run.ending,
         steps: run.steps,

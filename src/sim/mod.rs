@@ -1,5 +1,9 @@
-//! The simulation core: single integrators dx_i/dt = u_i under a
-//! [`Controller`], as a sampled hybrid system.
+//! The simulation core: a team under a [`Controller`], as a sampled hybrid
+//! system. Single integrators (dx_i/dt = u_i) flow with the law inside each
+//! period ([`simulate`]); unicycles and double integrators take the law's
+//! step at the period's start, their model's mapping and filter, and move
+//! exactly under the held inputs ([`simulate_model`]). Obstacles move along
+//! their velocities from period to period.
 //!
 //! Each control period of length `dt` starts with the law's discrete update
 //! (links added or deleted) and a record handed to the caller's callback;
@@ -10,8 +14,11 @@
 
 pub use crate::ode::{dopri5, rk4_step, DopriExhausted, DopriOptions, DopriStats};
 
-use crate::control::{ControlError, Controller, Eval, Event, LawState, P2};
+use crate::control::filter::Filter;
+use crate::control::model::{Body, Model};
+use crate::control::{ControlError, Controller, Eval, Event, LawState, Obstacle, StepError, P3};
 use crate::deadline::Deadline;
+use crate::optimize::team::TeamOutcome;
 
 /// How positions flow between control updates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,14 +57,43 @@ pub struct Record<'a> {
     pub step: usize,
     /// Time (s).
     pub t: f64,
-    /// Positions at the period's start.
-    pub x: &'a [P2],
+    /// Where the robots are at the period's start (unicycles: centres).
+    pub x: &'a [P3],
+    /// Where the law ran (unicycles: the projection points; else `x`).
+    pub points: &'a [P3],
+    /// The obstacles at the period's start.
+    pub obstacles: &'a [Obstacle],
+    /// A unicycle or double-integrator team's inputs.
+    pub driven: Option<&'a Driven>,
     /// The law's evaluation (none before the first).
     pub eval: Option<&'a Eval>,
     /// The discrete update's events.
     pub events: &'a [Event],
     /// The law state after the update.
     pub state: &'a LawState,
+}
+
+/// What a unicycle or double-integrator team applied over a period.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Driven {
+    /// The inputs applied ([v, omega, 0] or accelerations).
+    pub inputs: Vec<P3>,
+    /// The law's inputs before the model's filter.
+    pub unfiltered: Vec<P3>,
+    /// The model's filter, when it ran.
+    pub filter: Option<TeamOutcome>,
+}
+
+/// A team that is not a single integrator: its model, the model's filter
+/// and the filter's range (kept edges, the lambda_2 barrier).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// The model.
+    pub model: Model,
+    /// Its safety filter.
+    pub filter: Option<Filter>,
+    /// The filter's range.
+    pub range: Option<f64>,
 }
 
 /// How a run ended.
@@ -89,7 +125,7 @@ impl From<DopriExhausted> for Ending {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
     /// Final positions.
-    pub x: Vec<P2>,
+    pub x: Vec<P3>,
     /// Final law state.
     pub state: LawState,
     /// How the run ended.
@@ -108,23 +144,32 @@ fn failed(deadline: &Deadline, kind: &'static str, status: &'static str) -> Endi
     }
 }
 
-fn flatten(x: &[P2], est: Option<&crate::control::estimator::EstimatorState>) -> Vec<f64> {
-    let mut y: Vec<f64> = x.iter().flat_map(|p| p.iter().copied()).collect();
+/// The flowed vector: `dim` entries per agent (a planar team's zeros stay
+/// out, so the adaptive integrator's error norm is the plane's), then the
+/// estimator.
+fn flatten(
+    x: &[P3],
+    dim: usize,
+    est: Option<&crate::control::estimator::EstimatorState>,
+) -> Vec<f64> {
+    let mut y: Vec<f64> = x.iter().flat_map(|p| p[..dim].iter().copied()).collect();
     if let Some(e) = est {
         y.extend(e.to_vec());
     }
     y
 }
 
-fn unflatten(y: &[f64], n: usize) -> Vec<P2> {
-    (0..n).map(|i| [y[2 * i], y[2 * i + 1]]).collect()
+fn unflatten(y: &[f64], n: usize, dim: usize) -> Vec<P3> {
+    (0..n)
+        .map(|i| std::array::from_fn(|k| if k < dim { y[dim * i + k] } else { 0.0 }))
+        .collect()
 }
 
 /// Simulates `ctrl` from x0 (state completed as a step would); `record`
 /// returns false to stop early.
 pub fn simulate(
     ctrl: &Controller,
-    x0: &[P2],
+    x0: &[P3],
     state: LawState,
     opts: &SimOptions,
     deadline: &Deadline,
@@ -132,6 +177,8 @@ pub fn simulate(
 ) -> Run {
     let n = x0.len();
     let mut x = x0.to_vec();
+    let mut ctrl = ctrl.clone();
+    let dim = ctrl.scene().dim;
     let mut state = match ctrl.complete_state(&x, state) {
         Ok(s) => s,
         Err(e) => {
@@ -143,7 +190,7 @@ pub fn simulate(
             }
         }
     };
-    let finish = |x: Vec<P2>, state: LawState, ending: Ending, steps: usize| Run {
+    let finish = |x: Vec<P3>, state: LawState, ending: Ending, steps: usize| Run {
         x,
         state,
         ending,
@@ -160,6 +207,9 @@ pub fn simulate(
             step,
             t: step as f64 * opts.dt,
             x: &x,
+            points: &x,
+            obstacles: &ctrl.scene().obstacles,
+            driven: None,
             eval: Some(&eval),
             events: &events,
             state: &state,
@@ -170,17 +220,18 @@ pub fn simulate(
         if let Some((kind, status)) = eval.failure {
             return finish(x, state, failed(deadline, kind, status), step);
         }
-        let mut y = flatten(&x, state.estimator.as_ref());
+        let mut y = flatten(&x, dim, state.estimator.as_ref());
         // The discrete state is held over the period; only its estimator
         // part is refreshed from y at each stage (no per-stage clone of links).
         let held = std::cell::RefCell::new(state.clone());
+        let ctrl_now = &ctrl;
         let rhs = |y: &[f64]| -> Result<Vec<f64>, Ending> {
             let mut s = held.borrow_mut();
             if let Some(est) = s.estimator.as_mut() {
-                *est = crate::control::estimator::EstimatorState::from_slice(&y[2 * n..]);
+                *est = crate::control::estimator::EstimatorState::from_slice(&y[dim * n..]);
             }
-            let e = ctrl
-                .evaluate(&unflatten(y, n), &s, deadline)
+            let e = ctrl_now
+                .evaluate(&unflatten(y, n, dim), &s, deadline)
                 .map_err(|e| match e {
                     ControlError::OutOfTime => Ending::OutOfTime,
                     e => Ending::Failed(e),
@@ -188,7 +239,7 @@ pub fn simulate(
             if let Some((kind, status)) = e.failure {
                 return Err(failed(deadline, kind, status));
             }
-            let mut d = flatten(&e.u.expect("no failure"), None);
+            let mut d = flatten(&e.u.expect("no failure"), dim, None);
             if let Some(de) = e.d_estimator {
                 d.extend(de.to_vec());
             }
@@ -213,10 +264,11 @@ pub fn simulate(
         if y.iter().any(|v| !v.is_finite() || v.abs() > 1e12) {
             return finish(x, state, Ending::Diverged, step);
         }
-        x = unflatten(&y, n);
+        x = unflatten(&y, n, dim);
+        ctrl.advance_scene(opts.dt);
         if state.estimator.is_some() {
             state.estimator = Some(crate::control::estimator::EstimatorState::from_slice(
-                &y[2 * n..],
+                &y[dim * n..],
             ));
         }
     }
@@ -224,10 +276,139 @@ pub fn simulate(
         step: opts.steps,
         t: opts.steps as f64 * opts.dt,
         x: &x,
+        points: &x,
+        obstacles: &ctrl.scene().obstacles,
+        driven: None,
         eval: None,
         events: &[],
         state: &state,
     };
     record(&rec);
     finish(x, state, Ending::Completed, opts.steps)
+}
+
+fn step_ending(e: StepError) -> Ending {
+    match e {
+        StepError::Control(ControlError::OutOfTime) => Ending::OutOfTime,
+        StepError::Control(e) => Ending::Failed(e),
+        StepError::State(i) => Ending::Failed(ControlError::Invalid(i)),
+        StepError::Dt(d) => Ending::Failed(ControlError::Numerical(d)),
+    }
+}
+
+/// Simulates a unicycle or double-integrator team (`drive`) from `body`:
+/// each period, the law's step at the model's points, the mapping to the
+/// model's inputs, the model's filter, and the exact motion under the held
+/// inputs. `Run::x` is the final state (poses for unicycles).
+pub fn simulate_model(
+    ctrl: &Controller,
+    drive: &Drive,
+    body: Body,
+    state: LawState,
+    opts: &SimOptions,
+    deadline: &Deadline,
+    mut record: impl FnMut(&Record) -> bool,
+) -> Run {
+    let model = &drive.model;
+    let mut ctrl = ctrl.clone();
+    let mut body = body;
+    let mut state = state;
+    let finish = |x: Vec<P3>, state: LawState, ending: Ending, steps: usize| Run {
+        x,
+        state,
+        ending,
+        steps,
+    };
+    for step in 0..opts.steps {
+        let points = model.points(&body);
+        let st = match ctrl.step(&points, state.clone(), opts.dt, deadline) {
+            Ok(s) => s,
+            Err(e) => return finish(body.x, state, step_ending(e), step),
+        };
+        state = st.state;
+        let eval = st.eval;
+        let driven = eval.u.as_ref().map(|u| {
+            let unfiltered = model.inputs(&body, u);
+            match &drive.filter {
+                Some(f) => {
+                    let safe =
+                        model.safe(f, ctrl.scene(), &body, &unfiltered, drive.range, deadline);
+                    Driven {
+                        inputs: safe.inputs.unwrap_or_default(),
+                        unfiltered,
+                        filter: Some(safe.outcome),
+                    }
+                }
+                None => Driven {
+                    inputs: unfiltered.clone(),
+                    unfiltered,
+                    filter: None,
+                },
+            }
+        });
+        let centres = model.centres(&body);
+        let rec = Record {
+            step,
+            t: step as f64 * opts.dt,
+            x: &centres,
+            points: &points,
+            obstacles: &ctrl.scene().obstacles,
+            driven: driven.as_ref(),
+            eval: Some(&eval),
+            events: &st.events,
+            state: &state,
+        };
+        if !record(&rec) {
+            return finish(body.x, state, Ending::Stopped, step);
+        }
+        if let Some((kind, status)) = eval.failure {
+            return finish(body.x, state, failed(deadline, kind, status), step);
+        }
+        let Some(driven) = driven else {
+            return finish(
+                body.x,
+                state,
+                failed(deadline, "law", "numerical_error"),
+                step,
+            );
+        };
+        if driven.inputs.len() != body.x.len() {
+            let status = driven
+                .filter
+                .as_ref()
+                .map_or("numerical_error", |o| o.info.status.name());
+            return finish(
+                body.x,
+                state,
+                failed(deadline, "model_filter", status),
+                step,
+            );
+        }
+        model.advance(&mut body, &driven.inputs, opts.dt);
+        ctrl.advance_scene(opts.dt);
+        if body
+            .x
+            .iter()
+            .chain(&body.v)
+            .flatten()
+            .any(|v| !v.is_finite() || v.abs() > 1e12)
+        {
+            return finish(body.x, state, Ending::Diverged, step);
+        }
+    }
+    let centres = model.centres(&body);
+    let points = model.points(&body);
+    let rec = Record {
+        step: opts.steps,
+        t: opts.steps as f64 * opts.dt,
+        x: &centres,
+        points: &points,
+        obstacles: &ctrl.scene().obstacles,
+        driven: None,
+        eval: None,
+        events: &[],
+        state: &state,
+    };
+    record(&rec);
+    finish(body.x, state, Ending::Completed, opts.steps)
 }

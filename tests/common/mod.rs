@@ -170,22 +170,27 @@ pub fn assert_close(a: f64, b: f64, tol: f64) {
     assert!((a - b).abs() <= tol, "{a} != {b} (tol {tol})");
 }
 
-/// Planar helpers shared by the simulation tests.
+/// Geometry helpers shared by the simulation tests, for points in the
+/// plane or in space.
 pub mod geom {
     pub type P2 = [f64; 2];
 
-    pub fn centroid(x: &[P2]) -> P2 {
+    pub fn centroid<const N: usize>(x: &[[f64; N]]) -> [f64; N] {
         let n = x.len() as f64;
-        x.iter()
-            .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n])
+        x.iter().fold([0.0; N], |mut a, p| {
+            for k in 0..N {
+                a[k] += p[k] / n;
+            }
+            a
+        })
     }
 
-    pub fn dist(a: P2, b: P2) -> f64 {
-        (a[0] - b[0]).hypot(a[1] - b[1])
+    pub fn dist<const N: usize>(a: [f64; N], b: [f64; N]) -> f64 {
+        (0..N).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
     }
 
     /// The largest pairwise distance.
-    pub fn diameter(x: &[P2]) -> f64 {
+    pub fn diameter<const N: usize>(x: &[[f64; N]]) -> f64 {
         x.iter()
             .flat_map(|a| x.iter().map(move |b| dist(*a, *b)))
             .fold(0.0, f64::max)

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, positive_opt, Behaviour, CostScene, Law, LawKind};
 use crate::config::Config;
-use crate::control::{potential, ControlError, Controller, Eval, LawState, PotentialVariant, P2};
+use crate::control::{potential, ControlError, Controller, Eval, LawState, PotentialVariant, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
@@ -45,7 +45,7 @@ impl LawKind for ConnectivityPotential {
 
 impl Behaviour for ConnectivityPotential {
     /// The Fiedler vector of the proximity graph, every evaluation.
-    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+    fn cost(&self, x: &[P3], scene: &CostScene, config: &Config) -> Cost {
         let edges = scene
             .range
             .map_or(0.0, |r| crate::graph::crowding::Crowding::of(x, r).pairs);
@@ -71,9 +71,9 @@ impl Behaviour for ConnectivityPotential {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {

@@ -5,7 +5,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, Behaviour, LawKind};
-use crate::control::{task, ControlError, Controller, Eval, LawState, Scene, P2};
+use crate::control::{task, ControlError, Controller, Eval, LawState, Scene, P3};
 use crate::deadline::Deadline;
 use crate::graph::{builders, Graph};
 use crate::validate::Invalids;
@@ -46,9 +46,9 @@ impl Behaviour for CyclicPursuit {
     fn accumulate(
         &self,
         _: &Controller,
-        x: &[P2],
+        x: &[P3],
         _: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         _: &mut Eval,
         _: &Deadline,
     ) -> Result<bool, ControlError> {

@@ -6,7 +6,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, positive, Behaviour, LawKind, LinkLaw};
-use crate::control::{tension, ControlError, Controller, Eval, Event, LawState, Scene, P2};
+use crate::control::{tension, ControlError, Controller, Eval, Event, LawState, Scene, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -36,7 +36,7 @@ impl Default for EdgeTension {
 }
 
 impl EdgeTension {
-    fn offsets<'a>(&self, cx: &'a Controller) -> Option<&'a [P2]> {
+    fn offsets<'a>(&self, cx: &'a Controller) -> Option<&'a [P3]> {
         self.formation.then(|| cx.formation()).flatten()
     }
 }
@@ -74,9 +74,9 @@ impl Behaviour for EdgeTension {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         _: &mut Eval,
         _: &Deadline,
     ) -> Result<bool, ControlError> {
@@ -87,13 +87,13 @@ impl Behaviour for EdgeTension {
 }
 
 impl LinkLaw for EdgeTension {
-    fn initial_links(&self, cx: &Controller, x: &[P2]) -> Vec<[usize; 2]> {
+    fn initial_links(&self, cx: &Controller, x: &[P3]) -> Vec<[usize; 2]> {
         let mut links = Vec::new();
         tension::update(self, x, self.offsets(cx), &mut links);
         links
     }
 
-    fn update_links(&self, cx: &Controller, x: &[P2], links: &mut Vec<[usize; 2]>) -> Vec<Event> {
+    fn update_links(&self, cx: &Controller, x: &[P3], links: &mut Vec<[usize; 2]>) -> Vec<Event> {
         tension::update(self, x, self.offsets(cx), links)
     }
 }

@@ -6,7 +6,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, positive, Behaviour, LawKind};
-use crate::control::{task, ControlError, Controller, Eval, LawState, Scene, P2};
+use crate::control::{task, ControlError, Controller, Eval, LawState, Scene, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -122,9 +122,9 @@ impl Behaviour for Goal {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         _: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         _: &mut Eval,
         _: &Deadline,
     ) -> Result<bool, ControlError> {

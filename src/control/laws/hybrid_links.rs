@@ -7,7 +7,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, positive_opt, Behaviour, Law, LawKind, LinkLaw};
-use crate::control::{hybrid, ControlError, Controller, Eval, Event, LawState, P2};
+use crate::control::{hybrid, ControlError, Controller, Eval, Event, LawState, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -78,9 +78,9 @@ impl Behaviour for HybridLinks {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {
@@ -95,11 +95,11 @@ impl Behaviour for HybridLinks {
 }
 
 impl LinkLaw for HybridLinks {
-    fn initial_links(&self, cx: &Controller, x: &[P2]) -> Vec<[usize; 2]> {
+    fn initial_links(&self, cx: &Controller, x: &[P3]) -> Vec<[usize; 2]> {
         hybrid::initial_links(x, cx.range(self.range))
     }
 
-    fn update_links(&self, cx: &Controller, x: &[P2], links: &mut Vec<[usize; 2]>) -> Vec<Event> {
+    fn update_links(&self, cx: &Controller, x: &[P3], links: &mut Vec<[usize; 2]>) -> Vec<Event> {
         let r = cx.range(self.range);
         hybrid::update(x, r, self.add_radius(r), links)
     }

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::{nonnegative, positive, positive_opt, Behaviour, CostScene, Law, LawKind};
 use crate::config::Config;
 use crate::control::estimator::{self, Gains};
-use crate::control::{ascent, ControlError, Controller, Eval, LawState, P2};
+use crate::control::{ascent, ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
@@ -89,7 +89,7 @@ impl LawKind for Lambda2Ascent {
 
 impl Behaviour for Lambda2Ascent {
     /// The Fiedler vector of the proximity graph, every evaluation.
-    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+    fn cost(&self, x: &[P3], scene: &CostScene, config: &Config) -> Cost {
         let edges = scene
             .range
             .map_or(0.0, |r| crate::graph::crowding::Crowding::of(x, r).pairs);
@@ -132,9 +132,9 @@ impl Behaviour for Lambda2Ascent {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {

@@ -16,7 +16,7 @@ use serde_json::Value;
 use super::{nested_error, Behaviour, CostScene, Goal, Law, LawKind};
 use crate::config::Config;
 use crate::control::filter::Filter;
-use crate::control::{ControlError, Controller, Eval, LawState, P2};
+use crate::control::{ControlError, Controller, Eval, LawState, Scene, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::optimize::safe_velocity::Barrier;
@@ -132,26 +132,30 @@ impl Behaviour for Lambda2Barrier {
         self.filter.validate(at, errs);
     }
 
+    fn require(&self, scene: &Scene, _: usize, errs: &mut Invalids) {
+        self.filter.require("/law", scene, errs);
+    }
+
     fn range(&self) -> Option<Option<f64>> {
         self.filter.needs_range().then_some(self.filter.range)
     }
 
     required_nominal!();
 
-    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+    fn cost(&self, x: &[P3], scene: &CostScene, config: &Config) -> Cost {
         self.filter.cost(x, scene, config.dense_max_nodes)
     }
 
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {
-        let mut v = vec![[0.0; 2]; x.len()];
+        let mut v = vec![[0.0; 3]; x.len()];
         cx.accumulate(&self.nominal, x, state, &mut v, eval, deadline)?;
         let range = self
             .filter

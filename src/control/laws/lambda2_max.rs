@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{positive, positive_opt, Behaviour, CostScene, LawKind};
 use crate::config::Config;
-use crate::control::{axpy, kim_mesbahi, ControlError, Controller, Eval, LawState, P2};
+use crate::control::{axpy, kim_mesbahi, ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::optimize::Settings;
@@ -62,10 +62,10 @@ impl Behaviour for Lambda2Max {
 
     /// Above the agent limit validation answers; below it, the PSD block
     /// at the bandwidth of the proximity graph decides.
-    fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+    fn cost(&self, x: &[P3], scene: &CostScene, config: &Config) -> Cost {
         match scene.range {
             Some(r) if x.len() <= config.sdp_max_nodes && r.is_finite() && r > 0.0 => {
-                kim_mesbahi::cost(x, r)
+                kim_mesbahi::cost(x, scene.dim, r)
             }
             _ => Cost::default(),
         }
@@ -79,13 +79,13 @@ impl Behaviour for Lambda2Max {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         _: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {
-        let step = kim_mesbahi::solve(self, x, cx.range(self.range), deadline);
+        let step = kim_mesbahi::solve(self, x, cx.scene().dim, cx.range(self.range), deadline);
         match &step.dx {
             Some(dx) => {
                 for (ui, d) in u.iter_mut().zip(dx) {

@@ -20,7 +20,7 @@
 //!    impl LawKind for MyLaw { const KIND: &'static str = "my_law"; }
 //!    impl Behaviour for MyLaw {
 //!        fn validate(&self, at: &str, errs: &mut Invalids) { nonnegative(errs, at, "gain", self.gain) }
-//!        fn accumulate(&self, cx: &Controller, x: &[P2], _: &LawState, u: &mut [P2],
+//!        fn accumulate(&self, cx: &Controller, x: &[P3], _: &LawState, u: &mut [P3],
 //!                      _: &mut Eval, _: &Deadline) -> Result<bool, ControlError> { .. }
 //!    }
 //!    ```
@@ -90,7 +90,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::{ControlError, Controller, Eval, Event, LawState, Scene, P2};
+use super::{ControlError, Controller, Eval, Event, LawState, Scene, P3};
 use crate::config::Config;
 use crate::cost::Cost;
 use crate::deadline::Deadline;
@@ -125,7 +125,7 @@ pub trait Behaviour {
     /// What one evaluation of this law alone (not its nested laws) costs at
     /// `x` in `scene` (see [`crate::cost`]); called before validation, so it
     /// must not assume valid values. Default: linear work.
-    fn cost(&self, _x: &[P2], _scene: &CostScene, _config: &Config) -> Cost {
+    fn cost(&self, _x: &[P3], _scene: &CostScene, _config: &Config) -> Cost {
         Cost::default()
     }
 
@@ -176,9 +176,9 @@ pub trait Behaviour {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError>;
@@ -187,9 +187,9 @@ pub trait Behaviour {
 /// A law whose discrete state is a link set (sorted pairs i < j).
 pub trait LinkLaw {
     /// The documented initial links at x.
-    fn initial_links(&self, cx: &Controller, x: &[P2]) -> Vec<[usize; 2]>;
+    fn initial_links(&self, cx: &Controller, x: &[P3]) -> Vec<[usize; 2]>;
     /// The discrete update at x: links added, deleted, refused or lost.
-    fn update_links(&self, cx: &Controller, x: &[P2], links: &mut Vec<[usize; 2]>) -> Vec<Event>;
+    fn update_links(&self, cx: &Controller, x: &[P3], links: &mut Vec<[usize; 2]>) -> Vec<Event>;
 }
 
 /// A positive finite parameter.
@@ -269,6 +269,8 @@ impl std::fmt::Display for Child {
 /// What a law's cost depends on besides positions.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct CostScene {
+    /// 2 or 3.
+    pub dim: usize,
     /// The communication range the law would use.
     pub range: Option<f64>,
     /// The scene's speed limit.
@@ -391,7 +393,7 @@ impl Law {
     /// What one evaluation of the law and its nested laws costs at `x` in
     /// `scene` (whose `range` is the scene's communication radius; each law
     /// sees its own range if it has one).
-    pub fn cost(&self, x: &[P2], scene: &CostScene, config: &Config) -> Cost {
+    pub fn cost(&self, x: &[P3], scene: &CostScene, config: &Config) -> Cost {
         let mut total = Cost::default();
         self.visit(&mut |l: &Law| {
             let b = l.behaviour();

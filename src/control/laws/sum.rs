@@ -4,7 +4,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{Behaviour, Child, Law, LawKind};
-use crate::control::{ControlError, Controller, Eval, LawState, P2};
+use crate::control::{ControlError, Controller, Eval, LawState, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -38,9 +38,9 @@ impl Behaviour for Sum {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {

@@ -6,7 +6,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{positive, Behaviour, Goal, Law, LawKind};
-use crate::control::{task, ControlError, Controller, Eval, LawState, P2};
+use crate::control::{task, ControlError, Controller, Eval, LawState, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
 
@@ -43,13 +43,13 @@ impl Behaviour for TangentCone {
     fn accumulate(
         &self,
         cx: &Controller,
-        x: &[P2],
+        x: &[P3],
         state: &LawState,
-        u: &mut [P2],
+        u: &mut [P3],
         eval: &mut Eval,
         deadline: &Deadline,
     ) -> Result<bool, ControlError> {
-        let mut v = vec![[0.0; 2]; x.len()];
+        let mut v = vec![[0.0; 3]; x.len()];
         let filtered = cx.accumulate(&self.nominal, x, state, &mut v, eval, deadline)?;
         eval.diagnostics.projected +=
             task::tangent_cone(x, &cx.scene().obstacles, self.band, &mut v);
