@@ -514,7 +514,7 @@ paths:
           required: true
           schema:
             type: string
-            enum: [formation_obstacles, stress_split, stress_corridor, cyclic_pursuit_square, cyclic_pursuit_random, cyclic_pursuit_added_edge]
+            enum: [formation_obstacles, stress_split, stress_corridor, cyclic_pursuit_square, cyclic_pursuit_random, cyclic_pursuit_added_edge, unicycle_swap, drones_3d, double_integrator_braking]
       responses:
         '200':
           description: The scenario.

@@ -1,6 +1,8 @@
 // Side-by-side playback of every law's trajectory: robots, their tracks, the
 // communication links of the watched graph (colour and width by weight),
-// obstacles and the goal, all at one shared sample index.
+// obstacles (moving along their velocities) and the goal, all at one shared
+// sample index. A team in space is drawn from above; its links and their
+// weights are those of the 3-D distances.
 
 import { s, h, bounds, worldFrame, weightColor, smoothWeight, seriesStyle } from "./dom.js";
 
@@ -8,8 +10,12 @@ const WIDTH = 420;
 
 function worldBox(trajectories, scene) {
   const pts = trajectories.flatMap((t) => t.positions.flat());
+  const end = Math.max(0, ...trajectories.map((t) => t.t[t.t.length - 1] || 0));
   for (const o of scene.obstacles) {
-    pts.push([o.center[0] - o.radius, o.center[1] - o.radius], [o.center[0] + o.radius, o.center[1] + o.radius]);
+    for (const t of [0, end]) {
+      const [cx, cy] = [o.center[0] + (o.velocity?.[0] || 0) * t, o.center[1] + (o.velocity?.[1] || 0) * t];
+      pts.push([cx - o.radius, cy - o.radius], [cx + o.radius, cy + o.radius]);
+    }
   }
   if (scene.goal) pts.push(scene.goal);
   for (const g of scene.goals || []) pts.push(g);
@@ -21,7 +27,8 @@ export function links(x, range) {
   const out = [];
   for (let i = 0; i < x.length; i++) {
     for (let j = i + 1; j < x.length; j++) {
-      const d2 = (x[i][0] - x[j][0]) ** 2 + (x[i][1] - x[j][1]) ** 2;
+      let d2 = 0;
+      for (let c = 0; c < x[i].length; c++) d2 += (x[i][c] - x[j][c]) ** 2;
       const w = smoothWeight(d2, range);
       if (w > 0) out.push([i, j, w]);
     }
@@ -34,12 +41,14 @@ function panel(name, k, traj, scene, f) {
     viewBox: `0 0 ${f.width} ${f.height}`, role: "img", class: "playback",
     "aria-label": `${name}: robots, tracks and links`, "data-law": name,
   });
-  for (const o of scene.obstacles) {
-    svg.append(s("circle", {
+  const discs = scene.obstacles.map((o) => {
+    const c = s("circle", {
       cx: f.x(o.center[0]), cy: f.y(o.center[1]), r: Math.max(2, o.radius * f.k),
       fill: "#c9ced4", stroke: "#57606a", "stroke-width": 1.5, class: "obstacle",
-    }));
-  }
+    });
+    svg.append(c);
+    return [o, c];
+  });
   // Per-agent goals: a cross per robot, labelled with its index; else the team's goal.
   const goals = scene.goals ? scene.goals.map((g, i) => [g, `goal ${i}`]) : scene.goal ? [[scene.goal, "goal"]] : [];
   for (const [g, label] of goals) {
@@ -89,6 +98,11 @@ function panel(name, k, traj, scene, f) {
         x1: xs[i0][a][0], y1: xs[i0][a][1], x2: xs[i0][b][0], y2: xs[i0][b][1],
         stroke: weightColor(w), "stroke-width": (0.75 + 3 * w).toFixed(2),
       })));
+      const t = traj.t[i0];
+      for (const [o, c] of discs) {
+        c.setAttribute("cx", f.x(o.center[0] + (o.velocity?.[0] || 0) * t).toFixed(2));
+        c.setAttribute("cy", f.y(o.center[1] + (o.velocity?.[1] || 0) * t).toFixed(2));
+      }
       const l2 = traj.lambda2[i0];
       status.textContent = `${ls.length} links · λ2 = ${l2 === null ? "—" : l2.toFixed(4)} · dmin = ${traj.min_distance[i0].toFixed(3)} m`;
     },

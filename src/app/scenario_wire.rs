@@ -178,17 +178,14 @@ fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Start {
             velocities,
         } => {
             let x = match (&positions, &poses) {
-                (Some(p), None) => {
-                    let d = dimension(errs, "/initial/positions", p);
-                    dim = Some(d);
-                    rows_of(
-                        errs,
-                        "/initial/positions",
-                        p,
-                        d,
-                        &format!("the team is {d}-D"),
-                    )
-                }
+                (Some(p), None) => match dimension(errs, "/initial/positions", p) {
+                    Some(d) => {
+                        dim = Some(d);
+                        let why = format!("the team is {d}-D");
+                        rows_of(errs, "/initial/positions", p, d, &why)
+                    }
+                    None => Vec::new(),
+                },
                 (None, Some(p)) => rows_of(errs, "/initial/poses", p, 3, "[x, y, theta]")
                     .into_iter()
                     .map(|q| [q[0], q[1], 0.0])

@@ -145,17 +145,18 @@ pub struct Team {
     pub body: Body,
 }
 
-/// The width of the first row, which sets the team's dimension (2 or 3).
-pub fn dimension(errs: &mut Invalids, at: &str, rows: &[Vec<f64>]) -> usize {
+/// The width of the first row, which sets the team's dimension (2 or 3);
+/// `None` (reported) for any other width.
+pub fn dimension(errs: &mut Invalids, at: &str, rows: &[Vec<f64>]) -> Option<usize> {
     let dim = rows.first().map_or(2, Vec::len);
     if !(dim == 2 || dim == 3) {
         errs.push(
             format!("{at}/0"),
             format!("has {dim} entries; positions are 2-D or 3-D"),
         );
-        return 2;
+        return None;
     }
-    dim
+    Some(dim)
 }
 
 /// Checks the model's state rows and returns the team.
@@ -177,7 +178,9 @@ pub fn prepare(errs: &mut Invalids, model: Option<&StepModelWire>, rows: StateRo
                 if p.is_empty() {
                     errs.push(at, "needs at least one agent");
                 }
-                let dim = dimension(errs, at, p);
+                let Some(dim) = dimension(errs, at, p) else {
+                    return (2, Vec::new());
+                };
                 let why = format!("the team is {dim}-D, set by {at}/0");
                 (dim, rows_of(errs, at, p, dim, &why))
             }

@@ -182,6 +182,16 @@ impl Model {
         }
     }
 
+    /// The size of an input in the filter's own metric: a unicycle's
+    /// sqrt(v^2 + l^2 omega^2) (its projection point's speed), else ||u||.
+    /// Control effort and invasiveness are measured in it.
+    pub fn input_norm(&self, u: P3) -> f64 {
+        match self {
+            Self::Unicycle(m) => u[0].hypot(m.projection_distance * u[1]),
+            _ => super::norm(u),
+        }
+    }
+
     /// Moves `body` over `dt` with `inputs` held, exactly: single
     /// integrators p += u dt; unicycles along the arc of constant (v, omega);
     /// double integrators p += v dt + a dt^2 / 2, v += a dt.

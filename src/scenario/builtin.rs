@@ -30,6 +30,9 @@ builtins!(
     "cyclic_pursuit_square",
     "cyclic_pursuit_random",
     "cyclic_pursuit_added_edge",
+    "unicycle_swap",
+    "drones_3d",
+    "double_integrator_braking",
 );
 
 /// The shipped scenario with this key, if any.

@@ -9,7 +9,7 @@
 //! evaluated at the same positions (laws without a nominal report none).
 
 use super::Scenario;
-use crate::control::{disk_graph, norm2, sub, Controller, Law, LawState, P3};
+use crate::control::{disk_graph, norm2, sub, Controller, Law, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
@@ -229,10 +229,16 @@ impl<'a> Accumulator<'a> {
         if !connected {
             self.m.time_disconnected += sc.dt;
         }
+        // A unicycle or double-integrator team: the effort of what it applied.
+        if let Some(d) = r.driven {
+            self.m.control_effort += d.effort * sc.dt;
+        }
         if let Some(u) = &eval.u {
-            self.m.control_effort += u.iter().map(|v| norm2(*v)).sum::<f64>() * sc.dt;
+            if r.driven.is_none() {
+                self.m.control_effort += u.iter().map(|v| norm2(*v)).sum::<f64>() * sc.dt;
+            }
             if let Some(nom) = &self.nominal {
-                if let Ok(e) = nom.evaluate(r.points, &LawState::default(), deadline) {
+                if let Ok(e) = nom.evaluate(r.points, r.state, deadline) {
                     if let Some(un) = e.u {
                         let d: f64 = u.iter().zip(&un).map(|(a, b)| dist(*a, *b)).sum();
                         self.invasiveness += d * sc.dt;
@@ -244,13 +250,7 @@ impl<'a> Accumulator<'a> {
         // its invasiveness is how far it moved them.
         let model_qp = r.driven.and_then(|d| {
             let f = d.filter.as_ref()?;
-            let moved: f64 = d
-                .inputs
-                .iter()
-                .zip(&d.unfiltered)
-                .map(|(a, b)| dist(*a, *b))
-                .sum();
-            self.model_invasiveness += moved * sc.dt;
+            self.model_invasiveness += d.moved * sc.dt;
             self.model_filtered = true;
             Some(f)
         });

@@ -82,6 +82,33 @@ pub struct Driven {
     pub unfiltered: Vec<P3>,
     /// The model's filter, when it ran.
     pub filter: Option<TeamOutcome>,
+    /// sum_i |inputs_i|^2 in the model's metric ([`Model::input_norm`]).
+    pub effort: f64,
+    /// sum_i |inputs_i - unfiltered_i| in that metric.
+    pub moved: f64,
+}
+
+impl Driven {
+    fn new(
+        model: &Model,
+        inputs: Vec<P3>,
+        unfiltered: Vec<P3>,
+        filter: Option<TeamOutcome>,
+    ) -> Self {
+        let effort = inputs.iter().map(|&u| model.input_norm(u).powi(2)).sum();
+        let moved = inputs
+            .iter()
+            .zip(&unfiltered)
+            .map(|(&a, &b)| model.input_norm(crate::control::sub(a, b)))
+            .sum();
+        Self {
+            inputs,
+            unfiltered,
+            filter,
+            effort,
+            moved,
+        }
+    }
 }
 
 /// A team that is not a single integrator: its model, the model's filter
@@ -333,17 +360,14 @@ pub fn simulate_model(
                 Some(f) => {
                     let safe =
                         model.safe(f, ctrl.scene(), &body, &unfiltered, drive.range, deadline);
-                    Driven {
-                        inputs: safe.inputs.unwrap_or_default(),
+                    Driven::new(
+                        model,
+                        safe.inputs.unwrap_or_default(),
                         unfiltered,
-                        filter: Some(safe.outcome),
-                    }
+                        Some(safe.outcome),
+                    )
                 }
-                None => Driven {
-                    inputs: unfiltered.clone(),
-                    unfiltered,
-                    filter: None,
-                },
+                None => Driven::new(model, unfiltered.clone(), unfiltered, None),
             }
         });
         let centres = model.centres(&body);

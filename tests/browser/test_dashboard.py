@@ -309,3 +309,42 @@ def test_per_agent_goals_are_drawn_one_per_robot(page, api):
     goals = page.locator("#playback svg.playback g.goal")
     assert goals.count() == n
     assert goals.nth(3).text_content() == "goal 3"
+
+
+def test_moving_obstacles_move_and_teams_in_space_link_by_3d_distance(page, api):
+    # A moving obstacle: drawn at centre + velocity * t at every sample.
+    open_compare(page, "scenario=double_integrator_braking&laws=goal")
+    assert page.locator("#compare-error").is_hidden()
+    scenario = api.get("/v1/scenarios/double_integrator_braking")
+    want = api.post("/v1/compare", {"scenario": scenario, "laws": ["goal"], "trajectories": True})
+    traj, scene = want["trajectories"][0], want["scene"]
+    assert scene["model"] == "double_integrator" and scene["dim"] == 2
+    panel = page.locator("#playback svg.playback").nth(0)
+    slider = page.locator("#time-slider")
+    for k in [0, len(traj["t"]) // 3, len(traj["t"]) - 1]:
+        slider.fill(str(k))
+        robots = panel.locator("circle.robot")
+        (x0, y0), (_, y2) = traj["positions"][k][0], traj["positions"][k][2]
+        cx0, cy0 = float(robots.nth(0).get_attribute("cx")), float(robots.nth(0).get_attribute("cy"))
+        cy2 = float(robots.nth(2).get_attribute("cy"))
+        scale = (cy0 - cy2) / (y2 - y0)  # pixels per metre (y up on the page)
+        o = scene["obstacles"][0]
+        drawn = x0 + (float(panel.locator("circle.obstacle").get_attribute("cx")) - cx0) / scale
+        assert abs(drawn - (o["center"][0] + o["velocity"][0] * traj["t"][k])) < 0.02, (k, drawn)
+
+    # A team in space: the links drawn are the pairs within range in 3-D.
+    open_compare(page, "scenario=drones_3d&laws=formation_displacement")
+    assert page.locator("#compare-error").is_hidden()
+    scenario = api.get("/v1/scenarios/drones_3d")
+    want = api.post("/v1/compare", {"scenario": scenario, "laws": ["formation_displacement"], "trajectories": True})
+    assert want["scene"]["dim"] == 3
+    traj, R = want["trajectories"][0], want["scene"]["range"]
+    k = len(traj["t"]) // 2
+    page.locator("#time-slider").fill(str(k))
+    x = np.array(traj["positions"][k])
+    assert x.shape[1] == 3
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+    n = len(x)
+    pairs = {f"{i}-{j}" for i in range(n) for j in range(i + 1, n) if d[i, j] < R}
+    drawn = set(page.locator("#playback svg.playback").nth(0).locator("line.link").evaluate_all("ls => ls.map(l => l.dataset.pair)"))
+    assert drawn == pairs, drawn ^ pairs

@@ -141,7 +141,12 @@ impl Behaviour for Lambda2Ascent {
         let range = cx.range(self.range);
         let sigma = self.sigma(range);
         let g = ascent::gaussian_graph(x, range, sigma);
-        let est = state.estimator.as_ref().expect("completed state");
+        let Some(est) = state.estimator.as_ref() else {
+            return Err(ControlError::Invalid(Invalids::one(
+                "/state",
+                "lambda2_ascent needs its estimator state (the step completes it)",
+            )));
+        };
         if let Some(nom) = &self.nominal {
             cx.accumulate(nom, x, state, u, eval, deadline)?;
         }
