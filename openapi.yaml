@@ -252,6 +252,12 @@ paths:
               double_integrator:
                 summary: Consensus driving double integrators by velocity tracking
                 externalValue: api/examples/step_double_integrator.request.json
+              unicycle_filtered:
+                summary: GRITS bots with the unicycle barrier certificate in the loop (the request's filter is the model's own)
+                externalValue: api/examples/step_unicycle_filtered.request.json
+              drones_3d:
+                summary: A team in space kept connected by the lambda_2 barrier around a goal law
+                externalValue: api/examples/step_drones_3d.request.json
               consensus:
                 externalValue: api/examples/step_consensus.request.json
               cyclic_pursuit:
@@ -300,8 +306,13 @@ paths:
       description: |
         Each control period of `dt` seconds starts with the law's discrete
         update (hybrid link events) and holds it while positions and the
-        estimator flow. `trajectory.positions` is samples x n x 2 (every
-        `sample_every`-th period plus the last; default about 200 samples).
+        estimator flow. Unicycles and double integrators take the law's step
+        at the period's start, their mapping and (with `filter`) their own
+        filter, and move exactly under the inputs held over the period (an
+        arc of constant (v, omega); a parabola of constant a); obstacles move
+        along their velocities. `trajectory.positions` is samples x n x d
+        (unicycles: their centres; every `sample_every`-th period plus the
+        last; default about 200 samples).
         The metrics watch the disk graph of the scenario's communication
         radius (1 m without one): link breaks and disconnection on unit
         weights, lambda_2 on the smooth weights. A run stops at 90 % of the
@@ -317,6 +328,15 @@ paths:
               split:
                 summary: The split stress scenario under the lambda_2 barrier, with a plot
                 externalValue: api/examples/simulate_split.request.json
+              unicycle_swap:
+                summary: Eight GRITS bots crossing to their antipodes under the unicycle barrier certificate
+                externalValue: api/examples/simulate_unicycle_swap.request.json
+              drones_3d:
+                summary: A 3-D formation between spheres, kept connected
+                externalValue: api/examples/simulate_drones_3d.request.json
+              double_integrator_braking:
+                summary: Double integrators braking before a moving obstacle
+                externalValue: api/examples/simulate_double_integrator_braking.request.json
       responses:
         '200':
           description: The run (its `ending` says how it stopped).

@@ -56,7 +56,8 @@ for name in ["head_on", "drones_3d", "unicycle", "double_integrator", "decentral
     call(safe_velocity, models.SafeVelocityRequest, example(f"safe_velocity_{name}"), models.SafeVelocityResponse)
 call(edge_weights, models.EdgeWeightsRequest, example("edge_weights_k5"), models.EdgeWeightsResponse)
 call(add_edges, models.AddEdgesRequest, example("add_edges_path"), models.AddEdgesResponse)
-call(simulate, models.SimulateRequest, example("simulate_split"), models.SimulateResponse)
+for name in ["split", "unicycle_swap", "drones_3d", "double_integrator_braking"]:
+    call(simulate, models.SimulateRequest, example(f"simulate_{name}"), models.SimulateResponse)
 call(compare, models.CompareRequest, example("compare_families"), models.CompareResponse)
 played = call(compare, models.CompareRequest, {**example("compare_families"), "trajectories": True},
               models.CompareResponse)
