@@ -16,7 +16,7 @@ BROWSER_PACKAGES := chromium fonts-dejavu-core
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1 pytest==9.0.2 playwright==1.66.0
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client schemathesis hostile browser bench fuzz mutants clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client schemathesis hostile browser bench fuzz mutants clean
 
 setup: system-deps venv
 
@@ -55,6 +55,11 @@ client: build venv
 generated-client: build venv
 	bash api/generated-client/run.sh
 
+# The Python package (clients/python) from a clean venv: mypy --strict, its
+# tests against a server on loopback, the IR-SIM example, a latency run.
+python-client: build
+	bash scripts/python-client.sh
+
 # Contract fuzzing of the running server against openapi.yaml.
 schemathesis: build venv
 	bash api/schemathesis.sh
@@ -72,7 +77,7 @@ browser: build venv
 	@bash scripts/system-deps.sh $(BROWSER_PACKAGES)
 	$(VENV)/bin/pytest -q -p no:cacheprovider tests/browser
 
-test: setup lint unit contract client generated-client schemathesis hostile browser
+test: setup lint unit contract client generated-client python-client schemathesis hostile browser
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

@@ -20,6 +20,9 @@ info:
     - Every 4xx/5xx body is an RFC 9457 problem (`application/problem+json`).
       Validation failures (422) list every offending value with a JSON pointer.
     - How a computation ended is data (`status`), never an error status code.
+    - Every answer carries `Server-Timing: app;dur=<ms>` (W3C Server Timing):
+      the server's own handling time, from the request's arrival at the
+      router to the encoded answer, so a client can tell its own cost apart.
     - Limits (defaults; `GET /version` reports the values in force):
       100 000 nodes, 2 000 000 edges, 32 MiB bodies, dense spectra up to 2000
       nodes, dense matrices up to 1000 nodes, 10 s per request.

@@ -83,7 +83,9 @@ impl Metrics {
     }
 }
 
-/// Middleware: counts and times every request by its route template.
+/// Middleware: counts and times every request by its route template, and
+/// tells the client its handling time in a `Server-Timing: app;dur=<ms>`
+/// header (W3C), so a client can measure its own overhead against it.
 pub async fn track(State(state): State<AppState>, req: Request, next: Next) -> Response {
     let start = Instant::now();
     let route = req
@@ -91,7 +93,13 @@ pub async fn track(State(state): State<AppState>, req: Request, next: Next) -> R
         .get::<MatchedPath>()
         .map_or_else(|| "unmatched".to_string(), |p| p.as_str().to_string());
     let method = req.method().to_string();
-    let res = next.run(req).await;
+    let mut res = next.run(req).await;
+    let took = start.elapsed();
+    if let Ok(v) =
+        axum::http::HeaderValue::from_str(&format!("app;dur={:.3}", took.as_secs_f64() * 1e3))
+    {
+        res.headers_mut().insert("server-timing", v);
+    }
     let m = &state.metrics;
     m.requests
         .get_or_create(&RouteLabels {
@@ -102,7 +110,7 @@ pub async fn track(State(state): State<AppState>, req: Request, next: Next) -> R
         .inc();
     m.latency
         .get_or_create(&RouteOnly { route })
-        .observe(start.elapsed().as_secs_f64());
+        .observe(took.as_secs_f64());
     m.pending.set(state.budget.pending() as i64);
     res
 }

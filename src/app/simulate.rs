@@ -158,7 +158,9 @@ fn runs_cost(
         .copied()
         .chain(laws.is_empty().then_some(&sc.law))
     {
-        let law = sc.wrap(law.clone());
+        // A model's own filter solves the same rows at the points as the
+        // wrapped single-integrator filter: it is admitted as that.
+        let law = law.clone().filtered(sc.filter.as_ref());
         // Each run's trajectory stays until the response is written.
         kept = kept.and(trajectory);
         let step = admit_step(config, "/scenario/initial", &sc.x0, &law, &scene, edges)?;

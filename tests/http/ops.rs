@@ -52,6 +52,29 @@ async fn metrics_count_requests_by_route_and_status() {
 }
 
 #[tokio::test]
+async fn every_answer_carries_its_handling_time() {
+    let s = Server::start().await;
+    let started = std::time::Instant::now();
+    let r = s
+        .post_raw(
+            "/v1/graph/spectrum",
+            r#"{"n": 3, "edges": [[0, 1], [1, 2]]}"#,
+        )
+        .await;
+    let wall_ms = started.elapsed().as_secs_f64() * 1e3;
+    let timing = r.headers["server-timing"].to_str().unwrap().to_string();
+    let ms: f64 = timing
+        .strip_prefix("app;dur=")
+        .expect(&timing)
+        .parse()
+        .unwrap();
+    assert!(ms > 0.0 && ms <= wall_ms, "{timing} against {wall_ms} ms");
+    // Problems carry it too.
+    let bad = s.post_raw("/v1/graph/spectrum", r#"{"n": 0}"#).await;
+    assert!(bad.headers.contains_key("server-timing"));
+}
+
+#[tokio::test]
 async fn shutdown_turns_readiness_off_and_finishes_in_flight_requests() {
     let mut s = Server::with_config(Config {
         drain_delay: Duration::from_millis(800),

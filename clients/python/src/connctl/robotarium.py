@@ -1,0 +1,245 @@
+"""Drop-in barrier certificates for the Robotarium's Python simulator.
+
+Swap one import line::
+
+    # from rps.utilities.barrier_certificates import create_uni_barrier_certificate_with_boundary
+    from connctl.robotarium import create_uni_barrier_certificate_with_boundary
+
+The factories have the Robotarium's names, signatures, defaults and array
+layouts (2 x N velocities and positions, 3 x N poses, boundaries
+``[x_min, x_max, y_min, y_max]``), and return ``f(dx, x)`` as it does. The
+older spellings (``create_single_integrator_barrier_certificate...``,
+``create_unicycle_barrier_certificate...``) are the same functions. Each
+certificate is connctl's safe-velocity QP, solved on the server.
+
+The formulation is the Robotarium's (rps ``barrier_certificates.py``):
+
+- pair rows -2 (x_i - x_j)^T (u_i - u_j) <= gamma h^3, h = ||x_i - x_j||^2 - D^2
+  (connctl's cubic barrier);
+- walls at ``0.4 * barrier_gain`` (connctl's ``wall_gain_factor`` 0.4) on the
+  distance to the wall minus D/2, as the Robotarium writes them;
+- unicycles: the single-integrator certificate at the projection points
+  p = (x, y) + l (cos theta, sin theta) with D + 2l, inputs lifted with
+  u = v e + l omega e_perp and lowered with v = e . u, omega = e_perp . u / l.
+
+Where connctl differs, and why:
+
+- Speed limit: the Robotarium bounds each velocity by an octagon (facets at
+  ``magnitude_limit * cos(pi/8)``, and the wall-less certificate's +x facet at
+  ``magnitude_limit``); connctl bounds it by the disc of radius
+  ``magnitude_limit``, the norm the octagon approximates. Answers differ only
+  where that limit binds, by at most 8 %.
+- Solver: cvxopt at tolerances 1e-2 and 50 iterations there, clarabel at
+  1e-8 here: answers agree to the Robotarium's own tolerance.
+- Failure: where the Robotarium's QP fails it warns and commands zeros; so
+  does this module by default when connctl had to relax a row (the hard
+  program was infeasible). ``relaxed=True`` returns connctl's relaxed answer
+  instead; either way ``f.last`` holds the solve (``status``, ``slacks``).
+- Obstacles (``..._with_boundary`` unicycles): the Robotarium appends each
+  obstacle point as an agent that the QP may move, so the robot does only
+  part of the avoidance; connctl keeps the obstacle fixed at the same margin
+  (an obstacle of radius D'/2) and the robot does all of it.
+- Fewer than two robots: returned unfiltered, as the Robotarium does.
+
+connctl's additions are keyword-only and off by default: ``relaxed``,
+``min_lambda2`` and ``range`` (the lambda_2 connectivity barrier),
+``client`` (a :class:`connctl.Client`; default one on
+``http://127.0.0.1:8080``, or ``CONNCTL_URL``).
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from typing import Any, Callable, Optional
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .client import Client
+from .results import SafeVelocity
+
+Array = NDArray[np.float64]
+
+WALL_GAIN_FACTOR = 0.4
+"""The Robotarium's wall rows use 0.4 times the barrier gain."""
+
+_default: Optional[Client] = None
+
+
+def _client(c: Optional[Client]) -> Client:
+    global _default
+    if c is not None:
+        return c
+    if _default is None:
+        _default = Client(os.environ.get("CONNCTL_URL", "http://127.0.0.1:8080"))
+    return _default
+
+
+class Certificate:
+    """A barrier certificate: call it as ``f(dx, x)``; ``last`` is the last solve."""
+
+    def __init__(self, name: str, solve: Callable[..., Array]) -> None:
+        self.__name__ = name
+        self._solve = solve
+        self.last: Optional[SafeVelocity] = None
+
+    def __call__(self, dx: Array, x: Array, *args: Any, **kwargs: Any) -> Array:
+        return self._solve(self, np.asarray(dx, dtype=np.float64), np.asarray(x, dtype=np.float64), *args, **kwargs)
+
+
+def _check(name: str, a: Array, rows: int, what: str) -> None:
+    if a.ndim != 2 or a.shape[0] != rows:
+        raise ValueError(f"{name}: {what} must be {rows} x N (one column per robot), got {a.shape}")
+
+
+def _workspace(bp: Any) -> dict[str, list[float]]:
+    b = np.asarray(bp, dtype=np.float64).ravel()
+    if b.shape != (4,):
+        raise ValueError(f"boundary_points must be [x_min, x_max, y_min, y_max], got {bp!r}")
+    return {"min": [float(b[0]), float(b[2])], "max": [float(b[1]), float(b[3])]}
+
+
+def _filter_si(
+    cert: Certificate, fn: str, dxi: Array, xi: Array, *, safety_radius: float, barrier_gain: float,
+    magnitude_limit: float, boundary: Optional[dict[str, list[float]]], obstacles: Optional[Array],
+    relaxed: bool, min_lambda2: Optional[float], range_: Optional[float], client: Optional[Client],
+) -> Optional[Array]:
+    """The single-integrator certificate on 2 x N arrays; None where the Robotarium would fail."""
+    fields: dict[str, Any] = dict(
+        positions=xi.T, nominal=dxi.T, safety_distance=safety_radius, gamma=barrier_gain, barrier="cubic",
+        u_max=magnitude_limit,
+    )
+    if boundary is not None:
+        fields.update(workspace=boundary, wall_gain_factor=WALL_GAIN_FACTOR)
+    if obstacles is not None and obstacles.size:
+        fields["obstacles"] = [{"center": [float(c[0]), float(c[1])], "radius": safety_radius / 2.0} for c in obstacles.T]
+    if min_lambda2 is not None:
+        fields.update(min_lambda2=min_lambda2, range=range_)
+    r = _client(client).safe_velocity(**fields)
+    cert.last = r
+    if r.controls is None or (r.status != "solved" and not relaxed):
+        warnings.warn(f"{fn}: QP failed. Commanding zero velocities.")
+        return None
+    out: Array = r.controls.T.copy()
+    return out
+
+
+def create_si_barrier_certificate(
+    safety_radius: float = 0.15, barrier_gain: float = 100.0, magnitude_limit: float = 0.2, *,
+    relaxed: bool = False, min_lambda2: Optional[float] = None, range: Optional[float] = None,
+    client: Optional[Client] = None,
+) -> Certificate:
+    """Inter-robot collision avoidance for 2 x N single-integrator velocities."""
+    fn = "create_si_barrier_certificate"
+
+    def solve(cert: Certificate, dxi: Array, x: Array) -> Array:
+        _check(fn, dxi, 2, "dxi")
+        n = dxi.shape[1]
+        if n < 2:
+            return dxi
+        out = _filter_si(cert, fn, dxi, x[:2, :], safety_radius=safety_radius, barrier_gain=barrier_gain,
+                         magnitude_limit=magnitude_limit, boundary=None, obstacles=None, relaxed=relaxed,
+                         min_lambda2=min_lambda2, range_=range, client=client)
+        return np.zeros((2, n)) if out is None else out
+
+    return Certificate(fn, solve)
+
+
+def create_si_barrier_certificate_with_boundary(
+    safety_radius: float = 0.15, barrier_gain: float = 100.0, magnitude_limit: float = 0.2,
+    boundary_points: Any = None, *, relaxed: bool = False, min_lambda2: Optional[float] = None,
+    range: Optional[float] = None, client: Optional[Client] = None,
+) -> Certificate:
+    """Collision avoidance and a rectangular boundary (default the Robotarium's
+    ``[-1.7, 1.7, -1.1, 1.1]``) for 2 x N single-integrator velocities."""
+    fn = "create_si_barrier_certificate_with_boundary"
+    box = _workspace(boundary_points if boundary_points is not None else [-1.7, 1.7, -1.1, 1.1])
+
+    def solve(cert: Certificate, dxi: Array, x: Array) -> Array:
+        _check(fn, dxi, 2, "dxi")
+        n = dxi.shape[1]
+        if n < 2:
+            return dxi
+        out = _filter_si(cert, fn, dxi, x[:2, :], safety_radius=safety_radius, barrier_gain=barrier_gain,
+                         magnitude_limit=magnitude_limit, boundary=box, obstacles=None, relaxed=relaxed,
+                         min_lambda2=min_lambda2, range_=range, client=client)
+        return np.zeros((2, n)) if out is None else out
+
+    return Certificate(fn, solve)
+
+
+def _points(x: Array, l: float) -> Array:
+    """The projection points (rps ``uni_to_si_states``), 2 x N."""
+    out: Array = x[:2, :] + l * np.vstack((np.cos(x[2, :]), np.sin(x[2, :])))
+    return out
+
+
+def _lift(dxu: Array, x: Array, l: float) -> Array:
+    """u = v e + l omega e_perp (rps ``uni_to_si_dyn``)."""
+    c, s = np.cos(x[2, :]), np.sin(x[2, :])
+    out: Array = np.vstack((dxu[0] * c - l * dxu[1] * s, dxu[0] * s + l * dxu[1] * c))
+    return out
+
+
+def _lower(dxi: Array, x: Array, l: float) -> Array:
+    """v = e . u, omega = e_perp . u / l (rps ``si_to_uni_dyn``)."""
+    c, s = np.cos(x[2, :]), np.sin(x[2, :])
+    out: Array = np.vstack((c * dxi[0] + s * dxi[1], (-s * dxi[0] + c * dxi[1]) / l))
+    return out
+
+
+def create_uni_barrier_certificate(
+    barrier_gain: float = 100.0, safety_radius: float = 0.15, projection_distance: float = 0.05,
+    velocity_magnitude_limit: float = 0.2, *, relaxed: bool = False, min_lambda2: Optional[float] = None,
+    range: Optional[float] = None, client: Optional[Client] = None,
+) -> Certificate:
+    """Collision avoidance for 2 x N unicycle inputs [v; omega] at 3 x N poses."""
+    fn = "create_uni_barrier_certificate"
+    l = projection_distance
+
+    def solve(cert: Certificate, dxu: Array, x: Array) -> Array:
+        _check(fn, dxu, 2, "dxu")
+        _check(fn, x, 3, "poses")
+        n = dxu.shape[1]
+        if n < 2:
+            return dxu
+        out = _filter_si(cert, fn, _lift(dxu, x, l), _points(x, l), safety_radius=safety_radius + 2 * l,
+                         barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit, boundary=None,
+                         obstacles=None, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
+        return np.zeros((2, n)) if out is None else _lower(out, x, l)
+
+    return Certificate(fn, solve)
+
+
+def create_uni_barrier_certificate_with_boundary(
+    safety_radius: float = 0.12, barrier_gain: float = 150.0, projection_distance: float = 0.03,
+    velocity_magnitude_limit: float = 0.2, boundary_points: Any = None, *, relaxed: bool = False,
+    min_lambda2: Optional[float] = None, range: Optional[float] = None, client: Optional[Client] = None,
+) -> Certificate:
+    """Collision avoidance, a boundary (default ``[-1.6, 1.6, -1.0, 1.0]``) and
+    static obstacle points (``f(dxu, x, obstacles)``, 2 x M) for unicycles."""
+    fn = "create_uni_barrier_certificate_with_boundary"
+    l = projection_distance
+    box = _workspace(boundary_points if boundary_points is not None else [-1.6, 1.6, -1.0, 1.0])
+
+    def solve(cert: Certificate, dxu: Array, x: Array, obstacles: Optional[Array] = None) -> Array:
+        _check(fn, dxu, 2, "dxu")
+        _check(fn, x, 3, "poses")
+        n = dxu.shape[1]
+        if n < 2:
+            return dxu
+        obs = None if obstacles is None else np.asarray(obstacles, dtype=np.float64).reshape(2, -1)
+        out = _filter_si(cert, fn, _lift(dxu, x, l), _points(x, l), safety_radius=safety_radius + 2 * l,
+                         barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit, boundary=box,
+                         obstacles=obs, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
+        return np.zeros((2, n)) if out is None else _lower(out, x, l)
+
+    return Certificate(fn, solve)
+
+
+# The older releases' names.
+create_single_integrator_barrier_certificate = create_si_barrier_certificate
+create_single_integrator_barrier_certificate_with_boundary = create_si_barrier_certificate_with_boundary
+create_unicycle_barrier_certificate = create_uni_barrier_certificate
+create_unicycle_barrier_certificate_with_boundary = create_uni_barrier_certificate_with_boundary
