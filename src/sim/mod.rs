@@ -73,6 +73,30 @@ pub struct Record<'a> {
     pub state: &'a LawState,
 }
 
+impl<'a> Record<'a> {
+    /// The record after the last period: the final configuration, no law
+    /// evaluation.
+    fn last(
+        opts: &SimOptions,
+        x: &'a [P3],
+        points: &'a [P3],
+        ctrl: &'a Controller,
+        state: &'a LawState,
+    ) -> Self {
+        Self {
+            step: opts.steps,
+            t: opts.steps as f64 * opts.dt,
+            x,
+            points,
+            obstacles: &ctrl.scene().obstacles,
+            driven: None,
+            eval: None,
+            events: &[],
+            state,
+        }
+    }
+}
+
 /// What a unicycle or double-integrator team applied over a period.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Driven {
@@ -299,18 +323,7 @@ pub fn simulate(
             ));
         }
     }
-    let rec = Record {
-        step: opts.steps,
-        t: opts.steps as f64 * opts.dt,
-        x: &x,
-        points: &x,
-        obstacles: &ctrl.scene().obstacles,
-        driven: None,
-        eval: None,
-        events: &[],
-        state: &state,
-    };
-    record(&rec);
+    record(&Record::last(opts, &x, &x, &ctrl, &state));
     finish(x, state, Ending::Completed, opts.steps)
 }
 
@@ -422,17 +435,6 @@ pub fn simulate_model(
     }
     let centres = model.centres(&body);
     let points = model.points(&body);
-    let rec = Record {
-        step: opts.steps,
-        t: opts.steps as f64 * opts.dt,
-        x: &centres,
-        points: &points,
-        obstacles: &ctrl.scene().obstacles,
-        driven: None,
-        eval: None,
-        events: &[],
-        state: &state,
-    };
-    record(&rec);
+    record(&Record::last(opts, &centres, &points, &ctrl, &state));
     finish(body.x, state, Ending::Completed, opts.steps)
 }

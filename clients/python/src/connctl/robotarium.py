@@ -125,25 +125,32 @@ def _filter_si(
     return out
 
 
-def create_si_barrier_certificate(
-    safety_radius: float = 0.15, barrier_gain: float = 100.0, magnitude_limit: float = 0.2, *,
-    relaxed: bool = False, min_lambda2: Optional[float] = None, range: Optional[float] = None,
-    client: Optional[Client] = None,
+def _si_certificate(
+    fn: str, box: Optional[dict[str, list[float]]], safety_radius: float, barrier_gain: float,
+    magnitude_limit: float, relaxed: bool, min_lambda2: Optional[float], range_: Optional[float],
+    client: Optional[Client],
 ) -> Certificate:
-    """Inter-robot collision avoidance for 2 x N single-integrator velocities."""
-    fn = "create_si_barrier_certificate"
-
     def solve(cert: Certificate, dxi: Array, x: Array) -> Array:
         _check(fn, dxi, 2, "dxi")
         n = dxi.shape[1]
         if n < 2:
             return dxi
         out = _filter_si(cert, fn, dxi, x[:2, :], safety_radius=safety_radius, barrier_gain=barrier_gain,
-                         magnitude_limit=magnitude_limit, boundary=None, obstacles=None, relaxed=relaxed,
-                         min_lambda2=min_lambda2, range_=range, client=client)
+                         magnitude_limit=magnitude_limit, boundary=box, obstacles=None, relaxed=relaxed,
+                         min_lambda2=min_lambda2, range_=range_, client=client)
         return np.zeros((2, n)) if out is None else out
 
     return Certificate(fn, solve)
+
+
+def create_si_barrier_certificate(
+    safety_radius: float = 0.15, barrier_gain: float = 100.0, magnitude_limit: float = 0.2, *,
+    relaxed: bool = False, min_lambda2: Optional[float] = None, range: Optional[float] = None,
+    client: Optional[Client] = None,
+) -> Certificate:
+    """Inter-robot collision avoidance for 2 x N single-integrator velocities."""
+    return _si_certificate("create_si_barrier_certificate", None, safety_radius, barrier_gain, magnitude_limit,
+                           relaxed, min_lambda2, range, client)
 
 
 def create_si_barrier_certificate_with_boundary(
@@ -153,20 +160,9 @@ def create_si_barrier_certificate_with_boundary(
 ) -> Certificate:
     """Collision avoidance and a rectangular boundary (default the Robotarium's
     ``[-1.7, 1.7, -1.1, 1.1]``) for 2 x N single-integrator velocities."""
-    fn = "create_si_barrier_certificate_with_boundary"
     box = _workspace(boundary_points if boundary_points is not None else [-1.7, 1.7, -1.1, 1.1])
-
-    def solve(cert: Certificate, dxi: Array, x: Array) -> Array:
-        _check(fn, dxi, 2, "dxi")
-        n = dxi.shape[1]
-        if n < 2:
-            return dxi
-        out = _filter_si(cert, fn, dxi, x[:2, :], safety_radius=safety_radius, barrier_gain=barrier_gain,
-                         magnitude_limit=magnitude_limit, boundary=box, obstacles=None, relaxed=relaxed,
-                         min_lambda2=min_lambda2, range_=range, client=client)
-        return np.zeros((2, n)) if out is None else out
-
-    return Certificate(fn, solve)
+    return _si_certificate("create_si_barrier_certificate_with_boundary", box, safety_radius, barrier_gain,
+                           magnitude_limit, relaxed, min_lambda2, range, client)
 
 
 def _points(x: Array, l: float) -> Array:
