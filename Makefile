@@ -16,7 +16,7 @@ BROWSER_PACKAGES := chromium fonts-dejavu-core
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1 pytest==9.0.2 playwright==1.66.0
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client schemathesis hostile browser bench fuzz mutants clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client balancer schemathesis hostile browser bench fuzz mutants clean
 
 setup: system-deps venv
 
@@ -60,6 +60,15 @@ generated-client: build venv
 python-client: build
 	bash scripts/python-client.sh
 
+# Replicas behind HAProxy on loopback (scripts/replicas.sh): the same
+# trajectory through three replicas as through one, failover losing no step,
+# 503 + Retry-After passed through, tokens over TLS at the balancer.
+BALANCER_PACKAGES := haproxy openssl curl
+balancer: build
+	@bash scripts/system-deps.sh $(BALANCER_PACKAGES)
+	@test -x target/pyclient/bin/pytest || bash scripts/python-client.sh
+	cd tests/balancer && ../../target/pyclient/bin/pytest -q -s -p no:cacheprovider .
+
 # Contract fuzzing of the running server against openapi.yaml.
 schemathesis: build venv
 	bash api/schemathesis.sh
@@ -77,7 +86,7 @@ browser: build venv
 	@bash scripts/system-deps.sh $(BROWSER_PACKAGES)
 	$(VENV)/bin/pytest -q -p no:cacheprovider tests/browser
 
-test: setup lint unit contract client generated-client python-client schemathesis hostile browser
+test: setup lint unit contract client generated-client python-client balancer schemathesis hostile browser
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

@@ -31,6 +31,9 @@ info:
     identifier: MIT OR Apache-2.0
 servers:
   - url: http://127.0.0.1:8080
+security:
+  - {}
+  - bearer: []
 paths:
   /v1/graph/laplacian:
     post:
@@ -63,6 +66,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/graph/spectrum:
@@ -113,6 +118,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/graph/rigidity:
@@ -163,6 +170,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/control/safe-velocity:
@@ -219,6 +228,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/control/step:
@@ -300,6 +311,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/simulate:
@@ -351,6 +364,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/compare:
@@ -388,6 +403,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/optimize/edge-weights:
@@ -429,6 +446,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /v1/optimize/add-edges:
@@ -461,6 +480,8 @@ paths:
         '408': {$ref: '#/components/responses/BodyTimeout'}
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Invalid'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
   /healthz:
@@ -604,7 +625,29 @@ paths:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
 components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: >-
+        With tokens configured (CONNCTL_TOKENS, CONNCTL_TOKENS_FILE), every
+        request but /healthz, /readyz and /metrics carries
+        `Authorization: Bearer <token>`; without tokens the server is open
+        (and refuses to bind beyond loopback unless started with --insecure).
+        A token in the query string is refused even when it is right.
   responses:
+    Unauthorized:
+      description: No bearer token (or one in the URL) while the server has tokens.
+      headers:
+        WWW-Authenticate: {schema: {type: string}}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Forbidden:
+      description: The bearer token is none of the server's tokens.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
     MalformedJson:
       description: The body is not JSON.
       content:
@@ -1272,6 +1315,8 @@ components:
         range: {anyOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}], description: 'R (m); default the graph''s communication_radius.'}
         keep_graph_edges: {type: [boolean, 'null'], default: false, description: Keep every graph edge within the range (edge-keeping barriers).}
         wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma (0.4 reproduces the Robotarium).'}
+        radii: {type: [array, 'null'], items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}, description: 'One radius per agent (m): pair (i, j) keeps r_i + r_j apart; replaces safety_distance / 2.'}
+        mode: {type: [string, 'null'], enum: [centralized, decentralized, null], default: centralized, description: 'One QP for the team, or one per agent with its share of each pair row.'}
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2BarrierLaw:
@@ -1290,6 +1335,8 @@ components:
         range: {oneOf: [{$ref: '#/components/schemas/PositiveNumber'}, {type: 'null'}]}
         keep_graph_edges: {type: [boolean, 'null'], default: false}
         wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma.'}
+        radii: {type: [array, 'null'], items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
+        mode: {type: [string, 'null'], enum: [centralized, decentralized, null], default: centralized}
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2MaxLaw:

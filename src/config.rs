@@ -64,6 +64,10 @@ pub struct Config {
     /// of [`crate::cost`]. Default 700 ms, so a worker is free soon after
     /// a 504 (`CONNCTL_MAX_STEP_MS`).
     pub max_step: Duration,
+    /// Bearer tokens every request but the probes must carry; empty: no
+    /// authentication (`CONNCTL_TOKENS`, comma-separated, or
+    /// `CONNCTL_TOKENS_FILE`, one per line; both may be given).
+    pub tokens: Vec<String>,
 }
 
 impl Default for Config {
@@ -88,11 +92,24 @@ impl Default for Config {
             max_request_memory: 512 << 20,
             memory_budget: 768 << 20,
             max_step: Duration::from_millis(700),
+            tokens: Vec::new(),
         }
     }
 }
 
 impl Config {
+    /// Why serving on `bind` would be unsafe: a non-loopback address with
+    /// no tokens, unless the operator said `--insecure`.
+    pub fn check_exposure(&self, insecure: bool) -> anyhow::Result<()> {
+        anyhow::ensure!(
+            self.bind.ip().is_loopback() || !self.tokens.is_empty() || insecure,
+            "refusing to serve {} without tokens: anyone who can reach it could command the robots. \
+             Set CONNCTL_TOKENS or CONNCTL_TOKENS_FILE, or pass --insecure to serve it open anyway",
+            self.bind
+        );
+        Ok(())
+    }
+
     /// What one request may cost.
     pub fn cost_limits(&self) -> Limits {
         Limits {
@@ -156,6 +173,28 @@ impl Config {
         if let Some(v) = var::<u64>("CONNCTL_MAX_STEP_MS")? {
             c.max_step = Duration::from_millis(v);
         }
+        if let Ok(list) = std::env::var("CONNCTL_TOKENS") {
+            c.tokens.extend(
+                list.split(',')
+                    .map(str::trim)
+                    .filter(|t| !t.is_empty())
+                    .map(String::from),
+            );
+        }
+        if let Ok(path) = std::env::var("CONNCTL_TOKENS_FILE") {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| anyhow::anyhow!("CONNCTL_TOKENS_FILE={path:?}: {e}"))?;
+            c.tokens.extend(
+                text.lines()
+                    .map(str::trim)
+                    .filter(|t| !t.is_empty())
+                    .map(String::from),
+            );
+        }
+        anyhow::ensure!(
+            c.tokens.iter().all(|t| t.len() >= 16),
+            "every token must be at least 16 characters"
+        );
         anyhow::ensure!(
             c.max_request_memory <= c.memory_budget,
             "CONNCTL_MAX_REQUEST_MEMORY_MB must not exceed CONNCTL_MEMORY_BUDGET_MB"

@@ -163,6 +163,16 @@ fn one_dimension_per_request() {
             vec!["/filter/workspace/min"],
         ),
         (
+            json!({"positions": [[0, 0], [1, 0]], "law": "consensus",
+                   "filter": {"workspace": {"min": [-5, -5], "max": [-4.9, 5]}}}),
+            vec!["/filter/workspace/max/0"],
+        ),
+        (
+            json!({"positions": [[0, 0], [1, 0]], "law": "consensus",
+                   "filter": {"workspace": {"min": [-5, -5], "max": [5, 5, 5]}}}),
+            vec!["/filter/workspace/max"],
+        ),
+        (
             json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0, 0]],
                    "velocities": [[0, 0]], "law": "consensus"}),
             vec!["/velocities/0"],
@@ -217,4 +227,40 @@ fn a_3d_simulation_reports_its_dimension_and_an_altitude_plot() {
     assert!((z - 0.5).abs() < 1e-9, "{z}");
     assert!(r["altitude_plot"].as_str().unwrap().starts_with("<svg"));
     assert!(r["plot"].as_str().unwrap().starts_with("<svg"));
+}
+
+/// A step's filter takes a radius per agent and the decentralized mode: two
+/// agents head-on keep r_1 + r_2 apart, on the closed form
+/// u = gamma (d^2 - (r_1 + r_2)^2) / (4 d), centralized or decentralized
+/// alike (the shared row is split in halves, and here both halves bind).
+#[test]
+fn a_steps_filter_keeps_a_radius_per_agent_centralized_or_not() {
+    let (x0, gamma, r) = (0.5, 2.0, [0.1, 0.3]);
+    for mode in ["centralized", "decentralized"] {
+        let out = step(json!({
+            "positions": [[-x0, 0.0, 1.0], [x0, 0.0, 1.0]],
+            "law": {"kind": "consensus", "gain": 3.0},
+            "filter": {"radii": r, "gamma": gamma, "barrier": "linear", "mode": mode},
+        }))
+        .unwrap();
+        let u = rows(&out["controls"]);
+        let d = 2.0 * x0;
+        let want = gamma * (d * d - (r[0] + r[1]) * (r[0] + r[1])) / (4.0 * d);
+        assert!(
+            (u[0][0] - want).abs() < 1e-6,
+            "{mode}: {} vs {want}",
+            u[0][0]
+        );
+        assert!((u[1][0] + want).abs() < 1e-6, "{mode}: {}", u[1][0]);
+        assert_eq!(out["diagnostics"]["qp"]["mode"], mode);
+    }
+    let bad = step(json!({"positions": [[0, 0], [1, 0]], "law": "consensus",
+                          "filter": {"radii": [0.1, -0.2, 0.3]}}));
+    assert_eq!(
+        pointers(bad.unwrap_err()),
+        vec!["/filter/radii", "/filter/radii/1"]
+    );
+    let short = step(json!({"positions": [[0, 0], [1, 0]], "law": "consensus",
+                            "filter": {"radii": [0.1]}}));
+    assert_eq!(pointers(short.unwrap_err()), vec!["/filter/radii"]);
 }

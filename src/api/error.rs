@@ -33,6 +33,12 @@ pub enum ApiError {
     /// 422: values that break the contract, with pointers.
     #[error("{0}")]
     Invalid(Invalids),
+    /// 401: no credentials, or credentials in the wrong place.
+    #[error("{0}")]
+    Unauthorized(String),
+    /// 403: a bearer token that matches none of the configured ones.
+    #[error("the bearer token is not one of this server's tokens")]
+    Forbidden,
     /// 503: the solve budget is full (sent with Retry-After).
     #[error("the solve budget is full; retry shortly")]
     Overloaded,
@@ -75,6 +81,8 @@ impl ApiError {
             Self::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::BodyTimeout => StatusCode::REQUEST_TIMEOUT,
             Self::NotFound(_) => StatusCode::NOT_FOUND,
+            Self::Unauthorized(_) => StatusCode::UNAUTHORIZED,
+            Self::Forbidden => StatusCode::FORBIDDEN,
             Self::Invalid(_) => StatusCode::UNPROCESSABLE_ENTITY,
             Self::Overloaded => StatusCode::SERVICE_UNAVAILABLE,
             Self::Timeout(_) => StatusCode::GATEWAY_TIMEOUT,
@@ -148,6 +156,8 @@ impl Problem {
     pub fn new(status: StatusCode, detail: String, errors: Vec<FieldError>) -> Self {
         let slug = match status.as_u16() {
             400 => "malformed-json",
+            401 => "unauthorized",
+            403 => "forbidden",
             404 => "not-found",
             405 => "method-not-allowed",
             408 => "request-timeout",
@@ -184,6 +194,12 @@ impl IntoResponse for ApiError {
         let mut headers = axum::http::HeaderMap::new();
         if matches!(self, Self::Overloaded) {
             headers.insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
+        }
+        if matches!(self, Self::Unauthorized(_)) {
+            headers.insert(
+                header::WWW_AUTHENTICATE,
+                HeaderValue::from_static("Bearer realm=\"connctl\""),
+            );
         }
         if let Self::Internal(msg) = &self {
             tracing::error!(%msg, "internal error");

@@ -14,6 +14,7 @@
 //! [`router`] assembles routes and middleware in one place; [`serve`] runs
 //! it on a listener until a shutdown future resolves.
 
+pub mod auth;
 pub mod budget;
 pub mod catalog;
 pub mod error;
@@ -151,8 +152,8 @@ pub fn router(state: AppState) -> Router {
 }
 
 /// The middleware stack every route runs under (outermost first: tracing,
-/// metrics, problem normalisation, panic catching, body timeout, body size
-/// limit). Public so tests can put a route the service does not have (one
+/// metrics, bearer tokens, problem normalisation, panic catching, body
+/// timeout, body size limit). Public so tests can put a route the service does not have (one
 /// that panics) under exactly the stack the service uses.
 pub fn with_middleware(routes: Router<AppState>, state: AppState) -> Router {
     let body_limit = state.config.max_body_bytes;
@@ -166,6 +167,10 @@ pub fn with_middleware(routes: Router<AppState>, state: AppState) -> Router {
             ))
         }))
         .layer(axum::middleware::map_response(error::normalize))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            auth::require,
+        ))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
             metrics::track,

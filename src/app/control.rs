@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::graph_input::{edges_of, EdgeWire};
 use super::optimize::micros;
+use super::row::Row;
 use super::safe_velocity::{
     obstacles_of, rows_of, team_wire, vector, ObstacleWire, SafeVelocityResponse,
 };
@@ -45,7 +46,7 @@ pub enum GoalWire {
     /// Every agent's (or the centroid's) goal.
     One(Vec<f64>),
     /// Agent i's goal is the i-th point.
-    Each(Vec<Vec<f64>>),
+    Each(Vec<Row>),
 }
 
 /// The scene fields shared by `/v1/control/step` and scenarios.
@@ -54,7 +55,7 @@ pub struct SceneWire {
     /// The goal: one point, or one per agent.
     pub goal: Option<GoalWire>,
     /// The target shape, one point per agent.
-    pub formation: Option<Vec<Vec<f64>>>,
+    pub formation: Option<Vec<Row>>,
     /// Obstacles (radius 0: points), optionally moving.
     pub obstacles: Vec<ObstacleWire>,
     /// The graph the task laws use (absent: complete).
@@ -236,17 +237,17 @@ pub struct StepRequest {
     /// The robot model (default single integrator).
     pub model: Option<StepModelWire>,
     /// Agent positions (m), one row of 2 or 3 per agent (not for unicycles).
-    pub positions: Option<Vec<Vec<f64>>>,
+    pub positions: Option<Vec<Row>>,
     /// Unicycles: poses [x, y, theta].
-    pub poses: Option<Vec<Vec<f64>>>,
+    pub poses: Option<Vec<Row>>,
     /// Double integrators: velocities (m/s).
-    pub velocities: Option<Vec<Vec<f64>>>,
+    pub velocities: Option<Vec<Row>>,
     /// The law, an object or a bare kind name.
     pub law: LawSpec,
     /// The goal: one point for the team, or one per agent.
     pub goal: Option<GoalWire>,
     /// The target shape, one point per agent.
-    pub formation: Option<Vec<Vec<f64>>>,
+    pub formation: Option<Vec<Row>>,
     /// Obstacles (radius 0: points), optionally moving.
     #[serde(default)]
     pub obstacles: Vec<ObstacleWire>,
@@ -356,7 +357,7 @@ pub struct StepResponse {
     pub status: &'static str,
     /// The model's inputs (velocities, [v, omega] or accelerations), or null
     /// when a solve produced none.
-    pub controls: Option<Vec<Vec<f64>>>,
+    pub controls: Option<Vec<Row>>,
     /// The model (`single_integrator`, `unicycle`, `double_integrator`).
     pub model: &'static str,
     /// How the law's velocities became `controls` (other models than single
@@ -364,7 +365,7 @@ pub struct StepResponse {
     pub mapping: Option<MappingWire>,
     /// The law's velocities before the mapping (unicycles: at the projection
     /// points), other models than single integrators.
-    pub velocities: Option<Vec<Vec<f64>>>,
+    pub velocities: Option<Vec<Row>>,
     /// The graph the law used.
     pub edges: Vec<[usize; 2]>,
     /// Whether `edges` are directed.
@@ -520,7 +521,7 @@ pub fn controller_parts(
     }
     let scene = scene.build(errs, n, dim, config);
     if let Some(f) = &filter {
-        f.require("/filter", &scene, errs);
+        f.require("/filter", &scene, n, errs);
     }
     if !errs.is_empty() {
         return None;
@@ -611,11 +612,11 @@ pub fn control_error(config: &Config, e: ControlError) -> ServiceError {
     }
 }
 
-fn finite_rows(rows: &[P3], width: usize) -> Option<Vec<Vec<f64>>> {
+fn finite_rows(rows: &[P3], width: usize) -> Option<Vec<Row>> {
     rows.iter()
         .flat_map(|r| &r[..width])
         .all(|v| v.is_finite())
-        .then(|| rows.iter().map(|r| r[..width].to_vec()).collect())
+        .then(|| super::row::rows(rows, width))
 }
 
 /// The step endpoint without HTTP.

@@ -22,6 +22,7 @@ pub mod graph;
 pub mod graph_input;
 pub mod optimize;
 pub mod rigidity;
+pub mod row;
 pub mod safe_velocity;
 pub mod scenario_wire;
 pub mod simulate;

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
 use super::optimize::{micros, positive};
+use super::row::{Entries, Row as WireRow};
 use super::ServiceError;
 use crate::config::Config;
 use crate::cost::Cost;
@@ -207,13 +208,13 @@ pub struct SafeVelocityRequest {
     /// The robot model (default single integrator).
     pub model: Option<ModelWire>,
     /// Positions (m), n x d: integrators.
-    pub positions: Option<Vec<Vec<f64>>>,
+    pub positions: Option<Vec<WireRow>>,
     /// Poses [x, y, theta] (m, rad): unicycles.
-    pub poses: Option<Vec<Vec<f64>>>,
+    pub poses: Option<Vec<WireRow>>,
     /// Velocities (m/s), n x d: double integrators.
-    pub velocities: Option<Vec<Vec<f64>>>,
+    pub velocities: Option<Vec<WireRow>>,
     /// Desired inputs in the model's input space.
-    pub nominal: Vec<Vec<f64>>,
+    pub nominal: Vec<WireRow>,
     /// Centre-to-centre safety distance D_s (m).
     pub safety_distance: Option<f64>,
     /// Per-agent radii (m): pairs keep r_i + r_j apart.
@@ -295,7 +296,7 @@ pub struct SafeVelocityResponse {
     /// 2 or 3.
     pub dim: usize,
     /// The filtered inputs (velocities, [v, omega] or accelerations), or null.
-    pub controls: Option<Vec<Vec<f64>>>,
+    pub controls: Option<Vec<WireRow>>,
     /// ||x - nominal||^2 (unicycles: (v - v^)^2 + l^2 (omega - omega^)^2).
     pub objective: Option<f64>,
     /// Interior-point iterations.
@@ -371,30 +372,54 @@ impl Kind {
 }
 
 /// Checks rows of one width (pointers `{at}/{i}`); returns them padded to 3.
-pub(crate) fn rows_of(
+pub(crate) fn rows_of<R: Entries>(
     errs: &mut Invalids,
     at: &str,
-    rows: &[Vec<f64>],
+    rows: &[R],
     width: usize,
     why: &str,
 ) -> Vec<P3> {
     rows.iter()
         .enumerate()
-        .map(|(i, r)| vector(errs, &format!("{at}/{i}"), r, width, why))
+        .map(|(i, r)| {
+            checked(
+                errs,
+                &|| format!("{at}/{i}"),
+                r.entries(),
+                r.count(),
+                width,
+                why,
+            )
+        })
         .collect()
 }
 
 /// One vector of `width` entries at `at` (a centre, a velocity, a corner).
 pub(crate) fn vector(errs: &mut Invalids, at: &str, v: &[f64], width: usize, why: &str) -> P3 {
-    if v.len() != width {
+    checked(errs, &|| at.to_string(), v, v.len(), width, why)
+}
+
+/// The point of a row of `count` entries (`v` the first ones) at the
+/// pointer `at` makes, which is built only for an error.
+fn checked(
+    errs: &mut Invalids,
+    at: &dyn Fn() -> String,
+    v: &[f64],
+    count: usize,
+    width: usize,
+    why: &str,
+) -> P3 {
+    if count != width {
         errs.push(
-            at,
-            format!("has {} entries, expected {width} ({why})", v.len()),
+            at(),
+            format!("has {count} entries, expected {width} ({why})"),
         );
     }
     let mut p = [0.0; 3];
     for (k, &x) in v.iter().take(3).enumerate() {
-        check_finite(errs, || format!("{at}/{k}"), x, MAX_COORD);
+        if !x.is_finite() || x.abs() > MAX_COORD {
+            check_finite(errs, || format!("{}/{k}", at()), x, MAX_COORD);
+        }
         p[k] = x;
     }
     p
@@ -450,7 +475,7 @@ fn state(
     }
     let dim = match kind {
         Kind::Unicycle => 3,
-        _ => rows.first().map_or(2, Vec::len),
+        _ => rows.first().map_or(2, WireRow::count),
     };
     if kind != Kind::Unicycle && !(dim == 2 || dim == 3) {
         errs.push(
@@ -685,15 +710,17 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
     Ok((filter, req.settings))
 }
 
-fn finite_rows(rows: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
-    rows.iter().flatten().all(|x| x.is_finite()).then_some(rows)
+fn finite_rows(rows: Vec<WireRow>) -> Option<Vec<WireRow>> {
+    rows.iter()
+        .all(|r| r.entries().iter().all(|x| x.is_finite()))
+        .then_some(rows)
 }
 
 /// What a model's filter found, before encoding.
 struct Report {
     kind: Kind,
     dim: usize,
-    controls: Option<Vec<Vec<f64>>>,
+    controls: Option<Vec<WireRow>>,
     objective: Option<f64>,
     info: RunInfo,
     active: Vec<Row>,
@@ -714,7 +741,7 @@ impl Report {
     fn of_team(
         kind: Kind,
         dim: usize,
-        controls: Option<Vec<Vec<f64>>>,
+        controls: Option<Vec<WireRow>>,
         objective: Option<f64>,
         o: TeamOutcome,
     ) -> Self {
@@ -770,8 +797,8 @@ impl Report {
     }
 }
 
-fn rows(v: Vec<P3>, d: usize) -> Vec<Vec<f64>> {
-    v.into_iter().map(|u| u[..d].to_vec()).collect()
+fn rows(v: Vec<P3>, d: usize) -> Vec<WireRow> {
+    super::row::rows(&v, d)
 }
 
 /// The safe-velocity endpoint without HTTP.
@@ -788,9 +815,11 @@ pub fn safe_velocity_response(
         }
         Filter::Unicycle(model, team, poses, nominal) => {
             let o = model.solve(&team, &poses, &nominal, &settings, deadline);
-            let c = o
-                .controls
-                .map(|c| c.into_iter().map(|u| u.to_vec()).collect());
+            let c = o.controls.map(|c| {
+                c.into_iter()
+                    .map(|[v, w]| WireRow::of([v, w, 0.0], 2))
+                    .collect()
+            });
             Report::of_team(Kind::Unicycle, 2, c, o.objective, o.points)
         }
         Filter::Double(m) => {

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::control::{check_law, check_model_filter, controller_parts, GraphRuleWire, SceneWire};
 use super::optimize::positive;
+use super::row::Row;
 use super::safe_velocity::{rows_of, vector, ObstacleWire};
 use super::step_model::{dimension, prepare, StateRows, StepModelWire};
 use crate::config::Config;
@@ -25,11 +26,11 @@ pub enum InitialWire {
     /// add velocities, else they start at rest).
     Explicit {
         /// One row per agent (m).
-        positions: Option<Vec<Vec<f64>>>,
+        positions: Option<Vec<Row>>,
         /// Unicycles: [x, y, theta] per agent.
-        poses: Option<Vec<Vec<f64>>>,
+        poses: Option<Vec<Row>>,
         /// Double integrators: initial velocities (m/s).
-        velocities: Option<Vec<Vec<f64>>>,
+        velocities: Option<Vec<Row>>,
     },
     /// Seeded uniform positions in a box.
     Random {
@@ -97,7 +98,7 @@ pub struct ScenarioWire {
     /// The robot model (default single integrator).
     pub model: Option<StepModelWire>,
     /// The target shape.
-    pub formation: Option<Vec<Vec<f64>>>,
+    pub formation: Option<Vec<Row>>,
     /// Obstacles, optionally moving.
     #[serde(default)]
     pub obstacles: Vec<ObstacleWire>,
@@ -157,8 +158,8 @@ fn corner(errs: &mut Invalids, at: &str, v: &[f64], dim: &mut Option<usize>) -> 
 struct Start {
     initial: Initial,
     dim: usize,
-    poses: Option<Vec<Vec<f64>>>,
-    velocities: Option<Vec<Vec<f64>>>,
+    poses: Option<Vec<Row>>,
+    velocities: Option<Vec<Row>>,
 }
 
 fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Start {
@@ -272,7 +273,7 @@ impl ScenarioWire {
         let start = initial(&mut errs, self.initial, config.max_agents);
         errs.clone().into_result()?;
         let x0: Vec<P3> = start.initial.positions()?;
-        let rows: Vec<Vec<f64>> = x0.iter().map(|p| p[..start.dim].to_vec()).collect();
+        let rows = super::row::rows(&x0, start.dim);
         let unicycle = matches!(self.model, Some(StepModelWire::Unicycle(_)));
         if unicycle && start.dim == 3 {
             errs.push(
@@ -281,7 +282,7 @@ impl ScenarioWire {
             );
         }
         // Generated unicycle starts face +x.
-        let headings: Vec<Vec<f64>> = x0.iter().map(|p| vec![p[0], p[1], 0.0]).collect();
+        let headings: Vec<Row> = x0.iter().map(|p| Row::of([p[0], p[1], 0.0], 3)).collect();
         let poses = start.poses.or_else(|| unicycle.then_some(headings));
         let team = prepare(
             &mut errs,

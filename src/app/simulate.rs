@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::control::admit_step;
+use super::row::Row;
 use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
 use super::ServiceError;
 use crate::config::Config;
@@ -47,10 +48,10 @@ pub struct TrajectoryWire {
     /// Sample times (s).
     pub t: Vec<f64>,
     /// Positions (unicycles: centres), samples x n x dim.
-    pub positions: Vec<Vec<Vec<f64>>>,
+    pub positions: Vec<Vec<Row>>,
     /// The inputs applied from each sample on, samples x n: velocities, or
     /// the model's own ([v, omega], accelerations).
-    pub controls: Vec<Vec<Vec<f64>>>,
+    pub controls: Vec<Vec<Row>>,
     /// lambda_2 at each sample.
     pub lambda2: Vec<Option<f64>>,
     /// Smallest pairwise distance at each sample.
@@ -211,10 +212,8 @@ fn summary(name: String, out: &Outcome, sc: &Scenario) -> RunSummary {
     }
 }
 
-fn cut(rows: Vec<Vec<P3>>, width: usize) -> Vec<Vec<Vec<f64>>> {
-    rows.into_iter()
-        .map(|r| r.into_iter().map(|p| p[..width].to_vec()).collect())
-        .collect()
+fn cut(rows: Vec<Vec<P3>>, width: usize) -> Vec<Vec<Row>> {
+    rows.iter().map(|r| super::row::rows(r, width)).collect()
 }
 
 /// The width of a model's inputs: [v, omega] for unicycles, else dim.

@@ -9,6 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::optimize::positive;
+use super::row::Row;
 use super::safe_velocity::{rows_of, FormWire, PerAgent, UnicycleWire};
 use crate::control::model::{Body, Model, Tracking, DEFAULT_VELOCITY_GAIN};
 use crate::control::P3;
@@ -127,11 +128,11 @@ impl TrackingWire {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct StateRows<'a> {
     /// `positions` and its pointer.
-    pub positions: Option<(&'a str, &'a [Vec<f64>])>,
+    pub positions: Option<(&'a str, &'a [Row])>,
     /// `poses` and its pointer.
-    pub poses: Option<(&'a str, &'a [Vec<f64>])>,
+    pub poses: Option<(&'a str, &'a [Row])>,
     /// `velocities` and its pointer.
-    pub velocities: Option<(&'a str, &'a [Vec<f64>])>,
+    pub velocities: Option<(&'a str, &'a [Row])>,
 }
 
 /// A validated team: its dimension, model and state.
@@ -147,8 +148,8 @@ pub struct Team {
 
 /// The width of the first row, which sets the team's dimension (2 or 3);
 /// `None` (reported) for any other width.
-pub fn dimension(errs: &mut Invalids, at: &str, rows: &[Vec<f64>]) -> Option<usize> {
-    let dim = rows.first().map_or(2, Vec::len);
+pub fn dimension(errs: &mut Invalids, at: &str, rows: &[Row]) -> Option<usize> {
+    let dim = rows.first().map_or(2, Row::count);
     if !(dim == 2 || dim == 3) {
         errs.push(
             format!("{at}/0"),

@@ -35,6 +35,10 @@ pub enum Command {
         /// Listen address; `127.0.0.1:0` picks a free port and logs it.
         #[arg(long, env = "CONNCTL_BIND")]
         bind: Option<std::net::SocketAddr>,
+        /// Serve a non-loopback address without tokens (anyone reaching it
+        /// can command the robots).
+        #[arg(long)]
+        insecure: bool,
     },
     /// Print the spectrum of the graph in FILE (`-` for stdin), as POST /v1/graph/spectrum.
     Spectrum {
@@ -88,10 +92,11 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<i32> {
     let mut config = Config::from_env()?;
     match cli.command {
-        Command::Serve { bind } => {
+        Command::Serve { bind, insecure } => {
             if let Some(b) = bind {
                 config.bind = b;
             }
+            config.check_exposure(insecure)?;
             let rt = tokio::runtime::Builder::new_multi_thread()
                 .enable_all()
                 .build()?;

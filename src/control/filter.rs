@@ -94,6 +94,14 @@ pub struct Filter {
     pub keep_graph_edges: bool,
     /// f: wall rows use f gamma (0.4 is the Robotarium's).
     pub wall_gain_factor: f64,
+    /// One radius per agent (m), for a team of different sizes: pair (i, j)
+    /// keeps r_i + r_j apart and agent i keeps r_i from obstacles and walls,
+    /// in place of `safety_distance` / 2 for everyone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radii: Option<Vec<f64>>,
+    /// One QP for the team, or one per agent with its share of each pair
+    /// row (`dynamics.md` §3: kept edges and the lambda_2 row stay whole).
+    pub mode: Mode,
     /// Solver settings.
     pub settings: Settings,
 }
@@ -110,6 +118,8 @@ impl Default for Filter {
             range: None,
             keep_graph_edges: false,
             wall_gain_factor: 1.0,
+            radii: None,
+            mode: Mode::Centralized,
             settings: Settings::default(),
         }
     }
@@ -132,12 +142,37 @@ impl Filter {
         positive(errs, at, "safety_distance", self.safety_distance);
         positive(errs, at, "gamma", self.gamma);
         positive_opt(errs, at, "range", self.range);
+        if let Some(r) = &self.radii {
+            for (i, &x) in r.iter().enumerate() {
+                positive(errs, &format!("{at}/radii"), &i.to_string(), x);
+            }
+        }
+        if let Some(w) = &self.workspace {
+            w.validate(&format!("{at}/workspace"), self.widest(), errs);
+        }
         self.settings.validate(&format!("{at}/settings"), errs);
     }
 
-    /// Checks what depends on the team: a workspace with one entry per
-    /// axis of the scene (the pointer is where the filter sits).
-    pub fn require(&self, at: &str, scene: &Scene, errs: &mut Invalids) {
+    /// The widest agent (m).
+    fn widest(&self) -> f64 {
+        match &self.radii {
+            Some(r) => 2.0 * r.iter().copied().fold(0.0, f64::max),
+            None => self.safety_distance,
+        }
+    }
+
+    /// Checks what depends on the team of `n`: one radius per agent, a
+    /// workspace with one entry per axis of the scene (the pointer is where
+    /// the filter sits).
+    pub fn require(&self, at: &str, scene: &Scene, n: usize, errs: &mut Invalids) {
+        if let Some(r) = &self.radii {
+            if r.len() != n {
+                errs.push(
+                    format!("{at}/radii"),
+                    format!("has {} entries, expected one per agent ({n})", r.len()),
+                );
+            }
+        }
         if let Some(w) = &self.workspace {
             if w.min.len() != scene.dim {
                 errs.push(
@@ -200,7 +235,10 @@ impl Filter {
             dim: scene.dim,
             positions: x.to_vec(),
             nominal: u.to_vec(),
-            radii: vec![self.safety_distance / 2.0; x.len()],
+            radii: self
+                .radii
+                .clone()
+                .unwrap_or_else(|| vec![self.safety_distance / 2.0; x.len()]),
             gamma: self.gamma,
             barrier: self.barrier,
             obstacles: scene.obstacles.clone(),
@@ -213,7 +251,7 @@ impl Filter {
             keep_edges,
             range,
             min_lambda2: self.min_lambda2,
-            mode: Mode::Centralized,
+            mode: self.mode,
         }
     }
 

@@ -24,7 +24,9 @@ use super::{Settings, SolveStatus};
 use crate::deadline::Deadline;
 
 /// Who solves the filter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Mode {
     /// One QP for the team.

@@ -132,8 +132,8 @@ impl Behaviour for Lambda2Barrier {
         self.filter.validate(at, errs);
     }
 
-    fn require(&self, scene: &Scene, _: usize, errs: &mut Invalids) {
-        self.filter.require("/law", scene, errs);
+    fn require(&self, scene: &Scene, n: usize, errs: &mut Invalids) {
+        self.filter.require("/law", scene, n, errs);
     }
 
     fn range(&self) -> Option<Option<f64>> {

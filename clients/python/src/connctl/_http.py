@@ -66,6 +66,7 @@ class Transport:
         self._sock: socket.socket | None = None
         self._buf = b""
         self.last_headers: dict[str, str] = {}
+        self.retried = 0
         self._host_header = f"host: {self.host}:{self.port}\r\n".encode()
 
     def close(self) -> None:
@@ -157,17 +158,36 @@ class Transport:
         raise AssertionError("unreachable")
 
     def call(self, method: str, path: str, body: Any = None) -> Any:
-        """The decoded answer; a problem is raised, a 503 retried after Retry-After."""
+        """The decoded answer; a problem is raised.
+
+        Retried (every endpoint is idempotent), at most ``retries`` times and
+        ``max_retry_wait`` seconds in all: a 503 after its Retry-After; a
+        connection that fails or a 502 from a balancer (a replica died under
+        the request) after a short exponential backoff. ``retried`` counts
+        the retries made over the transport's life.
+        """
         payload = None if body is None else encode(body)
         waited = 0.0
         for attempt in range(self.retries + 1):
-            status, headers, data = self._once(method, path, payload)
+            last = attempt == self.retries
+            try:
+                status, headers, data = self._once(method, path, payload)
+            except ConnectionError:
+                wait = min(0.05 * 2**attempt, self.max_retry_wait - waited)
+                if last or wait <= 0:
+                    raise
+                time.sleep(wait)
+                waited += wait
+                self.retried += 1
+                continue
             self.last_headers = headers
-            if status == 503 and attempt < self.retries:
-                wait = min(float(headers.get("retry-after", "1") or 1), self.max_retry_wait - waited)
+            if status in (502, 503) and not last:
+                default = "1" if status == 503 else str(0.05 * 2**attempt)
+                wait = min(float(headers.get("retry-after", default) or default), self.max_retry_wait - waited)
                 if wait > 0:
                     time.sleep(wait)
                     waited += wait
+                    self.retried += 1
                     continue
             ctype = headers.get("content-type", "")
             if status >= 400:

@@ -51,9 +51,11 @@ def _clean(fields: dict[str, Any]) -> dict[str, Any]:
 class Client:
     """A connection to one connctl server.
 
-    ``timeout`` (s) bounds each request; a 503 (the solve budget is full) is
-    retried after its ``Retry-After`` up to ``retries`` times and at most
-    ``max_retry_wait`` seconds in all.
+    ``timeout`` (s) bounds each request. Every endpoint is idempotent, so a
+    503 (the solve budget is full) is retried after its ``Retry-After``, and
+    a failed connection or a balancer's 502 (a replica died) after a short
+    backoff, up to ``retries`` times and ``max_retry_wait`` seconds in all;
+    ``client.retried`` counts them.
     """
 
     def __init__(
@@ -61,12 +63,17 @@ class Client:
         base_url: str = "http://127.0.0.1:8080",
         *,
         timeout: float = 30.0,
-        retries: int = 3,
+        retries: int = 5,
         max_retry_wait: float = 10.0,
         strict: bool = False,
     ) -> None:
         self._t = Transport(base_url, timeout, retries, max_retry_wait)
         self.strict = strict
+
+    @property
+    def retried(self) -> int:
+        """Retries made so far (503s, failed connections, balancer 502s)."""
+        return self._t.retried
 
     @property
     def last_server_ms(self) -> Optional[float]:

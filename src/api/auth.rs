@@ -1,0 +1,99 @@
+//! Bearer-token authentication, for a server that leaves loopback.
+//!
+//! With tokens configured (`CONNCTL_TOKENS`, comma-separated, or
+//! `CONNCTL_TOKENS_FILE`, one per line), every request but the probes
+//! (`/healthz`, `/readyz`, `/metrics`, which carry no robot commands and
+//! must answer an orchestrator that holds no token) needs
+//! `Authorization: Bearer <token>` with one of them. Several tokens are
+//! accepted at once so one can be rotated without downtime. Each candidate
+//! is compared in constant time (`subtle`), and every configured token is
+//! tried, so the time taken says nothing about which one nearly matched.
+//!
+//! No credentials is a 401 with `WWW-Authenticate`; a token in the query
+//! string is a 401 even when it is right (URLs are logged by balancers and
+//! proxies, so a token there is already leaked); a well-formed token that
+//! matches none is a 403. TLS is the load balancer's job (`deploy/`).
+
+use axum::extract::{Request, State};
+use axum::http::header;
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use subtle::ConstantTimeEq;
+
+use super::error::ApiError;
+use super::AppState;
+
+/// Paths that stay open for probes.
+pub const OPEN_PATHS: [&str; 3] = ["/healthz", "/readyz", "/metrics"];
+
+/// True when `presented` is one of `tokens` (constant time per candidate).
+pub fn accepts(tokens: &[String], presented: &str) -> bool {
+    tokens
+        .iter()
+        .fold(subtle::Choice::from(0), |any, t| {
+            any | t.as_bytes().ct_eq(presented.as_bytes())
+        })
+        .into()
+}
+
+fn token_in_query(q: &str) -> bool {
+    q.split('&').any(|kv| {
+        let key = kv.split('=').next().unwrap_or("").to_ascii_lowercase();
+        matches!(
+            key.as_str(),
+            "token" | "access_token" | "bearer" | "auth" | "authorization"
+        )
+    })
+}
+
+/// Middleware: lets a request through when the server has no tokens, when
+/// it is a probe, or when it carries one of the tokens.
+pub async fn require(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    let tokens = &state.config.tokens;
+    if tokens.is_empty() || OPEN_PATHS.contains(&req.uri().path()) {
+        return next.run(req).await;
+    }
+    if req.uri().query().is_some_and(token_in_query) {
+        return ApiError::Unauthorized(
+            "tokens go in the Authorization header, never in the URL (URLs are logged)".into(),
+        )
+        .into_response();
+    }
+    let presented = req
+        .headers()
+        .get(header::AUTHORIZATION)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| {
+            let (scheme, token) = v.split_once(' ')?;
+            scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
+        });
+    match presented {
+        None => ApiError::Unauthorized("this server needs `Authorization: Bearer <token>`".into())
+            .into_response(),
+        Some(t) if accepts(tokens, t) => next.run(req).await,
+        Some(_) => ApiError::Forbidden.into_response(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_configured_token_is_accepted_and_nothing_else() {
+        let tokens = vec!["old-token".to_string(), "new-token".to_string()];
+        assert!(accepts(&tokens, "old-token"));
+        assert!(accepts(&tokens, "new-token"));
+        assert!(!accepts(&tokens, "new-toke"));
+        assert!(!accepts(&tokens, "new-tokenX"));
+        assert!(!accepts(&tokens, ""));
+        assert!(!accepts(&[], "anything"));
+    }
+
+    #[test]
+    fn tokens_in_a_query_string_are_recognised() {
+        assert!(token_in_query("token=abc"));
+        assert!(token_in_query("x=1&Access_Token=abc"));
+        assert!(!token_in_query("scenario=stress_split&laws=consensus"));
+    }
+}
