@@ -16,7 +16,7 @@ BROWSER_PACKAGES := chromium fonts-dejavu-core
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1 pytest==9.0.2 playwright==1.66.0
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client balancer schemathesis hostile browser bench fuzz mutants clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client balancer deploy-check schemathesis hostile browser bench fuzz mutants clean
 
 setup: system-deps venv
 
@@ -69,6 +69,12 @@ balancer: build
 	@test -x target/pyclient/bin/pytest || bash scripts/python-client.sh
 	cd tests/balancer && ../../target/pyclient/bin/pytest -q -s -p no:cacheprovider .
 
+# The Kubernetes manifests against the Kubernetes schemas, offline
+# (kubernetes-validate bundles them). The Dockerfile is not built here.
+deploy-check: venv
+	@test -x $(VENV)/bin/kubernetes-validate || $(VENV)/bin/pip install --quiet --disable-pip-version-check kubernetes-validate==1.37.0
+	$(VENV)/bin/kubernetes-validate --strict deploy/k8s/*.yaml
+
 # Contract fuzzing of the running server against openapi.yaml.
 schemathesis: build venv
 	bash api/schemathesis.sh
@@ -86,7 +92,7 @@ browser: build venv
 	@bash scripts/system-deps.sh $(BROWSER_PACKAGES)
 	$(VENV)/bin/pytest -q -p no:cacheprovider tests/browser
 
-test: setup lint unit contract client generated-client python-client balancer schemathesis hostile browser
+test: setup lint unit contract client generated-client python-client balancer deploy-check schemathesis hostile browser
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

@@ -11,6 +11,7 @@
 //!   altitude z(t), beside the top view of [`trajectories`].
 
 use plotters::coord::Shift;
+use plotters::element::ErrorBar;
 use plotters::prelude::*;
 
 use crate::control::Obstacle;
@@ -194,16 +195,25 @@ fn draw_altitude<'a>(
     Ok(())
 }
 
-/// Named time series (t, value) on one axis, with a legend.
-pub fn series(title: &str, y_desc: &str, lines: &[(String, Vec<(f64, f64)>)]) -> String {
+type Drawn<'a> = Result<(), Box<dyn std::error::Error + 'a>>;
+
+/// A 640 x 400 figure drawn by `draw` into an SVG string. Drawing into
+/// memory cannot fail for I/O reasons; a figure that fails to lay out is
+/// left blank rather than aborting the answer.
+fn figure(draw: impl for<'a> FnOnce(&DrawingArea<SVGBackend<'a>, Shift>) -> Drawn<'a>) -> String {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (640, 400)).into_drawing_area();
         let _ = root.fill(&WHITE);
-        let _ = draw_series(&root, title, y_desc, lines);
+        let _ = draw(&root);
         let _ = root.present();
     }
     svg
+}
+
+/// Named time series (t, value) on one axis, with a legend.
+pub fn series(title: &str, y_desc: &str, lines: &[(String, Vec<(f64, f64)>)]) -> String {
+    figure(|root| draw_series(root, title, y_desc, lines))
 }
 
 fn draw_series<'a>(
@@ -253,5 +263,84 @@ fn draw_series<'a>(
         .border_style(BLACK)
         .position(SeriesLabelPosition::UpperRight)
         .draw()?;
+    Ok(())
+}
+
+/// One bar per group (its mean) with an error bar of one standard deviation
+/// and the group's minimum and maximum as points: a metric of a sweep per law.
+pub fn spread(title: &str, y_desc: &str, groups: &[(String, Vec<f64>)]) -> String {
+    figure(|root| draw_spread(root, title, y_desc, groups))
+}
+
+fn draw_spread<'a>(
+    root: &DrawingArea<SVGBackend<'a>, Shift>,
+    title: &str,
+    y_desc: &str,
+    groups: &[(String, Vec<f64>)],
+) -> Result<(), Box<dyn std::error::Error + 'a>> {
+    let stats: Vec<(f64, f64, f64, f64)> = groups
+        .iter()
+        .map(|(_, v)| {
+            let n = v.len().max(1) as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            (mean, sd, lo, hi)
+        })
+        .collect();
+    let (mut y0, mut y1) = stats
+        .iter()
+        .fold((0.0_f64, f64::NEG_INFINITY), |(a, b), s| {
+            (a.min(s.2).min(s.0 - s.1), b.max(s.3).max(s.0 + s.1))
+        });
+    if !y1.is_finite() || y1 <= y0 {
+        (y0, y1) = (0.0, 1.0);
+    }
+    let pad = (y1 - y0) * 0.05;
+    let k = groups.len().max(1) as f64;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(-0.5..k - 0.5, (y0 - pad)..(y1 + pad))?;
+    let names: Vec<String> = groups.iter().map(|g| g.0.clone()).collect();
+    chart
+        .configure_mesh()
+        .x_labels(groups.len().max(1))
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                names.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(y_desc)
+        .draw()?;
+    for (i, &(mean, sd, lo, hi)) in stats.iter().enumerate() {
+        let x = i as f64;
+        let c = color(i);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x - 0.3, 0.0_f64.max(y0)), (x + 0.3, mean)],
+            c.mix(0.5).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(ErrorBar::new_vertical(
+            x,
+            mean - sd,
+            mean,
+            mean + sd,
+            BLACK.stroke_width(2),
+            12,
+        )))?;
+        chart.draw_series([
+            Circle::new((x, lo), 3, BLACK.filled()),
+            Circle::new((x, hi), 3, BLACK.filled()),
+        ])?;
+    }
     Ok(())
 }

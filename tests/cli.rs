@@ -62,3 +62,176 @@ fn invalid_input_prints_a_problem_and_exits_2() {
     assert_eq!(code, 1);
     assert!(err.contains("/no/such/file.json"));
 }
+
+/// A sweep gives the same table run whole, as three shards merged, or as
+/// two batch-engine tasks (JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_ID).
+#[test]
+fn a_sweep_is_the_same_table_however_it_is_split() {
+    let dir = std::env::temp_dir().join(format!("connctl-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    // The shipped random scenario with a radio range, so the lambda_2
+    // barrier (a QP every period) can run on it.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/scenarios/cyclic_pursuit_random.json"
+    ))
+    .unwrap();
+    let mut doc: Value = serde_json::from_str(&text).unwrap();
+    doc["graph"] = serde_json::json!({"communication_radius": 2.0});
+    doc["horizon"] = serde_json::json!(2.0);
+    std::fs::write(path("scenario.json"), doc.to_string()).unwrap();
+    let sc_path = path("scenario.json");
+    let sc = sc_path.as_str();
+    let sweep = |extra: &[&str], out: &str, env: Option<(&str, &str)>| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_connctl"));
+        // lambda2_barrier solves a QP every period: its rows must not
+        // depend on timing either.
+        cmd.args([
+            "sweep",
+            sc,
+            "--laws",
+            "consensus,lambda2_barrier",
+            "--seeds",
+            "1..6",
+            "--out",
+            out,
+        ]);
+        cmd.args(extra);
+        if let Some((k, v)) = env {
+            cmd.env(k, v);
+        }
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    sweep(&[], &path("whole.csv"), None);
+    for i in 0..3 {
+        sweep(
+            &["--shard", &format!("{i}/3")],
+            &path(&format!("s{i}.csv")),
+            None,
+        );
+    }
+    sweep(
+        &["--shards", "2"],
+        &path("k0.csv"),
+        Some(("JOB_COMPLETION_INDEX", "0")),
+    );
+    sweep(
+        &["--shards", "2"],
+        &path("k1.csv"),
+        Some(("SLURM_ARRAY_TASK_ID", "1")),
+    );
+    let merge = |inputs: &[String], out: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_connctl"))
+            .arg("sweep-merge")
+            .arg(out)
+            .args(inputs)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    // Two servers on loopback run the same runs.
+    let servers: Vec<(std::process::Child, String)> = (0..2)
+        .map(|_| {
+            let port = std::net::TcpListener::bind("127.0.0.1:0")
+                .unwrap()
+                .local_addr()
+                .unwrap()
+                .port();
+            let child = Command::new(env!("CARGO_BIN_EXE_connctl"))
+                .args(["serve", "--bind", &format!("127.0.0.1:{port}")])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .unwrap();
+            for _ in 0..200 {
+                if std::net::TcpStream::connect(("127.0.0.1", port)).is_ok() {
+                    break;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(25));
+            }
+            (child, format!("http://127.0.0.1:{port}"))
+        })
+        .collect();
+    let urls = servers
+        .iter()
+        .map(|(_, u)| u.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    sweep(&["--servers", &urls], &path("servers.csv"), None);
+    for (mut child, _) in servers {
+        child.kill().ok();
+        child.wait().ok();
+    }
+    merge(
+        &[path("s2.csv"), path("s0.csv"), path("s1.csv")],
+        &path("three.csv"),
+    );
+    merge(&[path("k1.csv"), path("k0.csv")], &path("two.csv"));
+    let whole = std::fs::read_to_string(path("whole.csv")).unwrap();
+    assert_eq!(whole, std::fs::read_to_string(path("three.csv")).unwrap());
+    assert_eq!(whole, std::fs::read_to_string(path("two.csv")).unwrap());
+    assert_eq!(whole, std::fs::read_to_string(path("servers.csv")).unwrap());
+    let lines: Vec<&str> = whole.lines().collect();
+    assert_eq!(lines.len(), 1 + 6 * 2);
+    assert!(lines[0].starts_with("scenario,seed,law_index,law,ending,truncated,"));
+    assert!(lines[0].contains("lambda2_min") && lines[0].contains("collisions"));
+    // Different seeds are different runs; the same seed under one law is one run.
+    assert_ne!(
+        lines[1].split(',').skip(6).collect::<Vec<_>>(),
+        lines[3].split(',').skip(6).collect::<Vec<_>>()
+    );
+    // The summary's mean and spread are the table's, law by law.
+    let o = Command::new(env!("CARGO_BIN_EXE_connctl"))
+        .args([
+            "sweep-summary",
+            &path("whole.csv"),
+            "--plot",
+            &path("spread.svg"),
+            "--metric",
+            "control_effort",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = String::from_utf8(o.stdout).unwrap();
+    let mut r = csv::Reader::from_path(path("whole.csv")).unwrap();
+    let col = r
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "control_effort")
+        .unwrap();
+    let effort: Vec<f64> = r
+        .records()
+        .map(|x| x.unwrap())
+        .filter(|x| &x[3] == "consensus")
+        .map(|x| x[col].parse().unwrap())
+        .collect();
+    let mean = effort.iter().sum::<f64>() / effort.len() as f64;
+    let sd = (effort.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / effort.len() as f64).sqrt();
+    let row = summary
+        .lines()
+        .find(|l| l.starts_with("| control_effort |"))
+        .unwrap();
+    assert!(
+        row.contains(&format!("{mean:.4} ± {sd:.4} (n = 6)")),
+        "{row} vs {mean} {sd}"
+    );
+    assert!(std::fs::read_to_string(path("spread.svg"))
+        .unwrap()
+        .starts_with("<svg"));
+    // Overlapping shards are refused.
+    let o = Command::new(env!("CARGO_BIN_EXE_connctl"))
+        .args([
+            "sweep-merge",
+            &path("bad.csv"),
+            &path("s0.csv"),
+            &path("s0.csv"),
+        ])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -3,6 +3,7 @@
 
 mod io;
 mod runs;
+pub mod sweep;
 
 use std::path::PathBuf;
 
@@ -72,6 +73,52 @@ pub enum Command {
         #[arg(long)]
         sample_every: Option<usize>,
     },
+    /// Run a scenario family (its `random` initial seeded 1..N) under several
+    /// laws on all cores; one CSV row per run with every metric.
+    Sweep {
+        /// The scenario document (its `initial` must be `random`).
+        file: PathBuf,
+        /// Comma-separated law kinds.
+        #[arg(long, value_delimiter = ',', required = true)]
+        laws: Vec<String>,
+        /// Seeds: `a..b` (inclusive), `a`, or `a,b,c`.
+        #[arg(long)]
+        seeds: String,
+        /// The CSV table to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// Run shard i of N (0-based), `i/N`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Run the shard a batch engine names (JOB_COMPLETION_INDEX or
+        /// SLURM_ARRAY_TASK_ID) out of this many.
+        #[arg(long)]
+        shards: Option<usize>,
+        /// Send the runs to these connctl servers (comma-separated URLs)
+        /// instead of running them here.
+        #[arg(long, value_delimiter = ',')]
+        servers: Vec<String>,
+    },
+    /// Mean and spread of every metric per law in a sweep table; with
+    /// `--plot` a figure of one metric.
+    SweepSummary {
+        /// The sweep table (CSV).
+        table: PathBuf,
+        /// Write an SVG of `--metric` per law here.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// The metric to draw.
+        #[arg(long)]
+        metric: Option<String>,
+    },
+    /// Join sweep shards' tables into one, in job order.
+    SweepMerge {
+        /// The joined table.
+        out: PathBuf,
+        /// The shards' tables.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+    },
     /// Run the scenario in FILE under several laws; print the comparison table.
     Compare {
         /// The scenario document (`-` for stdin).
@@ -126,6 +173,29 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             plot,
             out,
         } => runs::compare(&config, &file, laws, plot, out),
+        Command::Sweep {
+            file,
+            laws,
+            seeds,
+            out,
+            shard,
+            shards,
+            servers,
+        } => sweep::run(
+            &config,
+            &file,
+            &laws,
+            &sweep::seeds(&seeds)?,
+            sweep::Shard::resolve(shard.as_deref(), shards)?,
+            &servers,
+            &out,
+        ),
+        Command::SweepMerge { out, inputs } => sweep::merge(&out, &inputs),
+        Command::SweepSummary {
+            table,
+            plot,
+            metric,
+        } => sweep::summary(&table, plot.as_deref(), metric.as_deref()),
     }
 }
 
