@@ -386,6 +386,8 @@ pub struct StepInput {
     pub controller: Controller,
     /// The team: dimension, model and state.
     pub team: Team,
+    /// Where the law runs (the model's points: unicycles' projection points).
+    pub points: Vec<P3>,
     /// The model's own filter (other models than single integrators).
     pub model_filter: Option<Filter>,
     /// The state sent back, checked.
@@ -589,6 +591,7 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
         controller: parts.controller,
         model_filter: parts.filter.filter(|_| !si),
         team,
+        points,
         state,
         dt: req.dt,
     })
@@ -627,8 +630,7 @@ pub fn step_response(
 ) -> Result<StepResponse, ServiceError> {
     let input = step_input(config, req)?;
     let (model, body, dim) = (&input.team.model, &input.team.body, input.team.dim);
-    let points = model.points(body);
-    let x = &points;
+    let x = &input.points;
     let step = input
         .controller
         .step(x, input.state, input.dt, deadline)

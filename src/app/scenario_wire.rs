@@ -282,8 +282,9 @@ impl ScenarioWire {
             );
         }
         // Generated unicycle starts face +x.
-        let headings: Vec<Row> = x0.iter().map(|p| Row::of([p[0], p[1], 0.0], 3)).collect();
-        let poses = start.poses.or_else(|| unicycle.then_some(headings));
+        let poses = start.poses.or_else(|| {
+            unicycle.then(|| x0.iter().map(|p| Row::of([p[0], p[1], 0.0], 3)).collect())
+        });
         let team = prepare(
             &mut errs,
             self.model.as_ref(),
