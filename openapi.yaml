@@ -802,6 +802,11 @@ components:
           description: Parallel to `edges`; default all 1.
         directed: {type: [boolean, 'null'], default: false}
         proximity: {oneOf: [{$ref: '#/components/schemas/Proximity'}, {type: 'null'}]}
+        normalization:
+          type: [string, 'null']
+          enum: [combinatorial, symmetric, random_walk, null]
+          default: combinatorial
+          description: 'Which Laplacian: `combinatorial` L = D - A; `symmetric` D^-1/2 L D^-1/2 (undirected only, spectrum in [0, 2]); `random_walk` D^-1 L (out-degrees for digraphs). A node of degree 0 has a zero row in both scaled ones (NetworkX''s convention).'
       additionalProperties: false
     SpectrumRequest:
       type: object
@@ -819,6 +824,11 @@ components:
         eigenvectors: {type: [boolean, 'null'], default: false, description: Return eigenvectors (dense method only).}
         method: {type: [string, 'null'], enum: [dense, sparse, auto, null], default: auto}
         gradient: {type: [boolean, 'null'], default: false, description: 'Return d lambda_2 / d w (and d lambda_2 / d x for proximity graphs); undirected only.'}
+        normalization:
+          type: [string, 'null']
+          enum: [combinatorial, symmetric, random_walk, null]
+          default: combinatorial
+          description: 'Which Laplacian: `combinatorial` L = D - A; `symmetric` D^-1/2 L D^-1/2 (undirected only, spectrum in [0, 2]); `random_walk` D^-1 L (out-degrees for digraphs). A node of degree 0 has a zero row in both scaled ones (NetworkX''s convention). Normalized spectra are dense, without gradients; the Fiedler fields then belong to the chosen matrix (for random_walk, its right eigenvector D^-1/2 u, unit length).'
       additionalProperties: false
     Matrix:
       type: array
@@ -827,7 +837,7 @@ components:
         items: {type: number}
     LaplacianResponse:
       type: object
-      required: [n, directed, edges, weights, incidence, adjacency, degree, laplacian]
+      required: [n, directed, edges, weights, incidence, adjacency, degree, normalization, laplacian]
       properties:
         n: {type: integer, minimum: 1}
         directed: {type: boolean}
@@ -844,7 +854,8 @@ components:
           type: array
           items: {type: number}
           description: Weighted degrees (out-degrees when directed).
-        laplacian: {$ref: '#/components/schemas/Matrix'}
+        normalization: {type: string, enum: [combinatorial, symmetric, random_walk]}
+        laplacian: {$ref: '#/components/schemas/Matrix', description: The Laplacian `normalization` names.}
       additionalProperties: false
     Lambda2Gradient:
       type: object
@@ -863,7 +874,7 @@ components:
       additionalProperties: false
     SpectrumResponse:
       type: object
-      required: [status, n, directed, method, complete, eigenvalues, eigenvalues_imag, zero_tolerance,
+      required: [status, n, directed, method, normalization, complete, eigenvalues, eigenvalues_imag, zero_tolerance,
                  zero_multiplicity, components, component_labels, connected, algebraic_connectivity,
                  fiedler_vector, lambda2_multiplicity, fiedler_residual, iterations, convergence_rate,
                  balanced, rooted_out_branching, roots]
@@ -876,6 +887,7 @@ components:
         n: {type: integer, minimum: 1}
         directed: {type: boolean}
         method: {type: string, enum: [dense, sparse, auto]}
+        normalization: {type: string, enum: [combinatorial, symmetric, random_walk], description: Which Laplacian the spectrum is of.}
         complete: {type: boolean, description: False when only the smallest eigenvalues were computed (sparse).}
         eigenvalues:
           type: array

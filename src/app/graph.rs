@@ -8,6 +8,7 @@ use super::ServiceError;
 use crate::config::Config;
 use crate::cost::{human_count, Cost};
 use crate::deadline::Deadline;
+use crate::graph::matrices::Normalization;
 use crate::graph::{matrices, Graph};
 use crate::spectral::{self, gradient, Method, SpectralError, SpectrumOptions};
 
@@ -26,6 +27,9 @@ pub struct LaplacianRequest {
     pub directed: bool,
     /// A proximity graph over positions instead of `n` and `edges`.
     pub proximity: Option<ProximityInput>,
+    /// Which Laplacian `laplacian` holds.
+    #[serde(default)]
+    pub normalization: NormalizationWire,
 }
 
 /// The `LaplacianResponse` document.
@@ -45,8 +49,44 @@ pub struct LaplacianResponse {
     pub adjacency: Vec<Vec<f64>>,
     /// Weighted (out-)degrees.
     pub degree: Vec<f64>,
+    /// Which Laplacian `laplacian` is.
+    pub normalization: &'static str,
     /// The Laplacian.
     pub laplacian: Vec<Vec<f64>>,
+}
+
+/// Which Laplacian a request asks for.
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalizationWire {
+    /// `L = D - A`.
+    #[default]
+    Combinatorial,
+    /// `D^{-1/2} L D^{-1/2}` (undirected).
+    Symmetric,
+    /// `D^{-1} L` (out-degrees for digraphs).
+    RandomWalk,
+}
+
+impl NormalizationWire {
+    fn domain(self) -> Normalization {
+        match self {
+            Self::Combinatorial => Normalization::Combinatorial,
+            Self::Symmetric => Normalization::Symmetric,
+            Self::RandomWalk => Normalization::RandomWalk,
+        }
+    }
+
+    /// The symmetric normalization needs an undirected graph.
+    fn check(self, g: &Graph) -> Result<(), ServiceError> {
+        if self == Self::Symmetric && g.is_directed() {
+            return Err(ServiceError::invalid(
+                "/normalization",
+                "the symmetric normalization D^-1/2 L D^-1/2 is defined for undirected graphs; ask random_walk (D^-1 L) for a digraph",
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// The eigensolver a request asks for.
@@ -86,6 +126,9 @@ pub struct SpectrumRequest {
     /// Return lambda_2 gradients.
     #[serde(default)]
     pub gradient: bool,
+    /// Which Laplacian's spectrum.
+    #[serde(default)]
+    pub normalization: NormalizationWire,
 }
 
 /// lambda_2's gradients.
@@ -113,6 +156,8 @@ pub struct SpectrumResponse {
     pub directed: bool,
     /// The eigensolver that ran.
     pub method: &'static str,
+    /// Which Laplacian the spectrum is of.
+    pub normalization: &'static str,
     /// False when only the smallest eigenvalues were computed.
     pub complete: bool,
     /// Real parts, ascending.
@@ -177,6 +222,7 @@ pub fn laplacian_response(
         proximity: req.proximity,
     };
     let g = fields.build(config)?;
+    req.normalization.check(&g)?;
     if g.n() > config.matrix_max_nodes {
         return Err(ServiceError::invalid(
             "/n",
@@ -192,7 +238,8 @@ pub fn laplacian_response(
         incidence: matrices::to_rows(&matrices::incidence(&g)),
         adjacency: matrices::to_rows(&matrices::adjacency(&g)),
         degree: matrices::degrees(&g),
-        laplacian: matrices::to_rows(&matrices::laplacian(&g)),
+        normalization: normalization_name(req.normalization.domain()),
+        laplacian: matrices::to_rows(&matrices::laplacian_of(&g, req.normalization.domain())),
         edges: g.edges().to_vec(),
         weights: g.weights().to_vec(),
     })
@@ -219,6 +266,29 @@ pub fn spectrum_response(
             "lambda_2 gradients are defined for undirected graphs",
         ));
     }
+    req.normalization.check(&g)?;
+    let normalized = req.normalization != NormalizationWire::Combinatorial;
+    if normalized && req.gradient {
+        return Err(ServiceError::invalid(
+            "/gradient",
+            "lambda_2 gradients are given for the combinatorial Laplacian",
+        ));
+    }
+    if normalized && req.method == MethodWire::Sparse {
+        return Err(ServiceError::invalid(
+            "/method",
+            "normalized Laplacians are solved by the dense method",
+        ));
+    }
+    if normalized && g.n() > config.dense_max_nodes {
+        return Err(ServiceError::invalid(
+            "/normalization",
+            format!(
+                "normalized Laplacians are solved densely, for at most {} nodes",
+                config.dense_max_nodes
+            ),
+        ));
+    }
     let opts = SpectrumOptions {
         eigenvectors: req.eigenvectors,
         method: match req.method {
@@ -227,6 +297,7 @@ pub fn spectrum_response(
             MethodWire::Auto => Method::Auto,
         },
         dense_max_nodes: config.dense_max_nodes,
+        normalization: req.normalization.domain(),
     };
     if req.eigenvectors && opts.method == Method::Sparse {
         return Err(ServiceError::invalid(
@@ -279,6 +350,7 @@ pub fn spectrum_response(
         n: g.n(),
         directed: g.is_directed(),
         method: method_name(s.method),
+        normalization: normalization_name(opts.normalization),
         complete: s.complete,
         eigenvalues: s.eigenvalues,
         eigenvalues_imag: s.eigenvalues_imag,
@@ -312,6 +384,14 @@ fn method_name(m: Method) -> &'static str {
     }
 }
 
+fn normalization_name(n: Normalization) -> &'static str {
+    match n {
+        Normalization::Combinatorial => "combinatorial",
+        Normalization::Symmetric => "symmetric",
+        Normalization::RandomWalk => "random_walk",
+    }
+}
+
 /// A structured failure: the combinatorial facts stand, the spectral ones are null.
 fn unsolved(g: &Graph, opts: &SpectrumOptions, detail: String) -> SpectrumResponse {
     let (labels, count) = crate::graph::components::components(g);
@@ -323,6 +403,7 @@ fn unsolved(g: &Graph, opts: &SpectrumOptions, detail: String) -> SpectrumRespon
         n: g.n(),
         directed,
         method: method_name(opts.method),
+        normalization: normalization_name(opts.normalization),
         complete: false,
         eigenvalues: Vec::new(),
         eigenvalues_imag: Vec::new(),
@@ -414,7 +495,11 @@ impl super::UseCase for Spectrum {
         let dense = match req.method {
             MethodWire::Dense => true,
             MethodWire::Sparse => false,
-            MethodWire::Auto => g.n <= config.dense_max_nodes || g.directed,
+            MethodWire::Auto => {
+                g.n <= config.dense_max_nodes
+                    || g.directed
+                    || req.normalization != NormalizationWire::Combinatorial
+            }
         };
         let n = g.n as f64;
         let out = if req.eigenvectors { n * n } else { 2.0 * n };

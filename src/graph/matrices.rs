@@ -71,6 +71,53 @@ pub fn laplacian(g: &Graph) -> Mat<f64> {
     l
 }
 
+/// Which Laplacian: the combinatorial `L = D - A`, or one scaled by the degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Normalization {
+    /// `L = D - A`.
+    #[default]
+    Combinatorial,
+    /// `D^{-1/2} L D^{-1/2}` (undirected only): symmetric, spectrum in [0, 2].
+    Symmetric,
+    /// `D^{-1} L = I - D^{-1} A`, with out-degrees for digraphs: the
+    /// generator of the random walk.
+    RandomWalk,
+}
+
+/// `D^{-1/2}` or `D^{-1}` of the (out-)degrees, 0 where the degree is 0: an
+/// isolated node keeps a zero row (NetworkX's convention), so it adds a zero
+/// eigenvalue as it does to `L`.
+fn inverse_degree_powers(g: &Graph, power: f64) -> Vec<f64> {
+    degrees(g)
+        .into_iter()
+        .map(|d| if d > 0.0 { d.powf(-power) } else { 0.0 })
+        .collect()
+}
+
+/// The Laplacian with the given normalization (dense). Callers refuse the
+/// symmetric normalization of a digraph before (it is not defined by `D`
+/// alone there).
+pub fn laplacian_of(g: &Graph, normalization: Normalization) -> Mat<f64> {
+    let l = laplacian(g);
+    match normalization {
+        Normalization::Combinatorial => l,
+        Normalization::Symmetric => {
+            let s = inverse_degree_powers(g, 0.5);
+            Mat::from_fn(g.n(), g.n(), |i, j| s[i] * l[(i, j)] * s[j])
+        }
+        Normalization::RandomWalk => {
+            let s = inverse_degree_powers(g, 1.0);
+            Mat::from_fn(g.n(), g.n(), |i, j| s[i] * l[(i, j)])
+        }
+    }
+}
+
+/// `D^{-1/2}` of the degrees (0 where the degree is 0): maps eigenvectors of
+/// the symmetric normalization to those of the random-walk one.
+pub fn inverse_sqrt_degrees(g: &Graph) -> Vec<f64> {
+    inverse_degree_powers(g, 0.5)
+}
+
 /// Sparse Laplacian in compressed-column form, plus `shift` on the diagonal.
 /// Duplicate triplets are summed by faer, which builds the diagonal for us.
 pub fn laplacian_sparse(g: &Graph, shift: f64) -> SparseColMat<usize, f64> {

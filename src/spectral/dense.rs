@@ -1,66 +1,60 @@
-//! Full dense spectra with faer.
+//! Full dense spectra.
+//!
+//! Symmetric matrices (every undirected Laplacian, normalized or not) go to
+//! LAPACK ([`super::lapack`]): `dsyevd` when eigenvectors are asked for, and
+//! otherwise every eigenvalue plus the Fiedler vector for the price of the
+//! eigenvalues. Measured on 2 cores (`examples/eigensolvers.rs`, one run),
+//! LAPACK is ahead of faer at every n from 100 to 2000, with and without
+//! vectors, so there is one dispatch: faer answers only should LAPACK report
+//! a failure. Digraph Laplacians use faer's real Schur eigensolver, so complex
+//! eigenvalues stay complex.
 
-use faer::{c64, Side};
+use faer::{c64, Mat, Side};
 
 use super::{
-    combinatorial, disconnected_fiedler, normalize_with_sign, residual, zero_tolerance,
+    combinatorial, disconnected_fiedler, lapack, normalize_with_sign, residual, zero_tolerance,
     Eigenvectors, Fiedler, Method, SpectralError, Spectrum,
 };
 use crate::deadline::Deadline;
-use crate::graph::{matrices, Graph};
+use crate::graph::matrices::{self, Normalization};
+use crate::graph::Graph;
 
-/// Full spectrum; eigenvectors returned when `want_vectors` (undirected graphs
-/// compute them anyway, for the Fiedler vector).
+/// Full spectrum of the combinatorial Laplacian; eigenvectors returned when
+/// `want_vectors`.
 pub fn spectrum(
     g: &Graph,
     want_vectors: bool,
     deadline: &Deadline,
 ) -> Result<Spectrum, SpectralError> {
-    let full = want_vectors || g.n() <= FULL_BELOW;
-    let seconds = crate::cost::dense_eigen_seconds(g.n(), full, g.is_directed());
+    spectrum_of(g, Normalization::Combinatorial, want_vectors, deadline)
+}
+
+/// Full spectrum of `g`'s Laplacian with the given normalization (the
+/// symmetric one for undirected graphs only; [`super::spectrum`] checks).
+pub fn spectrum_of(
+    g: &Graph,
+    normalization: Normalization,
+    want_vectors: bool,
+    deadline: &Deadline,
+) -> Result<Spectrum, SpectralError> {
+    let seconds = crate::cost::dense_eigen_seconds(g.n(), want_vectors, g.is_directed());
     if !deadline.allows(seconds) {
         return Err(SpectralError::TimedOut);
     }
-    let l = matrices::laplacian(g);
-    let tol = zero_tolerance(g);
     let comb = combinatorial(g);
-    let (values, values_imag, vectors, fiedler) = if g.is_directed() {
+    let (values, values_imag, vectors, fiedler, tol) = if g.is_directed() {
+        let l = matrices::laplacian_of(g, normalization);
+        let tol = tolerance(g, normalization, &l);
         let (re, im, vecs) = general(&l, want_vectors)?;
-        (re, im, vecs, None)
+        (re, im, vecs, None, tol)
     } else {
-        let (values, u) = if want_vectors || g.n() <= FULL_BELOW {
-            let evd = l
-                .self_adjoint_eigen(Side::Lower)
-                .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
-            let values: Vec<f64> = evd.S().column_vector().iter().copied().collect();
-            (values, Some(evd.U().to_owned()))
-        } else {
-            let values = l
-                .self_adjoint_eigenvalues(Side::Lower)
-                .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
-            (values, None)
-        };
-        let fiedler = if g.n() < 2 {
-            None
-        } else {
-            let mut f = if comb.components > 1 {
-                disconnected_fiedler(&comb.labels)
-            } else {
-                connected_fiedler(g, &l, &values, u.as_ref(), deadline)?
-            };
-            let count = values[1..]
-                .iter()
-                .filter(|&&x| (x - f.lambda2).abs() <= tol)
-                .count();
-            f.multiplicity = Some(count);
-            Some(f)
-        };
-        let vectors = u.filter(|_| want_vectors).map(|u| Eigenvectors {
-            re: matrices::to_rows(&u),
-            im: None,
-        });
-        let zeros = vec![0.0; values.len()];
-        (values, zeros, vectors, fiedler)
+        undirected(
+            g,
+            normalization,
+            want_vectors,
+            comb.components,
+            &comb.labels,
+        )?
     };
     let zero_multiplicity = values
         .iter()
@@ -91,44 +85,154 @@ pub fn spectrum(
     })
 }
 
-/// Below this size the full decomposition costs under a few milliseconds
-/// and gives a Fiedler vector with a residual at rounding level, so the
-/// eigenvalues-only shortcut is not worth its 1e-10 Lanczos tolerance.
-const FULL_BELOW: usize = 256;
+/// The zero tolerance (module docs of [`super`]): the graph's for `L`, and
+/// `1000 n eps ||M||_inf` of the scaled matrix otherwise.
+fn tolerance(g: &Graph, normalization: Normalization, m: &Mat<f64>) -> f64 {
+    if normalization == Normalization::Combinatorial {
+        return zero_tolerance(g);
+    }
+    let norm = (0..m.nrows())
+        .map(|i| m.row(i).iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    super::ZERO_TOL_FACTOR * g.n() as f64 * f64::EPSILON * norm.max(f64::MIN_POSITIVE)
+}
 
-/// The Fiedler pair of a connected graph. With all eigenvectors at hand it
-/// is column 1; otherwise (eigenvalues only, about half the cost of a full
-/// decomposition) the vector comes from the sparse shift-invert Lanczos,
-/// whose own Rayleigh quotient agrees with `values[1]` to rounding.
-/// Should Lanczos not converge, the full decomposition answers instead.
-fn connected_fiedler(
+type Undirected = (
+    Vec<f64>,
+    Vec<f64>,
+    Option<Eigenvectors>,
+    Option<Fiedler>,
+    f64,
+);
+
+/// Undirected graphs: one symmetric solve. The random-walk Laplacian is
+/// similar to the symmetric one (`D^{-1} L = D^{-1/2} L_sym D^{1/2}`), so it
+/// shares its real eigenvalues, and its eigenvectors are `D^{-1/2} u`.
+fn undirected(
     g: &Graph,
-    l: &faer::Mat<f64>,
-    values: &[f64],
-    u: Option<&faer::Mat<f64>>,
-    deadline: &Deadline,
-) -> Result<Fiedler, SpectralError> {
-    let column1 = |u: &faer::Mat<f64>| u.col(1).iter().copied().collect::<Vec<f64>>();
-    let mut v: Vec<f64> = match u {
-        Some(u) => column1(u),
-        None => match super::sparse::lanczos_fiedler(g, deadline) {
-            Ok(f) => f.vector,
-            Err(SpectralError::NoConvergence(_)) => {
-                let evd = l
-                    .self_adjoint_eigen(Side::Lower)
-                    .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
-                column1(&evd.U().to_owned())
-            }
-            Err(e) => return Err(e),
-        },
+    normalization: Normalization,
+    want_vectors: bool,
+    components: usize,
+    labels: &[usize],
+) -> Result<Undirected, SpectralError> {
+    let solved = match normalization {
+        Normalization::RandomWalk => Normalization::Symmetric,
+        other => other,
     };
-    normalize_with_sign(&mut v);
-    Ok(Fiedler {
-        lambda2: values[1],
-        residual: residual(g, &v, values[1]),
-        vector: v,
-        multiplicity: None,
-        iterations: 0,
+    let m = matrices::laplacian_of(g, solved);
+    let tol = tolerance(g, solved, &m);
+    let (values, u, second) = symmetric(&m, want_vectors)?;
+    let map = |mut v: Vec<f64>| -> Vec<f64> {
+        if normalization == Normalization::RandomWalk {
+            let s = matrices::inverse_sqrt_degrees(g);
+            // An isolated node's row is zero in both matrices: its entry stays.
+            v.iter_mut()
+                .zip(&s)
+                .filter(|(_, s)| **s > 0.0)
+                .for_each(|(x, s)| *x *= s);
+        }
+        v
+    };
+    let fiedler = if g.n() < 2 {
+        None
+    } else {
+        let mut f = if components > 1 && normalization == Normalization::Combinatorial {
+            disconnected_fiedler(labels)
+        } else {
+            let raw = second
+                .or_else(|| u.as_ref().map(|u| u.col(1).iter().copied().collect()))
+                .expect("n >= 2 gives the second eigenvector");
+            let mut v = map(raw);
+            normalize_with_sign(&mut v);
+            Fiedler {
+                lambda2: values[1],
+                residual: 0.0,
+                vector: v,
+                multiplicity: None,
+                iterations: 0,
+            }
+        };
+        f.residual = scaled_residual(g, normalization, &f.vector, f.lambda2);
+        let count = values[1..]
+            .iter()
+            .filter(|&&x| (x - f.lambda2).abs() <= tol)
+            .count();
+        f.multiplicity = Some(count);
+        Some(f)
+    };
+    let vectors = u.filter(|_| want_vectors).map(|u| {
+        let columns: Vec<Vec<f64>> = (0..u.ncols())
+            .map(|k| {
+                let mut v = map(u.col(k).iter().copied().collect());
+                if normalization == Normalization::RandomWalk {
+                    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    v.iter_mut().for_each(|x| *x /= norm);
+                }
+                v
+            })
+            .collect();
+        Eigenvectors {
+            re: (0..u.nrows())
+                .map(|i| columns.iter().map(|c| c[i]).collect())
+                .collect(),
+            im: None,
+        }
+    });
+    let zeros = vec![0.0; values.len()];
+    Ok((values, zeros, vectors, fiedler, tol))
+}
+
+/// `||M v - lambda v||` for the matrix `normalization` names, without forming it.
+fn scaled_residual(g: &Graph, normalization: Normalization, v: &[f64], lambda: f64) -> f64 {
+    if normalization == Normalization::Combinatorial {
+        return residual(g, v, lambda);
+    }
+    let s = match normalization {
+        Normalization::Symmetric => matrices::inverse_sqrt_degrees(g),
+        _ => vec![1.0; g.n()],
+    };
+    let scaled: Vec<f64> = v.iter().zip(&s).map(|(x, s)| x * s).collect();
+    let mut lv = vec![0.0; g.n()];
+    matrices::laplacian_apply(g, &scaled, &mut lv);
+    let d = matrices::degrees(g);
+    lv.iter()
+        .zip(v)
+        .zip(s.iter().zip(&d))
+        .map(|((l, x), (s, d))| {
+            let left = match normalization {
+                Normalization::Symmetric => s * l,
+                _ if *d > 0.0 => l / d,
+                _ => 0.0,
+            };
+            (left - lambda * x).powi(2)
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+type Symmetric = (Vec<f64>, Option<Mat<f64>>, Option<Vec<f64>>);
+
+/// Every eigenvalue, ascending, with either all eigenvectors or only the
+/// second one (what the Fiedler pair needs). faer answers when LAPACK fails.
+fn symmetric(m: &Mat<f64>, want_vectors: bool) -> Result<Symmetric, SpectralError> {
+    let faer_full = || -> Result<Symmetric, SpectralError> {
+        let evd = m
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+        let values = evd.S().column_vector().iter().copied().collect();
+        Ok((values, Some(evd.U().to_owned()), None))
+    };
+    if m.nrows() < 2 {
+        return faer_full();
+    }
+    let solved = if want_vectors {
+        lapack::eigh(m).map(|(w, u)| (w, Some(u), None))
+    } else {
+        lapack::values_and_one_vector(m, 1).map(|(w, v)| (w, None, Some(v)))
+    };
+    solved.or_else(|lapack_error| {
+        tracing::warn!(%lapack_error, "LAPACK failed; faer's eigensolver answers");
+        faer_full()
     })
 }
 

@@ -1,8 +1,11 @@
 //! Laplacian spectra: eigenvalues, Fiedler vectors, connectivity indices.
 //!
-//! - [`dense`]: full spectra. Symmetric Laplacians use faer's self-adjoint
-//!   eigensolver (real, sorted); directed Laplacians use faer's general
-//!   (real Schur) eigensolver, so complex eigenvalues stay complex.
+//! - [`dense`]: full spectra of the combinatorial, normalized and
+//!   random-walk Laplacians. Symmetric ones go to LAPACK ([`lapack`]:
+//!   `dsyevd`, or every eigenvalue plus the Fiedler vector for the price of
+//!   the eigenvalues), faer's self-adjoint solver standing by; directed ones
+//!   use faer's general (real Schur) eigensolver, so complex eigenvalues stay
+//!   complex.
 //! - [`sparse`]: lambda_2 and the Fiedler vector of large undirected graphs
 //!   by shift-invert Lanczos on a sparse Cholesky factor, never forming a
 //!   dense matrix.
@@ -26,9 +29,11 @@
 pub mod cost;
 pub mod dense;
 pub mod gradient;
+pub mod lapack;
 pub mod sparse;
 
 use crate::deadline::Deadline;
+use crate::graph::matrices::Normalization;
 use crate::graph::{components, Graph};
 
 /// Safety factor over `n * eps * ||L||` in [`zero_tolerance`].
@@ -57,6 +62,9 @@ pub struct SpectrumOptions {
     /// Largest graph the dense method accepts (and `Auto` sends to it).
     /// Default 2000: a dense n = 2000 decomposition takes about a second.
     pub dense_max_nodes: usize,
+    /// Which Laplacian. Default combinatorial; the normalized ones are
+    /// solved densely.
+    pub normalization: Normalization,
 }
 
 impl Default for SpectrumOptions {
@@ -65,6 +73,7 @@ impl Default for SpectrumOptions {
             eigenvectors: false,
             method: Method::Auto,
             dense_max_nodes: 2000,
+            normalization: Normalization::Combinatorial,
         }
     }
 }
@@ -162,8 +171,27 @@ pub fn spectrum(
     opts: &SpectrumOptions,
     deadline: &Deadline,
 ) -> Result<Spectrum, SpectralError> {
+    let normalized = opts.normalization != Normalization::Combinatorial;
+    if opts.normalization == Normalization::Symmetric && g.is_directed() {
+        return Err(SpectralError::Unsupported(
+            "the symmetric normalization D^-1/2 L D^-1/2 is defined for undirected graphs; \
+             digraphs have the random-walk Laplacian D^-1 L"
+                .into(),
+        ));
+    }
+    if normalized && opts.method == Method::Sparse {
+        return Err(SpectralError::Unsupported(
+            "normalized Laplacians are solved by the dense method".into(),
+        ));
+    }
     let method = match opts.method {
         Method::Auto if g.n() <= opts.dense_max_nodes => Method::Dense,
+        Method::Auto if normalized => {
+            return Err(SpectralError::Unsupported(format!(
+                "normalized Laplacians are solved densely, for at most {} nodes",
+                opts.dense_max_nodes
+            )))
+        }
         Method::Auto if g.is_directed() => {
             return Err(SpectralError::Unsupported(format!(
                 "directed graphs above {} nodes have no sparse spectrum path",
@@ -182,7 +210,7 @@ pub fn spectrum(
             "the sparse method computes lambda_2 of undirected graphs only".into(),
         )),
         Method::Sparse => sparse::spectrum(g, deadline),
-        _ => dense::spectrum(g, opts.eigenvectors, deadline),
+        _ => dense::spectrum_of(g, opts.normalization, opts.eigenvectors, deadline),
     }
 }
 

@@ -198,3 +198,74 @@ fn assert_json_close(a: &Value, b: &Value, ctx: &str) {
         _ => assert_eq!(a, b, "{ctx}"),
     }
 }
+
+#[tokio::test]
+async fn normalized_laplacians_of_fig1() {
+    let s = Server::start().await;
+    let degree = [2.0, 3.0, 2.0, 3.0, 2.0];
+    let edges = [[0, 1], [1, 2], [2, 3], [1, 3], [3, 4], [0, 4]];
+    let adjacent = |i: usize, j: usize| edges.contains(&[i, j]) || edges.contains(&[j, i]);
+    let r = s
+        .post(
+            "/v1/graph/laplacian",
+            &json!({"n": 5, "edges": edges, "normalization": "random_walk"}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("LaplacianResponse", &r.json);
+    assert_eq!(r.json["normalization"], "random_walk");
+    for (i, di) in degree.iter().enumerate() {
+        for j in 0..5 {
+            let want = if i == j {
+                1.0
+            } else if adjacent(i, j) {
+                -1.0 / di
+            } else {
+                0.0
+            };
+            assert_close(r.json["laplacian"][i][j].as_f64().unwrap(), want, 1e-15);
+        }
+    }
+    let r = s
+        .post(
+            "/v1/graph/spectrum",
+            &json!({"n": 5, "edges": edges, "normalization": "symmetric"}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("SpectrumResponse", &r.json);
+    let values = floats(&r.json["eigenvalues"]);
+    // Trace of D^-1/2 L D^-1/2 is n; its eigenvalues lie in [0, 2).
+    assert_close(values.iter().sum(), 5.0, 1e-12);
+    assert_close(values[0], 0.0, 1e-12);
+    assert!(
+        values[4] < 2.0 - 1e-6,
+        "Fig. 1 has a triangle, so it is not bipartite"
+    );
+    let v = floats(&r.json["fiedler_vector"]);
+    let l2 = r.json["algebraic_connectivity"].as_f64().unwrap();
+    for (i, (vi, di)) in v.iter().zip(degree).enumerate() {
+        let mv: f64 = vi
+            - (0..5)
+                .filter(|&j| adjacent(i, j))
+                .map(|j| v[j] / (di * degree[j]).sqrt())
+                .sum::<f64>();
+        assert_close(mv, l2 * vi, 1e-12);
+    }
+    let r = s
+        .post(
+            "/v1/graph/spectrum",
+            &json!({"n": 3, "edges": [[0, 1], [1, 2]], "directed": true, "normalization": "symmetric"}),
+        )
+        .await;
+    r.assert_problem(422);
+    assert_eq!(r.pointers(), ["/normalization"]);
+    let r = s
+        .post(
+            "/v1/graph/spectrum",
+            &json!({"n": 3, "edges": [[0, 1], [1, 2]], "normalization": "random_walk", "gradient": true}),
+        )
+        .await;
+    r.assert_problem(422);
+    assert_eq!(r.pointers(), ["/gradient"]);
+}
