@@ -127,14 +127,19 @@ paths:
       operationId: graphRigidity
       summary: Generic and infinitesimal rigidity, rigid components, and the fewest edges that make the graph rigid.
       description: |
+        Any dimension from 1 to 12. 1-D (`dim: 1`): rigid means connected
+        (`method: connected_components`, exact; the rigid components are the
+        connected ones, the redundant edges the cycle-closing ones).
         2-D (`dim: 2`): exact generic answers by the (2,3) pebble game
         (`method: pebble_game`), with redundant edges (each dependent on the
-        edges before it, in input order) and rigid components. 3-D: exact rank of
+        edges before it, in input order) and rigid components. 3-D and above: exact rank of
         the rigidity matrix over the prime field F_p, p = 2^61 - 1, at seeded
-        uniformly random positions (`method: generic_rank_mod_p`, at most 5000
-        nodes). An unlucky draw can only lower the rank, with probability at
+        uniformly random positions (`method: generic_rank_mod_p`, n x dim at most
+        15000). An unlucky draw can only lower the rank, with probability at
         most rank/p < 1e-14 by Schwartz-Zippel; the higher rank of two draws
-        is reported. No rigid components in 3-D.
+        is reported. No rigid components from 3-D on: no counting
+        characterisation exists there, and bodies overlapping in hinges make
+        them more than a partition of the edges.
 
         With `positions` (n x dim): the numeric rank there (singular values
         above max(m, dn) eps sigma_max), infinitesimal rigidity, and the
@@ -940,7 +945,7 @@ components:
         edges:
           type: [array, 'null']
           items: {$ref: '#/components/schemas/Edge'}
-        dim: {type: [integer, 'null'], enum: [2, 3, null], default: 2}
+        dim: {type: [integer, 'null'], minimum: 1, maximum: 12, default: 2, description: 'Dimension. 1: rigid means connected (exact). 2: the pebble game (exact). 3 and above: the generic rank over F_p at random positions (exact with probability 1 - 1e-15; rigid components not reported).'}
         positions:
           type: [array, 'null']
           items: {$ref: '#/components/schemas/Point'}
@@ -957,7 +962,7 @@ components:
                  redundant_edges, rigid_components, rigidity_eigenvalue, suggested_edges, augmentation, method]
       properties:
         n: {type: integer, minimum: 1}
-        dim: {type: integer, enum: [2, 3]}
+        dim: {type: integer, minimum: 1, maximum: 12}
         rank: {type: integer, minimum: 0, description: Generic rank of the rigidity matrix.}
         max_rank: {type: integer, minimum: 0, description: 'dn - d(d+1)/2, or n(n-1)/2 when n <= d + 1.'}
         rigid: {type: boolean, description: Generically rigid.}
@@ -973,7 +978,7 @@ components:
           items:
             type: array
             items: {type: integer, minimum: 0}
-          description: 2-D only. Maximal rigid vertex sets, each edge in exactly one.
+          description: 'Dimensions 1 and 2 (null above). Maximal rigid vertex sets, each edge in exactly one: in 1-D the connected components.'
         rigidity_eigenvalue: {type: ['number', 'null'], minimum: 0}
         suggested_edges:
           type: array
@@ -990,7 +995,7 @@ components:
               type: ['string', 'null']
               description: Why no augmentation was searched (a non-rigid graph above 2000 nodes without `candidate_edges`, or `positions` with `max_length`, has too many non-edges to rank); null when it was. Every other answer stands.
           additionalProperties: false
-        method: {type: string, enum: [pebble_game, generic_rank_mod_p]}
+        method: {type: string, enum: [connected_components, pebble_game, generic_rank_mod_p]}
       additionalProperties: false
     SolverSettings:
       type: object

@@ -406,3 +406,84 @@ fn pebble_game_agrees_with_elimination_on_large_graphs() {
         assert_eq!(r.redundant_edges, redundant);
     }
 }
+
+/// On the line, rigid means connected: the rank is n minus the components,
+/// the redundant edges are the ones closing a cycle, and the components are
+/// the connected ones; the numeric rank at random points agrees.
+#[test]
+fn on_the_line_rigid_means_connected() {
+    // Two components: a 4-cycle 0-1-2-3 (one cycle-closing edge) and 4-5.
+    let e = [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5]];
+    let r = analyze(6, 1, &e, None);
+    assert_eq!((r.rank, r.max_rank, r.rigid), (4, 5, false));
+    assert_eq!(r.method, Method::Components);
+    assert_eq!(r.redundant_edges, vec![[3, 0]]);
+    assert_eq!(r.rigid_components, Some(vec![vec![0, 1, 2, 3], vec![4, 5]]));
+    let numeric = numeric_rank(&rigidity_matrix(&generic_positions(6, 1, 9), &e));
+    assert_eq!(numeric, 4);
+    let mut joined = e.to_vec();
+    joined.push([2, 5]);
+    let r = analyze(6, 1, &joined, None);
+    assert!(r.rigid && !r.minimally_rigid && r.rank == 5);
+    let path: Vec<[usize; 2]> = (1..7).map(|i| [i - 1, i]).collect();
+    assert!(analyze(7, 1, &path, None).minimally_rigid);
+}
+
+/// A d-dimensional Henneberg (trilateration) construction: K_{d+1}, then each
+/// new vertex joined to d earlier ones. Minimally rigid in dimension d, with
+/// dn - d(d+1)/2 edges; one edge fewer is flexible.
+fn trilateration(n: usize, d: usize, seed: u64) -> Vec<[usize; 2]> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut e = complete(d + 1);
+    for v in d + 1..n {
+        let mut earlier: Vec<usize> = (0..v).collect();
+        for k in 0..d {
+            let pick = rng.random_range(k..v);
+            earlier.swap(k, pick);
+        }
+        e.extend(earlier[..d].iter().map(|&u| [u, v]));
+    }
+    e
+}
+
+#[test]
+fn trilaterations_are_minimally_rigid_in_every_dimension() {
+    for d in [4, 5, 7] {
+        let n = 3 * d;
+        let e = trilateration(n, d, d as u64);
+        assert_eq!(e.len(), max_rank(n, d));
+        let r = analyze(n, d, &e, None);
+        assert!(r.minimally_rigid, "d = {d}");
+        assert_eq!(r.method, Method::GenericRankModP);
+        assert_eq!(r.rigid_components, None);
+        let r = analyze(n, d, &e[..e.len() - 1], None);
+        assert_eq!(r.rank, max_rank(n, d) - 1, "d = {d}");
+        // K_{d+2} has one edge more than its rank: exactly one is redundant.
+        let r = analyze(d + 2, d, &complete(d + 2), None);
+        assert!(r.rigid && r.redundant_edges.len() == 1, "d = {d}");
+    }
+}
+
+/// The F_p rank against an independent method, the SVD rank at random real
+/// positions, on random graphs in 4-D and 5-D.
+#[test]
+fn generic_rank_in_higher_dimensions_agrees_with_the_svd() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(77);
+    for case in 0..12 {
+        let d = 4 + case % 2;
+        let n = rng.random_range(d + 1..3 * d);
+        let all = complete(n);
+        let m = rng.random_range(n..all.len());
+        let e: Vec<[usize; 2]> = all
+            .into_iter()
+            .filter(|_| rng.random_bool(m as f64 / (n * (n - 1) / 2) as f64))
+            .collect();
+        let numeric = numeric_rank(&rigidity_matrix(&generic_positions(n, d, case as u64), &e));
+        assert_eq!(
+            generic_rank(n, d, &e),
+            numeric,
+            "case {case}: n = {n}, d = {d}"
+        );
+        assert_eq!(analyze(n, d, &e, None).rank, numeric);
+    }
+}

@@ -19,7 +19,7 @@ pub struct RigidityRequest {
     /// Edges.
     #[serde(default)]
     pub edges: Vec<EdgeWire>,
-    /// Dimension (2 or 3).
+    /// Dimension, 1 to 12.
     #[serde(default = "two")]
     pub dim: usize,
     /// Positions (n x dim) for infinitesimal rigidity.
@@ -174,8 +174,11 @@ fn check_limits(
     positions: bool,
 ) -> Result<(), ServiceError> {
     let mut errs = Invalids::default();
-    if !(2..=3).contains(&d) {
-        errs.push("/dim", format!("must be 2 or 3, got {d}"));
+    if !(1..=rigidity::MAX_DIM).contains(&d) {
+        errs.push(
+            "/dim",
+            format!("must be 1 to {}, got {d}", rigidity::MAX_DIM),
+        );
     }
     if n == 0 {
         errs.push("/n", "a graph needs at least one node");
@@ -192,10 +195,14 @@ fn check_limits(
             format!("{m} edges exceed the limit of {}", config.graph.max_edges),
         );
     }
-    if d == 3 && n > MAX_3D_NODES {
+    if d >= 3 && n * d > 3 * MAX_3D_NODES {
         errs.push(
             "/n",
-            format!("3-D rigidity is computed for at most {MAX_3D_NODES} nodes"),
+            format!(
+                "rigidity in {d}-D is computed for at most {} nodes (n x dim at most {})",
+                3 * MAX_3D_NODES / d,
+                3 * MAX_3D_NODES
+            ),
         );
     } else if positions && n > config.rigidity_dense_max_nodes {
         errs.push(

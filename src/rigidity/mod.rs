@@ -8,11 +8,20 @@
 //!   redundant edges and rigid components;
 //! - [`augment`]: the fewest (and cheapest) edges that make a graph rigid.
 //!
-//! In 2-D every combinatorial answer comes from the pebble game (exact, by
-//! Laman's theorem). In 3-D no combinatorial characterisation is known
-//! (the double banana satisfies every count and is flexible), so the
-//! generic answers come from the rank over F_p at random positions, with
-//! redundancy decided by incremental elimination of the rows.
+//! Any dimension d from 1 to [`MAX_DIM`]:
+//! - d = 1: rigid means connected; the rank is n minus the component count
+//!   and the rigid components are the connected ones (exact, union-find).
+//! - d = 2: every combinatorial answer comes from the pebble game (exact, by
+//!   Laman's theorem).
+//! - d >= 3: no combinatorial characterisation is known (the double banana
+//!   satisfies every count and is flexible), so the generic answers come
+//!   from the rank over F_p at random positions, with redundancy decided by
+//!   incremental elimination of the rows. That rank equals the generic rank
+//!   except with probability at most (rank) / p ~ 1e-15 per run
+//!   (Schwartz-Zippel), and it is never above it. Rigid components are not
+//!   reported there: without a counting characterisation they would need an
+//!   implied-distance test per vertex pair, and overlapping bodies (hinges)
+//!   make them more than a partition of the edges.
 
 pub mod augment;
 pub mod matrix;
@@ -22,6 +31,10 @@ mod regions;
 
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
+
+/// The largest dimension accepted (the F_p rank works in any; beyond this a
+/// framework of a team is not a question anyone asks).
+pub const MAX_DIM: usize = 12;
 
 /// Maximum rank of a rigidity matrix on n nodes in dimension d: the rank of
 /// the complete graph, n(n-1)/2 when n <= d + 1 and dn - d(d+1)/2 above.
@@ -36,6 +49,8 @@ pub fn max_rank(n: usize, d: usize) -> usize {
 /// Which algorithm decided the generic answers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
+    /// Connected components (exact on the line).
+    Components,
     /// The (2,3) pebble game (exact in the plane).
     PebbleGame,
     /// The rigidity matrix's rank over F_p at random positions.
@@ -46,6 +61,7 @@ impl Method {
     /// The API name.
     pub fn name(self) -> &'static str {
         match self {
+            Self::Components => "connected_components",
             Self::PebbleGame => "pebble_game",
             Self::GenericRankModP => "generic_rank_mod_p",
         }
@@ -69,12 +85,46 @@ pub struct Report {
     pub independent: bool,
     /// Edges dependent on the ones before them, in input order.
     pub redundant_edges: Vec<[usize; 2]>,
-    /// 2-D only: maximal rigid vertex sets covering every edge.
+    /// d <= 2: maximal rigid vertex sets covering every edge.
     pub rigid_components: Option<Vec<Vec<usize>>>,
     /// At the given positions, if any.
     pub at_positions: Option<AtPositions>,
     /// How the generic rank was found.
     pub method: Method,
+}
+
+type Generic = (usize, Vec<[usize; 2]>, Option<Vec<Vec<usize>>>, Method);
+
+/// On the line a row e_i - e_j is dependent exactly when i and j are already
+/// connected, so a spanning forest is a basis and the rest is redundant.
+fn line(n: usize, edges: &[[usize; 2]]) -> Generic {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut v: usize) -> usize {
+        while parent[v] != v {
+            parent[v] = parent[parent[v]];
+            v = parent[v];
+        }
+        v
+    }
+    let mut rank = 0;
+    let mut redundant = Vec::new();
+    for &[u, v] in edges {
+        let (a, b) = (root(&mut parent, u), root(&mut parent, v));
+        if a == b {
+            redundant.push([u, v]);
+        } else {
+            parent[a] = b;
+            rank += 1;
+        }
+    }
+    let mut members: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for v in 0..n {
+        let r = root(&mut parent, v);
+        members.entry(r).or_default().push(v);
+    }
+    let mut comps: Vec<Vec<usize>> = members.into_values().collect();
+    comps.sort_by_key(|c| c[0]);
+    (rank, redundant, Some(comps), Method::Components)
 }
 
 /// Rigidity of the framework at the caller's positions.
@@ -97,8 +147,8 @@ pub fn validate(
     positions: Option<&[Vec<f64>]>,
 ) -> Result<(), Invalids> {
     let mut errs = Invalids::default();
-    if !(2..=3).contains(&d) {
-        errs.push("/dim", format!("must be 2 or 3, got {d}"));
+    if !(1..=MAX_DIM).contains(&d) {
+        errs.push("/dim", format!("must be 1 to {MAX_DIM}, got {d}"));
         return Err(errs);
     }
     crate::graph::Graph::new(
@@ -155,7 +205,9 @@ pub fn analyze_until(
     deadline: &Deadline,
 ) -> Option<Report> {
     let max = max_rank(n, d);
-    let (rank, redundant, components, method) = if d == 2 {
+    let (rank, redundant, components, method) = if d == 1 {
+        line(n, edges)
+    } else if d == 2 {
         let mut game = pebble::PebbleGame::new(n);
         let redundant: Vec<[usize; 2]> = edges
             .iter()

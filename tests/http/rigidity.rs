@@ -59,7 +59,7 @@ async fn positions_ranges_and_3d() {
 async fn rigidity_rejections_name_the_field() {
     let s = Server::start().await;
     let cases: [(&str, &[&str]); 8] = [
-        (r#"{"n": 3, "edges": [[0, 1]], "dim": 4}"#, &["/dim"]),
+        (r#"{"n": 3, "edges": [[0, 1]], "dim": 13}"#, &["/dim"]),
         (
             r#"{"n": 3, "edges": [[0, 1]], "positions": [[0, 0], [1, 0]]}"#,
             &["/positions"],
@@ -123,4 +123,49 @@ async fn large_graph_without_candidates_skips_only_the_augmentation() {
     assert_eq!(r.json["augmentation"]["skipped"], serde_json::Value::Null);
     assert_eq!(r.json["augmentation"]["complete"], true);
     assert_eq!(r.json["suggested_edges"].as_array().unwrap().len(), n - 2);
+}
+
+#[tokio::test]
+async fn rigidity_in_one_and_four_dimensions() {
+    let s = Server::start().await;
+    let r = s
+        .post(
+            "/v1/graph/rigidity",
+            &json!({"n": 4, "dim": 1, "edges": [[0, 1], [2, 3]]}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("RigidityResponse", &r.json);
+    assert_eq!(r.json["rank"], 2);
+    assert_eq!(r.json["method"], "connected_components");
+    assert_eq!(r.json["rigid_components"], json!([[0, 1], [2, 3]]));
+    // One edge joins the two components: the closing edge of a path.
+    assert_eq!(r.json["suggested_edges"].as_array().unwrap().len(), 1);
+    let k6: Vec<[usize; 2]> = (0..6)
+        .flat_map(|i| (i + 1..6).map(move |j| [i, j]))
+        .collect();
+    let r = s
+        .post(
+            "/v1/graph/rigidity",
+            &json!({"n": 6, "dim": 4, "edges": k6}),
+        )
+        .await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_valid("RigidityResponse", &r.json);
+    // 4 * 6 - 10 = 14 of K_6's 15 edges.
+    assert_eq!(
+        (r.json["rank"].as_u64(), r.json["max_rank"].as_u64()),
+        (Some(14), Some(14))
+    );
+    assert_eq!(r.json["redundant_edges"].as_array().unwrap().len(), 1);
+    for dim in [0, 13] {
+        let r = s
+            .post(
+                "/v1/graph/rigidity",
+                &json!({"n": 3, "dim": dim, "edges": [[0, 1]]}),
+            )
+            .await;
+        r.assert_problem(422);
+        assert_eq!(r.pointers(), ["/dim"]);
+    }
 }
