@@ -14,7 +14,7 @@ use connctl::graph::builders::random_geometric;
 use connctl::graph::Graph;
 use connctl::optimize::{edge_weights, safe_velocity, Settings};
 use connctl::rigidity::pebble::PebbleGame;
-use connctl::spectral::{spectrum, Method, SpectrumOptions};
+use connctl::spectral::{lapack, spectrum, Method, SpectrumOptions};
 use connctl::workloads::{laman, qp_instance, random_2n};
 
 /// Best wall time of `reps` runs (s) and the last answer.
@@ -33,15 +33,67 @@ fn graph_json(g: &Graph) -> Value {
     json!({"n": g.n(), "edges": g.edges()})
 }
 
-fn spectra() -> Vec<Value> {
-    let (_, g) = random_geometric(1000, 8.0, 1);
+/// Sizes of the dense rows: the peers table's n >= 200 and the default answer.
+const DENSE_SIZES: [usize; 4] = [200, 500, 1000, 2000];
+
+/// connctl's dense spectra at 1 and at all cores' LAPACK threads, in process.
+fn dense_times(g: &Graph, vectors: bool) -> (f64, f64, Vec<f64>) {
     let opts = SpectrumOptions {
-        eigenvectors: true,
+        eigenvectors: vectors,
         method: Method::Dense,
         ..Default::default()
     };
-    let (t, s) = time(3, || spectrum(&g, &opts, &Deadline::never()).unwrap());
-    let dense = json!({"kind": "dense_spectrum", "graph": graph_json(&g), "seconds": t, "eigenvalues": s.eigenvalues});
+    let reps = if g.n() <= 500 { 7 } else { 3 };
+    let run = || spectrum(g, &opts, &Deadline::never()).unwrap();
+    lapack::set_max_threads(1);
+    let (one, s) = time(reps, run);
+    lapack::set_max_threads(usize::MAX);
+    let (all, _) = time(reps, run);
+    lapack::set_max_threads(1);
+    (one, all, s.eigenvalues)
+}
+
+/// The default spectrum request (all eigenvalues and the Fiedler vector)
+/// over loopback HTTP to a server in this process, best of `reps`, in the
+/// server's default configuration (single-threaded LAPACK).
+fn over_http(g: &Graph, reps: usize) -> f64 {
+    let rt = tokio::runtime::Runtime::new().expect("a runtime");
+    let listener = rt
+        .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
+        .expect("bind loopback");
+    let addr = listener.local_addr().expect("an address");
+    let config = connctl::config::Config::default();
+    rt.spawn(connctl::api::serve(
+        listener,
+        config,
+        std::future::pending(),
+    ));
+    let url = format!("http://{addr}/v1/graph/spectrum");
+    let body = serde_json::to_string(&graph_json(g)).expect("serializable");
+    let agent = ureq::Agent::new_with_defaults();
+    let (t, status) = time(reps, || {
+        let mut r = agent
+            .post(&url)
+            .header("content-type", "application/json")
+            .send(&body)
+            .expect("a response");
+        let _ = r.body_mut().read_to_string();
+        r.status().as_u16()
+    });
+    assert_eq!(status, 200);
+    t
+}
+
+fn spectra() -> Vec<Value> {
+    let mut out = Vec::new();
+    for (k, n) in DENSE_SIZES.into_iter().enumerate() {
+        let (_, g) = random_geometric(n, 8.0, 11 + k as u64);
+        let (one, all, values) = dense_times(&g, true);
+        out.push(json!({"kind": "dense_spectrum", "graph": graph_json(&g), "seconds": one, "seconds_threads": all, "eigenvalues": values}));
+        let (one, all, values) = dense_times(&g, false);
+        let http = over_http(&g, if n <= 500 { 7 } else { 3 });
+        out.push(json!({"kind": "default_spectrum", "graph": graph_json(&g), "seconds": one, "seconds_threads": all, "seconds_http": http, "eigenvalues": values}));
+    }
     let (_, g) = random_geometric(100_000, 8.0, 2);
     let opts = SpectrumOptions {
         method: Method::Sparse,
@@ -49,9 +101,10 @@ fn spectra() -> Vec<Value> {
     };
     let (t, s) = time(1, || spectrum(&g, &opts, &Deadline::never()).unwrap());
     let l2 = s.fiedler.map(|f| f.lambda2);
-    let sparse =
-        json!({"kind": "sparse_lambda2", "graph": graph_json(&g), "seconds": t, "lambda2": l2});
-    vec![dense, sparse]
+    out.push(
+        json!({"kind": "sparse_lambda2", "graph": graph_json(&g), "seconds": t, "lambda2": l2}),
+    );
+    out
 }
 
 fn rigidity() -> Vec<Value> {

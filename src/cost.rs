@@ -180,13 +180,14 @@ pub fn human_count(x: f64) -> String {
     }
 }
 
-/// A dense symmetric eigensolve of order `n`: the matrix, the workspace,
-/// and the eigenvectors when asked. Memory only: a dense solve checks that
+/// A dense symmetric eigensolve of order `n`: the matrix and the tridiagonal
+/// reduction's reflectors; with eigenvectors, the matrix, the vectors and
+/// `dsyevd`'s 2 n^2 workspace. Memory only: a dense solve checks that
 /// its [`dense_eigen_seconds`] fit in the time left before it starts, so it
 /// is not an uninterruptible step.
 pub fn dense_eigen(n: usize, vectors: bool) -> Cost {
     let n = n as f64;
-    Cost::memory(if vectors { 3.0 } else { 2.0 } * 8.0 * n * n)
+    Cost::memory(if vectors { 4.0 } else { 2.0 } * 8.0 * n * n)
 }
 
 /// Seconds of a dense eigensolve of order `n` (Golub & Van Loan: about

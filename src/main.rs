@@ -3,6 +3,15 @@
 use clap::Parser;
 
 fn main() {
+    // glibc raises its mmap threshold to the size of each large block freed
+    // (up to 32 MiB), after which multi-megabyte answers come from the
+    // per-thread heaps and stay in RSS once freed. A fixed 1 MiB threshold
+    // maps every large matrix and JSON buffer and unmaps it when dropped.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets an allocator parameter; called before any thread starts.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()

@@ -7,12 +7,14 @@ how far each answer is from the other.
 """
 
 import json
+import multiprocessing
 import sys
 import time
 
 import clarabel
 import cvxopt
 import cvxpy as cp
+import networkx as nx
 import numpy as np
 import pyrigi
 import scipy.sparse as sp
@@ -45,26 +47,115 @@ def ms(t):
     return f"{t * 1e3:.3g} ms" if t < 1 else f"{t:.3g} s"
 
 
+def capped(seconds, f, *args):
+    """Runs f(*args) in a forked child: (wall time, result), or (None, None)
+    when it has not finished within `seconds` (reported as "> cap")."""
+    ctx = multiprocessing.get_context("fork")
+    with ctx.Pool(1) as pool:
+        t = time.perf_counter()
+        job = pool.apply_async(f, args)
+        try:
+            out = job.get(timeout=seconds)
+        except multiprocessing.TimeoutError:
+            pool.terminate()
+            return None, None
+        return time.perf_counter() - t, out
+
+
+def nx_graph(g):
+    G = nx.Graph()
+    G.add_nodes_from(range(g["n"]))
+    G.add_edges_from(map(tuple, g["edges"]))
+    return G
+
+
+def nx_lambda2(G, method):
+    return float(nx.algebraic_connectivity(G, method=method, seed=1))
+
+
+def nx_fiedler(G, method):
+    return np.asarray(nx.fiedler_vector(G, method=method, seed=1))
+
+
+NX_METHODS = ["tracemin_pcg", "tracemin_lu", "lanczos", "lobpcg"]
+NX_CAP = 30.0
+
+
 def spectra(items):
     print("## Laplacian spectra\n")
-    print(row("instance", "connctl", "peer", "peer time", "peer / connctl", "max difference"))
-    print(row(*["---"] * 6))
+    print("connctl's dense rows run LAPACK single-threaded (the server's default: it runs one solve per")
+    print("core) and with both cores (`CONNCTL_LAPACK_THREADS=2`); numpy uses both cores. The default")
+    print("answer is every eigenvalue plus the Fiedler vector; numpy's `eigvalsh` gives the eigenvalues only.\n")
+    print(row("instance", "connctl 1 thread", "connctl 2 threads", "peer", "peer time",
+              "peer / connctl (1 thread)", "peer / connctl (2 threads)", "max difference"))
+    print(row(*["---"] * 8))
+    http_rows = []
     for it in items:
         g = it["graph"]
-        if it["kind"] == "dense_spectrum":
+        if it["kind"] in ("dense_spectrum", "default_spectrum"):
             lap = laplacian(g["n"], g["edges"], True)
-            t, vals = best(3, lambda: np.linalg.eigh(lap))
-            diff = np.max(np.abs(np.sort(vals[0]) - np.asarray(it["eigenvalues"])))
-            print(row(f"full EVD with vectors, n = {g['n']}", ms(it["seconds"]), "numpy eigh (LAPACK)",
-                      ms(t), f"{t / it['seconds']:.2f}", f"{diff:.1e} (eigenvalues)"))
+            vectors = it["kind"] == "dense_spectrum"
+            solve = (lambda: np.linalg.eigh(lap)[0]) if vectors else (lambda: np.linalg.eigvalsh(lap))
+            t, vals = best(3 if g["n"] > 500 else 7, solve)
+            diff = np.max(np.abs(np.sort(vals) - np.asarray(it["eigenvalues"])))
+            what = "all eigenpairs" if vectors else "eigenvalues + Fiedler vector"
+            peer = "numpy eigh" if vectors else "numpy eigvalsh (values only)"
+            print(row(f"{what}, n = {g['n']}", ms(it["seconds"]), ms(it["seconds_threads"]), peer, ms(t),
+                      f"{t / it['seconds']:.2f}", f"{t / it['seconds_threads']:.2f}", f"{diff:.1e} (eigenvalues)"))
+            if not vectors:
+                http_rows.append((g["n"], it["seconds_http"], t))
         else:
             lap = laplacian(g["n"], g["edges"], False)
             # Shift-invert about a small negative sigma: L - sigma I is positive definite.
             t, (vals, _) = best(1, lambda: spla.eigsh(lap, k=2, sigma=-1e-3, which="LM"))
             l2 = float(np.sort(vals)[1])
             rel = abs(l2 - it["lambda2"]) / it["lambda2"]
-            print(row(f"lambda_2 only, n = {g['n']}", ms(it["seconds"]), "scipy eigsh shift-invert (SuperLU)",
-                      ms(t), f"{t / it['seconds']:.2f}", f"{rel:.1e} (relative lambda_2)"))
+            print(row(f"lambda_2 only, n = {g['n']}", ms(it["seconds"]), "", "scipy eigsh shift-invert (SuperLU)",
+                      ms(t), f"{t / it['seconds']:.2f}", "", f"{rel:.1e} (relative lambda_2)"))
+    print()
+    print("The default answer over loopback HTTP (JSON both ways, the server in its default configuration)")
+    print("against numpy's `eigvalsh` alone in process:\n")
+    print(row("instance", "connctl over HTTP", "numpy eigvalsh in process", "numpy / connctl"))
+    print(row(*["---"] * 4))
+    for n, http, t in http_rows:
+        print(row(f"n = {n}", ms(http), ms(t), f"{t / http:.2f}"))
+    print()
+    networkx_rows(items)
+
+
+def networkx_rows(items):
+    print(f"### NetworkX {nx.__version__}\n")
+    print(f"Same instances; a method that has not finished in {NX_CAP:.0f} s is reported as \"> cap\".")
+    print("lambda_2 is compared with connctl's; a Fiedler vector by its residual ||L v - lambda_2 v||.\n")
+    print(row("instance", "connctl", "NetworkX call", "NetworkX time", "NetworkX / connctl", "difference"))
+    print(row(*["---"] * 6))
+    for it in items:
+        g = it["graph"]
+        if it["kind"] == "default_spectrum" and g["n"] == 1000:
+            l2_ref, t_ref = it["eigenvalues"][1], it["seconds"]
+            G = nx_graph(g)
+            t, vals = best(1, lambda: nx.laplacian_spectrum(G))
+            diff = np.max(np.abs(np.sort(vals) - np.asarray(it["eigenvalues"])))
+            print(row(f"n = {g['n']}", ms(t_ref), "laplacian_spectrum", ms(t), f"{t / t_ref:.2f}",
+                      f"{diff:.1e} (eigenvalues)"))
+        elif it["kind"] == "sparse_lambda2":
+            l2_ref, t_ref = it["lambda2"], it["seconds"]
+            G = nx_graph(g)
+        else:
+            continue
+        lap = laplacian(g["n"], g["edges"], False)
+        for method in NX_METHODS:
+            for name, f in (("algebraic_connectivity", nx_lambda2), ("fiedler_vector", nx_fiedler)):
+                t, out = capped(NX_CAP, f, G, method)
+                if t is None:
+                    print(row(f"n = {g['n']}", ms(t_ref), f"{name}({method})", f"> {NX_CAP:.0f} s", "", ""))
+                    continue
+                if name == "algebraic_connectivity":
+                    diff = f"{abs(out - l2_ref) / l2_ref:.1e} (relative lambda_2)"
+                else:
+                    v = out / np.linalg.norm(out)
+                    diff = f"{np.linalg.norm(lap @ v - l2_ref * v):.1e} (residual)"
+                print(row(f"n = {g['n']}", ms(t_ref), f"{name}({method})", ms(t), f"{t / t_ref:.1f}", diff))
     print()
 
 
@@ -186,7 +277,7 @@ def sdps(items):
 def main():
     items = json.load(open(sys.argv[1]))
     by = lambda *kinds: [it for it in items if it["kind"] in kinds]
-    spectra(by("dense_spectrum", "sparse_lambda2"))
+    spectra(by("dense_spectrum", "default_spectrum", "sparse_lambda2"))
     rigidity(by("rigidity"))
     qps(by("safe_velocity"))
     sdps(by("edge_weights"))

@@ -34,6 +34,12 @@ pub struct SolveBudget {
     max_pending: usize,
 }
 
+/// A request's share of the memory budget, released when dropped.
+#[derive(Debug)]
+pub struct Held {
+    _memory: tokio::sync::OwnedSemaphorePermit,
+}
+
 /// Releases one admission when the request is done, whatever happened.
 struct Admitted<'a>(&'a AtomicUsize);
 
@@ -71,7 +77,16 @@ impl SolveBudget {
     /// memory in the memory budget. The closure gets the request's
     /// [`Deadline`] and must poll it in long loops; if it still overruns by
     /// more than [`GRACE`], the request answers 504 and the result is discarded.
-    pub async fn run<T, F>(&self, budget: Duration, cost: Cost, work: F) -> Result<T, ApiError>
+    ///
+    /// The memory stays taken in the budget after the work is done, as long
+    /// as the caller keeps the returned [`Held`]: an answer being sent still
+    /// occupies the memory that was counted for it.
+    pub async fn run<T, F>(
+        &self,
+        budget: Duration,
+        cost: Cost,
+        work: F,
+    ) -> Result<(T, Held), ApiError>
     where
         T: Send + 'static,
         F: FnOnce(Deadline) -> Result<T, ApiError> + Send + 'static,
@@ -99,8 +114,8 @@ impl SolveBudget {
             .map_err(|_| ApiError::Internal("solve budget closed".into()))?;
         let deadline = Deadline::after(budget.saturating_sub(start.elapsed()));
         let handle = tokio::task::spawn_blocking(move || {
-            let _held = (permit, memory);
-            work(deadline)
+            let _worker = permit;
+            work(deadline).map(|out| (out, Held { _memory: memory }))
         });
         match tokio::time::timeout_at(end + GRACE, handle).await {
             Ok(Ok(result)) => result,

@@ -15,6 +15,7 @@
 //! it on a listener until a shutdown future resolves.
 
 pub mod auth;
+pub mod body;
 pub mod budget;
 pub mod catalog;
 pub mod error;
@@ -104,12 +105,13 @@ pub async fn endpoint<U: UseCase>(
         |res: U::Response| serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()));
     let body = if U::INLINE_WHEN_CHEAP && cost.is_trivial() {
         // Microseconds of work: the blocking-pool hop would cost more.
-        encode(U::run(&config, req, &Deadline::after(timeout))?)?
+        axum::body::Body::from(encode(U::run(&config, req, &Deadline::after(timeout))?)?)
     } else {
-        state
+        let (bytes, held) = state
             .budget
             .run(timeout, cost, move |d| encode(U::run(&config, req, &d)?))
-            .await?
+            .await?;
+        axum::body::Body::new(body::HeldBody::new(bytes, held))
     };
     Ok((
         [(

@@ -122,27 +122,32 @@ fn undirected(
     let m = matrices::laplacian_of(g, solved);
     let tol = tolerance(g, solved, &m);
     let (values, u, second) = symmetric(&m, want_vectors)?;
-    let map = |mut v: Vec<f64>| -> Vec<f64> {
-        if normalization == Normalization::RandomWalk {
-            let s = matrices::inverse_sqrt_degrees(g);
-            // An isolated node's row is zero in both matrices: its entry stays.
-            v.iter_mut()
-                .zip(&s)
-                .filter(|(_, s)| **s > 0.0)
-                .for_each(|(x, s)| *x *= s);
+    drop(m);
+    let n = g.n();
+    // For the random walk, v = D^-1/2 u; an isolated node's row is zero in
+    // both matrices, so its entry stays.
+    let scale: Option<Vec<f64>> = (normalization == Normalization::RandomWalk).then(|| {
+        matrices::inverse_sqrt_degrees(g)
+            .into_iter()
+            .map(|s| if s > 0.0 { s } else { 1.0 })
+            .collect()
+    });
+    let map = |v: &[f64]| -> Vec<f64> {
+        match &scale {
+            Some(s) => v.iter().zip(s).map(|(x, s)| x * s).collect(),
+            None => v.to_vec(),
         }
-        v
     };
-    let fiedler = if g.n() < 2 {
+    let fiedler = if n < 2 {
         None
     } else {
         let mut f = if components > 1 && normalization == Normalization::Combinatorial {
             disconnected_fiedler(labels)
         } else {
             let raw = second
-                .or_else(|| u.as_ref().map(|u| u.col(1).iter().copied().collect()))
+                .or_else(|| u.as_ref().map(|u| u[n..2 * n].to_vec()))
                 .expect("n >= 2 gives the second eigenvector");
-            let mut v = map(raw);
+            let mut v = map(&raw);
             normalize_with_sign(&mut v);
             Fiedler {
                 lambda2: values[1],
@@ -161,19 +166,29 @@ fn undirected(
         Some(f)
     };
     let vectors = u.filter(|_| want_vectors).map(|u| {
-        let columns: Vec<Vec<f64>> = (0..u.ncols())
-            .map(|k| {
-                let mut v = map(u.col(k).iter().copied().collect());
-                if normalization == Normalization::RandomWalk {
-                    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-                    v.iter_mut().for_each(|x| *x /= norm);
-                }
-                v
-            })
-            .collect();
+        // Column k scaled by 1 / ||D^-1/2 u_k|| (random walk) or 1.
+        let norms: Vec<f64> = match &scale {
+            Some(s) => u
+                .chunks_exact(n)
+                .map(|c| {
+                    1.0 / c
+                        .iter()
+                        .zip(s)
+                        .map(|(x, s)| (x * s).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .collect(),
+            None => vec![1.0; n],
+        };
+        let row_scale = scale.clone().unwrap_or_else(|| vec![1.0; n]);
         Eigenvectors {
-            re: (0..u.nrows())
-                .map(|i| columns.iter().map(|c| c[i]).collect())
+            re: (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|k| u[i + k * n] * row_scale[i] * norms[k])
+                        .collect()
+                })
                 .collect(),
             im: None,
         }
@@ -210,7 +225,8 @@ fn scaled_residual(g: &Graph, normalization: Normalization, v: &[f64], lambda: f
         .sqrt()
 }
 
-type Symmetric = (Vec<f64>, Option<Mat<f64>>, Option<Vec<f64>>);
+/// Eigenvalues; all eigenvectors column-major; or only the second one.
+type Symmetric = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
 
 /// Every eigenvalue, ascending, with either all eigenvectors or only the
 /// second one (what the Fiedler pair needs). faer answers when LAPACK fails.
@@ -220,7 +236,9 @@ fn symmetric(m: &Mat<f64>, want_vectors: bool) -> Result<Symmetric, SpectralErro
             .self_adjoint_eigen(Side::Lower)
             .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
         let values = evd.S().column_vector().iter().copied().collect();
-        Ok((values, Some(evd.U().to_owned()), None))
+        let u = evd.U();
+        let columns = (0..u.ncols()).flat_map(|k| u.col(k).iter().copied().collect::<Vec<_>>());
+        Ok((values, Some(columns.collect()), None))
     };
     if m.nrows() < 2 {
         return faer_full();

@@ -23,7 +23,8 @@
 //! the core count): then one large call at a time takes that many threads,
 //! when no other call here is running ([`with_threads`]).
 
-use std::sync::{Once, OnceLock, RwLock};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Once, RwLock};
 
 use faer::Mat;
 
@@ -47,21 +48,38 @@ const PARALLEL_FROM: usize = 400;
 /// count while it runs with all cores.
 static THREADS: RwLock<()> = RwLock::new(());
 static SINGLE_BY_DEFAULT: Once = Once::new();
-static CAP: OnceLock<usize> = OnceLock::new();
+/// The thread cap; 0 until read from `CONNCTL_LAPACK_THREADS`.
+static CAP: AtomicUsize = AtomicUsize::new(0);
+
+/// Caps the threads one large call may take (1: always single-threaded),
+/// overriding `CONNCTL_LAPACK_THREADS`; at most the core count counts.
+pub fn set_max_threads(k: usize) {
+    CAP.store(k.max(1), Ordering::Relaxed);
+}
+
+fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let cap = match CAP.load(Ordering::Relaxed) {
+        0 => {
+            let k = std::env::var("CONNCTL_LAPACK_THREADS")
+                .ok()
+                .and_then(|v| v.parse::<usize>().ok())
+                .unwrap_or(1)
+                .max(1);
+            CAP.store(k, Ordering::Relaxed);
+            k
+        }
+        k => k,
+    };
+    cap.min(cores)
+}
 
 /// Runs `f` (LAPACK work on an order-n matrix) single-threaded, or with
 /// `CONNCTL_LAPACK_THREADS` threads (at most the core count) when that is
 /// set, n is large and no other call here is running.
 pub fn with_threads<T>(n: usize, f: impl FnOnce() -> T) -> T {
     SINGLE_BY_DEFAULT.call_once(|| set_threads(1));
-    let cap = *CAP.get_or_init(|| {
-        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
-        std::env::var("CONNCTL_LAPACK_THREADS")
-            .ok()
-            .and_then(|v| v.parse::<usize>().ok())
-            .unwrap_or(1)
-            .min(cores)
-    });
+    let cap = max_threads();
     if n >= PARALLEL_FROM && cap > 1 {
         if let Ok(_owner) = THREADS.try_write() {
             set_threads(i32::try_from(cap).unwrap_or(1));
@@ -101,13 +119,14 @@ fn query_len(x: f64) -> usize {
     x.max(1.0) as usize
 }
 
-/// All eigenvalues (ascending) and orthonormal eigenvectors (column k pairs
-/// with eigenvalue k) of the symmetric matrix `a`.
-pub fn eigh(a: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), SpectralError> {
+/// All eigenvalues (ascending) and orthonormal eigenvectors of the symmetric
+/// matrix `a`, column-major (entry i of vector k at `i + k n`), as LAPACK
+/// leaves them: a big answer is not copied again.
+pub fn eigh(a: &Mat<f64>) -> Result<(Vec<f64>, Vec<f64>), SpectralError> {
     with_threads(a.nrows(), || eigh_here(a))
 }
 
-fn eigh_here(a: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), SpectralError> {
+fn eigh_here(a: &Mat<f64>) -> Result<(Vec<f64>, Vec<f64>), SpectralError> {
     let n = a.nrows();
     let ni = dim(n);
     let mut z = packed(a);
@@ -135,7 +154,7 @@ fn eigh_here(a: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), SpectralError> {
     if info != 0 {
         return Err(failed("dsyevd", info));
     }
-    Ok((w, Mat::from_fn(n, n, |i, j| z[i + j * n])))
+    Ok((w, z))
 }
 
 /// All eigenvalues (ascending) of the symmetric `a`, and a unit eigenvector
@@ -283,7 +302,8 @@ mod tests {
     #[test]
     fn eigh_reconstructs_the_path() {
         let n = 40;
-        let (w, u) = eigh(&path(n)).unwrap();
+        let (w, z) = eigh(&path(n)).unwrap();
+        let u = Mat::from_fn(n, n, |i, j| z[i + j * n]);
         for (k, wk) in w.iter().enumerate() {
             assert!((wk - closed_value(n, k)).abs() < 1e-13, "{k}: {wk}");
         }
