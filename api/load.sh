@@ -12,6 +12,8 @@ C=${LOAD_CONNECTIONS:-32}
 BIN=./target/release/connctl
 command -v hey >/dev/null || { echo "hey is missing: apt-get install hey" >&2; exit 1; }
 [ -x "$BIN" ] || { echo "build first: cargo build --release" >&2; exit 1; }
+[ -x ./target/release/examples/echo_baseline ] && [ -x ./target/release/examples/overhead ] ||
+  cargo build --release --example echo_baseline --example overhead
 WORK=$(mktemp -d)
 source scripts/loopback-server.sh
 trap 'stop_servers; kill $(jobs -p) 2>/dev/null || true; rm -rf "$WORK"' EXIT
@@ -36,14 +38,20 @@ dump("step_barrier", {"positions": x20, "law": {"kind": "lambda2_barrier", "nomi
                       "graph": {"communication_radius": 0.6}, "u_max": 0.2})
 dump("step_hybrid", {"positions": x20, "law": {"kind": "hybrid_links", "nominal": "goal"}, "goal": goal,
                      "graph": {"communication_radius": 0.6}, "u_max": 0.2})
+x10 = spread(10, 4)
+dump("step_consensus10", {"positions": x10, "law": "consensus", "graph": {"communication_radius": 0.6}})
+dump("step_pursuit10", {"positions": x10, "law": "cyclic_pursuit"})
 dump("overload", {"n": 1500, "edges": [[i - 1, i] for i in range(1, 1500)], "method": "dense", "eigenvectors": True})
 PY
 
 rss() { awk '/VmHWM/ {print $2 / 1024 " MiB"}' "/proc/$PID/status"; }
 # hey's summary -> "rps | p50 ms | p99 ms | statuses | errors"
 run() {
-  local path=$1 body=$2 n=$3 c=$4
-  hey -n "$n" -c "$c" -m POST -T application/json -D "$WORK/$body.json" "$URL$path" >"$WORK/hey.txt" 2>&1 || true
+  run_url "$URL$1" "$2" "$3" "$4"
+}
+run_url() {
+  local url=$1 body=$2 n=$3 c=$4
+  hey -n "$n" -c "$c" -m POST -T application/json -D "$WORK/$body.json" "$url" >"$WORK/hey.txt" 2>&1 || true
   awk '
     /Requests\/sec:/ {rps = $2}
     /  50%% in/ || /50% in/ {p50 = $3 * 1000}
@@ -71,6 +79,34 @@ done
 echo
 echo "Peak RSS of the server after these runs: $(rss)."
 kill "$PID"; wait "$PID" 2>/dev/null || true
+
+echo
+echo "## Service overhead (control/step at n = 10 against a bare axum JSON echo, same run)"
+echo
+echo "The baseline (\`examples/echo_baseline.rs\`) parses the same body as JSON and echoes it back, on"
+echo "the same runtime settings. Latencies at microsecond resolution from \`examples/overhead.rs\`"
+echo "(sequential keep-alive requests per connection; one connection gives the latency floor, 32 the"
+echo "throughput; the client shares the 2 cores with the server)."
+echo
+echo "| request | connections | p50 (µs) | p99 (µs) | req/s | p50 / echo's | req/s / echo's |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
+ECHO_PORT=$("$PY" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+./target/release/examples/echo_baseline "127.0.0.1:$ECHO_PORT" >/dev/null 2>&1 &
+ECHO_PID=$!
+SERVER_PIDS+=("$ECHO_PID")
+for _ in $(seq 50); do curl -sf "http://127.0.0.1:$ECHO_PORT/readyz" >/dev/null && break; sleep 0.1; done
+start_server
+OH=./target/release/examples/overhead
+for c in 1 32; do
+  read -r e50 e99 ers <<<"$($OH "http://127.0.0.1:$ECHO_PORT/echo" "$WORK/step_consensus10.json" "$N" "$c")"
+  for row in "step_consensus10:control/step consensus" "step_pursuit10:control/step cyclic_pursuit"; do
+    IFS=: read -r body label <<<"$row"
+    read -r p50 p99 rps <<<"$($OH "$URL/v1/control/step" "$WORK/$body.json" "$N" "$c")"
+    echo "| $label | $c | $p50 | $p99 | $rps | $(awk -v a="$p50" -v b="$e50" 'BEGIN {printf "%.2f", a / b}') | $(awk -v a="$rps" -v b="$ers" 'BEGIN {printf "%.2f", a / b}') |"
+  done
+  echo "| axum echo of the consensus body | $c | $e50 | $e99 | $ers | 1 | 1 |"
+done
+kill "$PID" "$ECHO_PID"; wait "$PID" "$ECHO_PID" 2>/dev/null || true
 
 echo
 echo "## Overload (solve budget 1 worker, 2 pending; 2000 dense 1500-node spectra, 64 connections)"

@@ -92,7 +92,9 @@ fn spectra() -> Vec<Value> {
         out.push(json!({"kind": "dense_spectrum", "graph": graph_json(&g), "seconds": one, "seconds_threads": all, "eigenvalues": values}));
         let (one, all, values) = dense_times(&g, false);
         let http = over_http(&g, if n <= 500 { 7 } else { 3 });
-        out.push(json!({"kind": "default_spectrum", "graph": graph_json(&g), "seconds": one, "seconds_threads": all, "seconds_http": http, "eigenvalues": values}));
+        // NetworkX is timed on the n = 1000 instance (and the sparse one).
+        let networkx = n == 1000;
+        out.push(json!({"kind": "default_spectrum", "graph": graph_json(&g), "seconds": one, "seconds_threads": all, "seconds_http": http, "eigenvalues": values, "networkx": networkx}));
     }
     let (_, g) = random_geometric(100_000, 8.0, 2);
     let opts = SpectrumOptions {

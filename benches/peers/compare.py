@@ -131,7 +131,7 @@ def networkx_rows(items):
     print(row(*["---"] * 6))
     for it in items:
         g = it["graph"]
-        if it["kind"] == "default_spectrum" and g["n"] == 1000:
+        if it["kind"] == "default_spectrum" and it["networkx"]:
             l2_ref, t_ref = it["eigenvalues"][1], it["seconds"]
             G = nx_graph(g)
             t, vals = best(1, lambda: nx.laplacian_spectrum(G))
