@@ -1,0 +1,95 @@
+//! The estimator's documented initial state and its stiffness bound, and the
+//! speed saturation's count, by defining properties (mutants that survived
+//! the first cargo-mutants shard, docs/mutants.md).
+
+use connctl::control::estimator::{derivative, stiffness, EstimatorState, Gains};
+use connctl::control::saturate;
+use connctl::graph::builders::complete;
+use connctl::graph::{Graph, GraphLimits};
+
+#[test]
+fn initial_state_spreads_over_minus_one_to_one() {
+    let n = 2000;
+    let s = EstimatorState::initial(n);
+    assert_eq!(s.n(), n);
+    assert!(s.y.iter().all(|y| (-1.0..=1.0).contains(y)));
+    // A uniform spread: both ends reached, the mean near 0 (sd 1/sqrt(3n)).
+    let (lo, hi) =
+        s.y.iter()
+            .fold((1.0f64, -1.0f64), |(a, b), &y| (a.min(y), b.max(y)));
+    assert!(lo < -0.99 && hi > 0.99, "{lo} {hi}");
+    let mean = s.y.iter().sum::<f64>() / n as f64;
+    assert!(mean.abs() < 4.0 / (3.0 * n as f64).sqrt(), "{mean}");
+    for i in 0..n {
+        assert_eq!(s.z1[i], s.y[i]);
+        assert_eq!(s.z2[i], s.y[i] * s.y[i]);
+        assert_eq!((s.w1[i], s.w2[i]), (0.0, 0.0));
+    }
+}
+
+/// The Jacobian of the estimator's vector field by central differences, and
+/// its spectral radius: what the stiffness must bound for a stable step.
+fn spectral_radius(g: &Graph, gains: &Gains, s: &EstimatorState) -> f64 {
+    let x = s.to_vec();
+    let m = x.len();
+    let h = 1e-6;
+    let f = |x: &[f64]| derivative(g, gains, &EstimatorState::from_slice(x)).to_vec();
+    let jac = faer::Mat::from_fn(m, m, |i, j| {
+        let (mut p, mut q) = (x.clone(), x.clone());
+        p[j] += h;
+        q[j] -= h;
+        (f(&p)[i] - f(&q)[i]) / (2.0 * h)
+    });
+    jac.eigenvalues()
+        .unwrap()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn stiffness_bounds_the_fastest_rate_on_a_dense_graph() {
+    // K_20: the PI-consensus block reaches kI * lambda_max(L) = 200 * 20.
+    let g = complete(20);
+    let gains = Gains::default();
+    let s = EstimatorState::initial(20);
+    let rho = spectral_radius(&g, &gains, &s);
+    assert!(rho > 3000.0, "{rho}");
+    assert!(
+        stiffness(&g, &gains, &s) >= rho,
+        "{} < {rho}",
+        stiffness(&g, &gains, &s)
+    );
+}
+
+#[test]
+fn stiffness_bounds_the_cubic_term() {
+    // Only the normalisation term: dy_i/dy_i = -k3 (z2_i - 1) = -180.
+    let g = Graph::new(2, vec![[0, 1]], None, false, &GraphLimits::UNLIMITED).unwrap();
+    let gains = Gains {
+        k1: 0.0,
+        k2: 0.0,
+        k3: 20.0,
+        gamma: 0.0,
+        kp: 0.0,
+        ki: 0.0,
+    };
+    let mut s = EstimatorState::initial(2);
+    s.y = vec![3.0, -3.0];
+    s.z2 = vec![10.0, 10.0];
+    let rho = spectral_radius(&g, &gains, &s);
+    assert!((rho - 180.0).abs() < 1e-4, "{rho}");
+    assert!(stiffness(&g, &gains, &s) >= rho);
+}
+
+#[test]
+fn saturation_counts_only_the_agents_it_scales() {
+    // A 3-4-5 vector exactly at the limit is left alone and not counted.
+    let mut u = vec![[0.3, 0.4, 0.0], [0.6, 0.8, 0.0], [0.0, 0.0, 0.1]];
+    assert_eq!(saturate(&mut u, Some(0.5)), 1);
+    assert_eq!(u[0], [0.3, 0.4, 0.0]);
+    assert!((u[1][0] - 0.3).abs() < 1e-15 && (u[1][1] - 0.4).abs() < 1e-15);
+    assert!(u[1][0].hypot(u[1][1]) <= 0.5);
+    assert_eq!(u[2], [0.0, 0.0, 0.1]);
+    assert_eq!(saturate(&mut u, None), 0);
+}
