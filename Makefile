@@ -110,13 +110,14 @@ fuzz:
 	cd fuzz && cargo fuzz run --sanitizer none requests corpus/requests -- -max_total_time=$(FUZZ_SECONDS) -timeout=5
 
 # Mutation testing with cargo-mutants over the laws, the safe-velocity QP,
-# the scenario metrics and the integrators (about 1400 mutants: hours on 2
-# cores, so it runs one shard at a time, MUTANTS_SHARD=k/n, and is not part
-# of `make test`). Results go to mutants.out/; docs/mutants.md records them.
+# the scenario metrics and the integrators (about 1240 mutants: a day on 2
+# cores, so it runs one shard at a time, MUTANTS_SHARD=k/n; round-robin
+# shards are systematic samples. Not part of `make test`). Results go to
+# mutants.out/; docs/mutants.md records them.
 MUTANTS_SHARD ?= 0/1
 mutants:
 	command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
-	cargo mutants --shard $(MUTANTS_SHARD) --profile release --features workloads \
+	cargo mutants --shard $(MUTANTS_SHARD) --sharding round-robin --profile mutants --timeout 180 --features workloads \
 	  -f 'src/control/**/*.rs' -f src/optimize/safe_velocity.rs \
 	  -f src/scenario/metrics.rs -f 'src/ode/*.rs'
 
