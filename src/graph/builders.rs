@@ -160,6 +160,39 @@ pub fn random_geometric(n: usize, avg_degree: f64, seed: u64) -> (Vec<Vec<f64>>,
     (kept, sub)
 }
 
+/// Up to this many points [`grid_pairs`] checks every pair: hashing cells
+/// costs more than the pairs (5 % of a 10-agent control step's server time).
+const SMALL_TEAM: usize = 32;
+
+fn too_many(max_pairs: usize) -> Invalids {
+    Invalids::one(
+        "/positions",
+        format!("the proximity graph has more than {max_pairs} links (the edge limit): reduce the radius"),
+    )
+}
+
+/// [`grid_pairs`] pair by pair, already in (i, j) order.
+fn all_pairs(
+    positions: &[Vec<f64>],
+    radius: f64,
+    max_pairs: usize,
+) -> Result<Vec<(usize, usize, f64)>, Invalids> {
+    let r2 = radius * radius;
+    let mut out = Vec::new();
+    for (i, p) in positions.iter().enumerate() {
+        for (j, q) in positions.iter().enumerate().skip(i + 1) {
+            let d2: f64 = p.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum();
+            if d2 <= r2 {
+                if out.len() >= max_pairs {
+                    return Err(too_many(max_pairs));
+                }
+                out.push((i, j, d2));
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// All pairs i < j with squared distance <= radius^2, sorted by (i, j), with
 /// their squared distances. Uses the first two coordinates for bucketing.
 pub fn grid_pairs(
@@ -167,6 +200,9 @@ pub fn grid_pairs(
     radius: f64,
     max_pairs: usize,
 ) -> Result<Vec<(usize, usize, f64)>, Invalids> {
+    if positions.len() <= SMALL_TEAM {
+        return all_pairs(positions, radius, max_pairs);
+    }
     use std::collections::HashMap;
     let r2 = radius * radius;
     let key = |p: &[f64]| -> (i64, i64) {
@@ -197,10 +233,7 @@ pub fn grid_pairs(
                         .sum();
                     if d2 <= r2 {
                         if out.len() >= max_pairs {
-                            return Err(Invalids::one(
-                                "/positions",
-                                format!("the proximity graph has more than {max_pairs} links (the edge limit): reduce the radius"),
-                            ));
+                            return Err(too_many(max_pairs));
                         }
                         out.push((i, j, d2));
                     }
@@ -215,6 +248,39 @@ pub fn grid_pairs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cell path of [`grid_pairs`], forced by padding the team with far
+    /// points (indices after the team's, so the team's pairs are unchanged).
+    #[test]
+    fn small_teams_pair_as_the_cells_do() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        for case in 0..200 {
+            let n = rng.random_range(0..=SMALL_TEAM);
+            let d = 2 + case % 2;
+            let pts: Vec<Vec<f64>> = (0..n)
+                .map(|_| (0..d).map(|_| rng.random_range(-2.0..2.0)).collect())
+                .collect();
+            let r = rng.random_range(0.05..1.5);
+            let mut padded = pts.clone();
+            padded.extend((0..SMALL_TEAM).map(|k| {
+                let mut p = vec![0.0; d];
+                p[0] = 1e3 * (k + 1) as f64;
+                p
+            }));
+            let cells = grid_pairs(&padded, r, usize::MAX).unwrap();
+            assert_eq!(
+                all_pairs(&pts, r, usize::MAX).unwrap(),
+                cells,
+                "case {case}"
+            );
+            let few = all_pairs(&pts, r, usize::MAX).unwrap().len();
+            if few > 0 {
+                assert!(grid_pairs(&pts, r, few - 1).is_err());
+                assert_eq!(grid_pairs(&pts, r, few).unwrap().len(), few);
+            }
+        }
+    }
 
     #[test]
     fn family_edge_counts() {

@@ -11,6 +11,9 @@ use std::collections::HashMap;
 /// far over any budget anyway).
 pub const EXACT_BELOW: f64 = 2e7;
 
+/// Up to this many points the pairs are counted one by one.
+const SMALL: usize = 32;
+
 /// Crowding of points at one radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Crowding {
@@ -45,6 +48,61 @@ impl Crowding {
         if !(radius.is_finite() && radius > 0.0) {
             return Self::all(n);
         }
+        if n <= SMALL {
+            return Self::of_all_pairs(points, radius);
+        }
+        Self::of_cells(points, radius)
+    }
+
+    /// A small team, pair by pair: hashing cells costs more than the pairs
+    /// (a control step at n = 10 spent 5 % of its server time in SipHash).
+    fn of_all_pairs<P: AsRef<[f64]>>(points: &[P], radius: f64) -> Self {
+        let n = points.len();
+        let xy = |p: &P| {
+            let p = p.as_ref();
+            (
+                p.first().copied().unwrap_or(0.0),
+                p.get(1).copied().unwrap_or(0.0),
+            )
+        };
+        let (mut cols, mut rows) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for p in points {
+            let (x, y) = xy(p);
+            let (cx, cy) = ((x / radius).floor(), (y / radius).floor());
+            if !(cx.abs() < 1e15 && cy.abs() < 1e15) {
+                return Self::all(n);
+            }
+            cols.push(cx as i64);
+            rows.push(cy as i64);
+        }
+        let r2 = radius * radius;
+        let mut pairs = 0usize;
+        for i in 0..n {
+            let (xi, yi) = xy(&points[i]);
+            pairs += points[i + 1..]
+                .iter()
+                .filter(|q| {
+                    let (xj, yj) = xy(q);
+                    (xi - xj).powi(2) + (yi - yj).powi(2) <= r2
+                })
+                .count();
+        }
+        let fullest = |mut v: Vec<i64>| -> f64 {
+            v.sort_unstable();
+            v.chunk_by(|a, b| a == b)
+                .map(<[i64]>::len)
+                .max()
+                .unwrap_or(0) as f64
+        };
+        Self {
+            n,
+            pairs: pairs as f64,
+            strip: fullest(cols).min(fullest(rows)),
+        }
+    }
+
+    fn of_cells<P: AsRef<[f64]>>(points: &[P], radius: f64) -> Self {
+        let n = points.len();
         let cell = |x: f64| (x / radius).floor();
         let xy = |p: &P| {
             let p = p.as_ref();
@@ -113,6 +171,25 @@ impl Crowding {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_teams_count_as_the_cells_do() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for case in 0..200 {
+            let n = rng.random_range(0..=SMALL);
+            let d = 2 + case % 2;
+            let pts: Vec<Vec<f64>> = (0..n)
+                .map(|_| (0..d).map(|_| rng.random_range(-2.0..2.0)).collect())
+                .collect();
+            let r = rng.random_range(0.05..1.5);
+            assert_eq!(
+                Crowding::of_all_pairs(&pts, r),
+                Crowding::of_cells(&pts, r),
+                "case {case}"
+            );
+        }
+    }
 
     /// Brute force: the pairs within `r`.
     fn within(points: &[[f64; 2]], r: f64) -> f64 {
