@@ -93,3 +93,48 @@ fn saturation_counts_only_the_agents_it_scales() {
     assert_eq!(u[2], [0.0, 0.0, 0.1]);
     assert_eq!(saturate(&mut u, None), 0);
 }
+
+#[test]
+fn estimator_substeps_are_capped_exactly_at_the_limit() {
+    use connctl::control::{advance_estimator, MAX_ESTIMATOR_SUBSTEPS};
+    let g = complete(3);
+    let gains = Gains::default();
+    let s0 = EstimatorState::initial(3);
+    let rate = stiffness(&g, &gains, &s0);
+    // steps = ceil(dt rate / 0.5): the limit itself is allowed, one more is not.
+    let dt_at = |steps: f64| (steps - 0.5) * 0.5 / rate;
+    let mut s = s0.clone();
+    assert!(advance_estimator(&g, &gains, &mut s, dt_at(MAX_ESTIMATOR_SUBSTEPS as f64)).is_ok());
+    let mut s = s0.clone();
+    let err = advance_estimator(
+        &g,
+        &gains,
+        &mut s,
+        dt_at(MAX_ESTIMATOR_SUBSTEPS as f64 + 1.0),
+    );
+    assert!(err.unwrap_err().to_string().contains("estimator substeps"));
+    assert_eq!(
+        s.to_vec(),
+        s0.to_vec(),
+        "a refused step leaves the state alone"
+    );
+}
+
+#[test]
+fn an_unknown_law_is_named_with_the_ones_there_are() {
+    let body = serde_json::json!({"positions": [[0, 0], [1, 0]], "law": "warp_drive"});
+    let deadline = connctl::deadline::Deadline::after(std::time::Duration::from_secs(5));
+    let err = connctl::app::handle(
+        "/v1/control/step",
+        body.to_string().as_bytes(),
+        &connctl::config::Config::default(),
+        &deadline,
+    )
+    .unwrap()
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("unknown law `warp_drive`"), "{err}");
+    for kind in ["consensus", "cyclic_pursuit", "lambda2_max", "tangent_cone"] {
+        assert!(err.contains(kind), "{err}");
+    }
+}

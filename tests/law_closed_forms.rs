@@ -674,3 +674,38 @@ fn lambda2_ascent_is_the_csch2_weighted_supergradient_of_the_estimate() {
     assert!(expect.iter().any(|v| norm(*v) > 1e-3));
     close(&u, &expect, 1e-12);
 }
+
+#[test]
+fn kim_mesbahi_keeps_the_linearised_separation_from_first_principles() {
+    // A tight cluster: lambda_2 ascent pulls the agents together, and the
+    // linearised separation d^2 + 2 x_ij^T (dx_i - dx_j) >= s^2 stops it.
+    let x: Vec<P2> = vec![[0.0, 0.0], [0.25, 0.12], [0.5, 0.0], [0.25, -0.3]];
+    let (r, rho, tau, s) = (1.0, 0.05, 0.5, 0.26);
+    let law = Lambda2Max {
+        range: Some(r),
+        trust_region: rho,
+        min_separation: s,
+        tau,
+        ..Lambda2Max::default()
+    };
+    let ctrl = Controller::new(law.into(), Scene::default(), x.len()).unwrap();
+    let st = ctrl
+        .step(&lift(&x), LawState::default(), 0.05, &Deadline::never())
+        .unwrap();
+    let u = planar(&st.eval.u.unwrap());
+    let dx: Vec<P2> = u.iter().map(|v| [v[0] * tau, v[1] * tau]).collect();
+    let mut tightest = f64::INFINITY;
+    for i in 0..x.len() {
+        for j in i + 1..x.len() {
+            let xij = sub(x[i], x[j]);
+            let dij = sub(dx[i], dx[j]);
+            let lin = norm(xij).powi(2) + 2.0 * (xij[0] * dij[0] + xij[1] * dij[1]);
+            assert!(lin >= s * s - 1e-6, "pair {i}-{j}: {lin} < {}", s * s);
+            tightest = tightest.min(lin - s * s);
+        }
+    }
+    assert!(
+        tightest < 1e-4,
+        "the separation row binds for some pair: {tightest}"
+    );
+}

@@ -39,7 +39,9 @@ use crate::graph::Graph;
 pub use crate::optimize::team::MovingObstacle as Obstacle;
 use crate::validate::Invalids;
 
-pub use law::{advance_estimator, Controller, Diagnostics, Eval, Step, StepError};
+pub use law::{
+    advance_estimator, Controller, Diagnostics, Eval, Step, StepError, MAX_ESTIMATOR_SUBSTEPS,
+};
 pub use laws::{GoalMode, Law, KINDS};
 
 /// A position or velocity. The laws are written once for the plane and for
