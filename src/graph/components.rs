@@ -4,35 +4,63 @@
 
 use super::{matrices, Graph};
 
-/// Component label per node (weak components for digraphs), numbered 0, 1, ...
-/// in order of each component's smallest node, and the component count.
-pub fn components(g: &Graph) -> (Vec<usize>, usize) {
-    let mut parent: Vec<usize> = (0..g.n()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
+/// Disjoint sets over nodes 0..n with path halving: components here, and
+/// the spanning forest that is a basis of the rigidity matroid on the line.
+pub(crate) struct UnionFind {
+    parent: Vec<usize>,
+}
+
+impl UnionFind {
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            parent: (0..n).collect(),
+        }
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] != x {
+            self.parent[x] = self.parent[self.parent[x]];
+            x = self.parent[x];
         }
         x
     }
-    for &[i, j] in g.edges() {
-        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+
+    /// Joins the sets of i and j; false when they were one set already.
+    pub(crate) fn union(&mut self, i: usize, j: usize) -> bool {
+        let (a, b) = (self.find(i), self.find(j));
         if a != b {
-            parent[a.max(b)] = a.min(b);
+            self.parent[a.max(b)] = a.min(b);
         }
+        a != b
     }
-    let mut label = vec![usize::MAX; g.n()];
-    let mut root_label = vec![usize::MAX; g.n()];
-    let mut count = 0;
-    for (v, lab) in label.iter_mut().enumerate() {
-        let r = find(&mut parent, v);
-        if root_label[r] == usize::MAX {
-            root_label[r] = count;
-            count += 1;
+
+    /// A label per node, numbered 0, 1, ... in order of each set's smallest
+    /// node, and the number of sets.
+    pub(crate) fn labels(&mut self) -> (Vec<usize>, usize) {
+        let n = self.parent.len();
+        let mut label = vec![usize::MAX; n];
+        let mut root_label = vec![usize::MAX; n];
+        let mut count = 0;
+        for (v, lab) in label.iter_mut().enumerate() {
+            let r = self.find(v);
+            if root_label[r] == usize::MAX {
+                root_label[r] = count;
+                count += 1;
+            }
+            *lab = root_label[r];
         }
-        *lab = root_label[r];
+        (label, count)
     }
-    (label, count)
+}
+
+/// Component label per node (weak components for digraphs), numbered 0, 1, ...
+/// in order of each component's smallest node, and the component count.
+pub fn components(g: &Graph) -> (Vec<usize>, usize) {
+    let mut sets = UnionFind::new(g.n());
+    for &[i, j] in g.edges() {
+        sets.union(i, j);
+    }
+    sets.labels()
 }
 
 /// Strongly connected components of the pursuit digraph (edge `[i, j]`: i -> j),

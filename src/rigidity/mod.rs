@@ -98,33 +98,24 @@ type Generic = (usize, Vec<[usize; 2]>, Option<Vec<Vec<usize>>>, Method);
 /// On the line a row e_i - e_j is dependent exactly when i and j are already
 /// connected, so a spanning forest is a basis and the rest is redundant.
 fn line(n: usize, edges: &[[usize; 2]]) -> Generic {
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut v: usize) -> usize {
-        while parent[v] != v {
-            parent[v] = parent[parent[v]];
-            v = parent[v];
-        }
-        v
+    let mut sets = crate::graph::components::UnionFind::new(n);
+    let redundant: Vec<[usize; 2]> = edges
+        .iter()
+        .copied()
+        .filter(|&[u, v]| !sets.union(u, v))
+        .collect();
+    let (labels, count) = sets.labels();
+    // Labels follow each component's smallest node, so the list is sorted.
+    let mut comps = vec![Vec::new(); count];
+    for (v, &c) in labels.iter().enumerate() {
+        comps[c].push(v);
     }
-    let mut rank = 0;
-    let mut redundant = Vec::new();
-    for &[u, v] in edges {
-        let (a, b) = (root(&mut parent, u), root(&mut parent, v));
-        if a == b {
-            redundant.push([u, v]);
-        } else {
-            parent[a] = b;
-            rank += 1;
-        }
-    }
-    let mut members: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
-    for v in 0..n {
-        let r = root(&mut parent, v);
-        members.entry(r).or_default().push(v);
-    }
-    let mut comps: Vec<Vec<usize>> = members.into_values().collect();
-    comps.sort_by_key(|c| c[0]);
-    (rank, redundant, Some(comps), Method::Components)
+    (
+        edges.len() - redundant.len(),
+        redundant,
+        Some(comps),
+        Method::Components,
+    )
 }
 
 /// Rigidity of the framework at the caller's positions.
