@@ -1554,12 +1554,22 @@ components:
             qp: {oneOf: [{type: 'null'}, {$ref: '#/components/schemas/SafeVelocityResponse'}]}
             sdp:
               type: ['object', 'null']
-              required: [status, iterations, solve_time_us, lambda2_linearized]
+              required: [status, iterations, solve_time_us, lambda2_linearized, method, subspace_order]
               properties:
                 status: {$ref: '#/components/schemas/SolveStatus'}
-                iterations: {type: integer, minimum: 0}
+                iterations: {type: integer, minimum: 0, description: 'Interior-point iterations, summed over the subspace rounds.'}
                 solve_time_us: {type: integer, minimum: 0}
-                lambda2_linearized: {type: ['number', 'null']}
+                lambda2_linearized: {type: ['number', 'null'], description: 'lambda_2 of the linearised Laplacian at the step, from an eigendecomposition of it.'}
+                method:
+                  type: string
+                  enum: [subspace, interior_point]
+                  description: >-
+                    Which program answered. `subspace`: the SDP's block restricted to a few
+                    eigenvectors (a relaxation), solved in rounds until the relaxation's bound and
+                    the true lambda_2 at its step agree to the solver tolerance, so the step solves
+                    the full SDP. `interior_point`: the full SDP, when the rounds did not close
+                    the gap.
+                subspace_order: {type: ['integer', 'null'], minimum: 1, description: 'Eigenvectors in the subspace at the end (method subspace).'}
               additionalProperties: false
             estimator:
               type: ['object', 'null']

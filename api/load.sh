@@ -106,6 +106,16 @@ for c in 1 32; do
   done
   echo "| axum echo of the consensus body | $c | $e50 | $e99 | $ers | 1 | 1 |"
 done
+L2MAX=target/peers/lambda2_max_50.json
+if [ -f "$L2MAX" ]; then
+  echo
+  echo "\`lambda2_max\` over loopback HTTP, one connection, on the first 50-agent team of the table above:"
+  echo
+  echo "| request | connections | p50 (µs) | p99 (µs) | req/s |"
+  echo "| --- | --- | --- | --- | --- |"
+  read -r p50 p99 rps <<<"$($OH "$URL/v1/control/step" "$L2MAX" 100 1)"
+  echo "| control/step lambda2_max, n = 50 | 1 | $p50 | $p99 | $rps |"
+fi
 kill "$PID" "$ECHO_PID"; wait "$PID" "$ECHO_PID" 2>/dev/null || true
 
 echo

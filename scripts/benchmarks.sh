@@ -11,7 +11,7 @@ if [ ! -x "$PEERS_VENV/bin/python" ] || [ benches/peers/requirements.txt -nt "$P
   "$PEERS_VENV/bin/pip" install --quiet --disable-pip-version-check -r benches/peers/requirements.txt
   touch "$PEERS_VENV/.installed"
 fi
-cargo build --release --locked --features workloads --example peers --example echo_baseline --example overhead
+cargo build --release --locked --features workloads --example peers --example echo_baseline --example overhead --example lambda2_steps
 OUT=target/peers
 mkdir -p "$OUT"
 ./target/release/examples/peers "$OUT"
@@ -25,6 +25,15 @@ mkdir -p "$OUT"
   echo "Criterion results for every benchmark in \`benches/\` are in \`target/criterion/\`."
   echo
   "$PEERS_VENV/bin/python" benches/peers/compare.py "$OUT/instances.json"
+  echo
+  echo "## lambda2_max (Kim & Mesbahi) per step: the subspace relaxation against the full SDP"
+  echo
+  echo "In process (\`examples/lambda2_steps.rs\`), on connected teams at about six neighbours each,"
+  echo "over consecutive periods of a closed loop. Both answers are scored by the exact lambda_2 of the"
+  echo "linearised Laplacian at their step; the subspace answer is certified to the solver tolerance"
+  echo "(2e-8 here), so a positive difference means the full SDP stopped further from the optimum."
+  echo
+  ./target/release/examples/lambda2_steps "$OUT"
   bash api/load.sh
 } > BENCHMARKS.md
 echo "wrote BENCHMARKS.md"

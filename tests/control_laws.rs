@@ -678,7 +678,7 @@ fn kim_mesbahi_raises_lambda2_and_keeps_separation() {
     let mut closest = f64::INFINITY;
     let (xs, end) = run(law, Scene::default(), &x0, 0.1, 30, |r| {
         let sdp = r.eval.and_then(|e| e.diagnostics.sdp.as_ref());
-        if let Some((info, _)) = sdp {
+        if let Some((info, _, _)) = sdp {
             assert_eq!(info.status.name(), "solved");
         }
         for (i, a) in r.x.iter().enumerate() {

@@ -510,7 +510,7 @@ fn kim_mesbahi_step_is_dx_over_tau_within_the_trust_region() {
         .step(&lift(&x), LawState::default(), 0.05, &Deadline::never())
         .unwrap();
     let u = planar(&s.eval.u.unwrap());
-    let (info, t) = s.eval.diagnostics.sdp.unwrap();
+    let (info, t, _) = s.eval.diagnostics.sdp.unwrap();
     assert_eq!(info.status.name(), "solved");
     let dx: Vec<P2> = u.iter().map(|v| [v[0] * tau, v[1] * tau]).collect();
     assert!(dx.iter().all(|d| norm(*d) <= rho * (1.0 + 1e-6)), "{dx:?}");
@@ -529,7 +529,7 @@ fn kim_mesbahi_step_is_dx_over_tau_within_the_trust_region() {
     let lambda2_lin = eigenvalues(lin)[1];
     let t = t.unwrap();
     assert!(
-        (t - lambda2_lin).abs() < 1e-5 * (1.0 + t.abs()),
+        (t - lambda2_lin).abs() < 1e-8 * (1.0 + t.abs()),
         "t = {t}, lambda_2(L_lin) = {lambda2_lin}"
     );
     // And the step raises lambda_2 of the true Laplacian.

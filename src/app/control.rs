@@ -22,6 +22,7 @@ use crate::cost::{human_count, Cost};
 use crate::deadline::Deadline;
 use crate::graph::crowding::Crowding;
 use crate::graph::{Graph, GraphLimits};
+use crate::optimize::lambda2_subspace::Method;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
 
 /// The graph the task laws use: explicit edges, or a disk graph.
@@ -280,6 +281,11 @@ pub struct SdpWire {
     pub solve_time_us: u64,
     /// The SDP's t: lambda_2 of the linearised Laplacian at the step.
     pub lambda2_linearized: Option<f64>,
+    /// Which program answered: `subspace` (the certified relaxation) or
+    /// `interior_point` (the full SDP).
+    pub method: &'static str,
+    /// The subspace's order when `method` is `subspace`.
+    pub subspace_order: Option<usize>,
 }
 
 /// The estimator's report (lambda2_ascent).
@@ -717,11 +723,16 @@ pub fn step_response(
         lambda2: lambda2.filter(|v: &f64| v.is_finite()),
         diagnostics: DiagnosticsWire {
             qp,
-            sdp: d.sdp.map(|(info, t)| SdpWire {
+            sdp: d.sdp.map(|(info, t, method)| SdpWire {
                 status: info.status.name(),
                 iterations: info.iterations,
                 solve_time_us: micros(&info),
                 lambda2_linearized: t.filter(|v| v.is_finite()),
+                method: method.name(),
+                subspace_order: match method {
+                    Method::Subspace { order, .. } => Some(order),
+                    Method::InteriorPoint => None,
+                },
             }),
             estimator,
             potential: d.potential.filter(|v| v.is_finite()),

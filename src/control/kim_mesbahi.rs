@@ -23,6 +23,7 @@ use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::ordering;
 use crate::optimize::csc::Triplets;
+use crate::optimize::lambda2_subspace::{self, Lambda2Program, Method, Strategy};
 use crate::optimize::{laplacian_sdp, RunInfo};
 
 /// Proximal weight mu (module docs), small against lambda_2 changes.
@@ -37,6 +38,8 @@ pub struct StepSdp {
     pub lambda2_linearized: Option<f64>,
     /// How the SDP ended.
     pub info: RunInfo,
+    /// Which program answered.
+    pub method: Method,
 }
 
 /// What one period's SDP costs at positions x (see [`crate::cost`]): the
@@ -52,8 +55,21 @@ pub fn cost(x: &[P3], dim: usize, range: f64) -> crate::cost::Cost {
 }
 
 /// Solves one period's SDP at positions x of a `dim`-D team (2 or 3: the
-/// program has `dim` variables per agent).
+/// program has `dim` variables per agent) on a subspace, certified
+/// ([`lambda2_subspace`]).
 pub fn solve(p: &Lambda2Max, x: &[P3], dim: usize, range: f64, deadline: &Deadline) -> StepSdp {
+    solve_by(p, x, dim, range, Strategy::Subspace, deadline)
+}
+
+/// [`solve`] by the given strategy (the full program is the reference).
+pub fn solve_by(
+    p: &Lambda2Max,
+    x: &[P3],
+    dim: usize,
+    range: f64,
+    strategy: Strategy,
+    deadline: &Deadline,
+) -> StepSdp {
     let n = x.len();
     let d = dim;
     let g = disk_graph(x, range, ProximityWeight::Smooth);
@@ -104,22 +120,30 @@ pub fn solve(p: &Lambda2Max, x: &[P3], dim: usize, range: f64, deadline: &Deadli
             variable.push((d * j + c, e, -2.0 * da * xc));
         }
     }
-    laplacian_sdp::push_block(&mut a, &mut b, &mut cones, &pos, &variable, &fixed, tvar);
     let quadratic: Vec<(usize, f64)> = (0..d * n).map(|k| (k, PROXIMAL)).collect();
-    let (info, sol) = laplacian_sdp::maximize_t_regularized(
-        a,
-        &b,
-        &cones,
+    let program = Lambda2Program {
+        a: &a,
+        b: &b,
+        cones: &cones,
+        n,
         tvar,
-        &quadratic,
-        &p.settings,
-        deadline,
-    );
+        variable: &variable,
+        fixed: &fixed,
+        quadratic: &quadratic,
+        reach: &TrustRegions {
+            rho: p.trust_region,
+            n,
+            d,
+        },
+    };
+    let out = lambda2_subspace::maximize(&program, &pos, strategy, &p.settings, deadline);
+    let (info, sol, method) = (out.info, out.x, out.method);
     if !info.status.has_solution() || sol.iter().any(|v| !v.is_finite()) {
         return StepSdp {
             dx: None,
             lambda2_linearized: None,
             info,
+            method,
         };
     }
     StepSdp {
@@ -130,5 +154,22 @@ pub fn solve(p: &Lambda2Max, x: &[P3], dim: usize, range: f64, deadline: &Deadli
         ),
         lambda2_linearized: Some(sol[tvar]),
         info,
+        method,
+    }
+}
+
+/// The trust regions ||dx_i|| <= rho: an outer bound of the step's
+/// feasible set (the separation rows only shrink it).
+struct TrustRegions {
+    rho: f64,
+    n: usize,
+    d: usize,
+}
+
+impl lambda2_subspace::Reach for TrustRegions {
+    fn support(&self, g: &[f64]) -> f64 {
+        let norm = |v: &[f64]| v.iter().map(|z| z * z).sum::<f64>().sqrt();
+        let per_agent = g[..self.n * self.d].chunks_exact(self.d).map(norm);
+        self.rho * per_agent.sum::<f64>()
     }
 }

@@ -4,6 +4,7 @@ use super::estimator::{self, EstimatorState};
 use super::laws::{Lambda2Ascent, LinkLaw};
 use super::{ascent, saturate, ControlError, Event, GraphRule, Law, LawState, Scene, P3};
 use crate::deadline::Deadline;
+use crate::optimize::lambda2_subspace::Method;
 use crate::optimize::team::TeamOutcome;
 use crate::optimize::RunInfo;
 use crate::validate::Invalids;
@@ -21,8 +22,8 @@ pub struct Controller {
 pub struct Diagnostics {
     /// The last safe-velocity QP solved (lambda2_barrier or a filter).
     pub qp: Option<TeamOutcome>,
-    /// The Kim & Mesbahi SDP.
-    pub sdp: Option<(RunInfo, Option<f64>)>,
+    /// The Kim & Mesbahi SDP: how it ended, its t, which program answered.
+    pub sdp: Option<(RunInfo, Option<f64>, Method)>,
     /// Per-agent lambda_2 estimates (lambda2_ascent).
     pub lambda2_estimates: Option<Vec<f64>>,
     /// The connectivity potential's value (connectivity_potential).

@@ -14,12 +14,14 @@ use super::csc::Triplets;
 use super::{RunInfo, Settings};
 use crate::deadline::Deadline;
 
-fn svec_index(r: usize, c: usize) -> usize {
+/// Position of (r, c) in clarabel's svec (upper triangle, by columns).
+pub(crate) fn svec_index(r: usize, c: usize) -> usize {
     let (r, c) = if r <= c { (r, c) } else { (c, r) };
     c * (c + 1) / 2 + r
 }
 
-fn scale(r: usize, c: usize) -> f64 {
+/// svec's scale: sqrt 2 off the diagonal keeps the inner product.
+pub(crate) fn scale(r: usize, c: usize) -> f64 {
     if r == c {
         1.0
     } else {
@@ -115,6 +117,19 @@ pub fn maximize_t_regularized(
     settings: &Settings,
     deadline: &Deadline,
 ) -> (RunInfo, Vec<f64>) {
+    maximize_t_by(a, b, cones, tvar, quadratic, settings.clarabel(), deadline)
+}
+
+/// [`maximize_t_regularized`] with clarabel's settings given whole.
+pub(crate) fn maximize_t_by(
+    a: Triplets,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+    tvar: usize,
+    quadratic: &[(usize, f64)],
+    mut s: clarabel::solver::DefaultSettings<f64>,
+    deadline: &Deadline,
+) -> (RunInfo, Vec<f64>) {
     let nvar = tvar + 1;
     let mut q = vec![0.0; nvar];
     q[tvar] = -1.0;
@@ -124,7 +139,6 @@ pub fn maximize_t_regularized(
     }
     let pm = p.into_csc();
     let am = a.into_csc();
-    let mut s = settings.clarabel();
     if let Some(r) = deadline.remaining() {
         s.time_limit = s.time_limit.min(r.as_secs_f64().max(1e-6));
     }

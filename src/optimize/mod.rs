@@ -22,6 +22,7 @@ pub mod double_integrator;
 pub mod edge_weights;
 pub mod embedding;
 mod feasible;
+pub mod lambda2_subspace;
 pub mod laplacian_sdp;
 pub mod qp_cost;
 pub mod safe_velocity;

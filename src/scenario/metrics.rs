@@ -261,7 +261,7 @@ impl<'a> Accumulator<'a> {
             .or(d
                 .sdp
                 .as_ref()
-                .map(|(info, _)| (info.solve_time, info.status)));
+                .map(|(info, _, _)| (info.solve_time, info.status)));
         if let Some((t, status)) = solve {
             self.solver_times.push(t.as_secs_f64() * 1e6);
             if matches!(

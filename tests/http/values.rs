@@ -171,6 +171,9 @@ async fn connectivity_laws_carry_their_parameters_over_http() {
         .all(|v| v[0].hypot(v[1]) <= rho / tau * (1.0 + 1e-6)));
     assert!(u.iter().any(|v| v[0].hypot(v[1]) > 0.5 * rho / tau));
     assert_eq!(j["diagnostics"]["sdp"]["status"], "solved");
+    // Three agents: the subspace is the whole complement of 1 (order 2).
+    assert_eq!(j["diagnostics"]["sdp"]["method"], "subspace");
+    assert_eq!(j["diagnostics"]["sdp"]["subspace_order"], 2);
     assert!(
         j["diagnostics"]["sdp"]["lambda2_linearized"]
             .as_f64()

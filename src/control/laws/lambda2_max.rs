@@ -94,7 +94,7 @@ impl Behaviour for Lambda2Max {
             }
             None => eval.failure = Some((Self::KIND, step.info.status.name())),
         }
-        eval.diagnostics.sdp = Some((step.info, step.lambda2_linearized));
+        eval.diagnostics.sdp = Some((step.info, step.lambda2_linearized, step.method));
         Ok(false)
     }
 }
