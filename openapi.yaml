@@ -978,7 +978,14 @@ components:
           items:
             type: array
             items: {type: integer, minimum: 0}
-          description: 'Dimensions 1 and 2 (null above). Maximal rigid vertex sets, each edge in exactly one: in 1-D the connected components.'
+          description: >-
+            Maximal rigid vertex sets (a vertex in no rigid pair is one by itself), sorted. In 1-D the
+            connected components; in 2-D from the pebble game, each edge in exactly one. From 3-D on no
+            counting characterisation exists: a pair's distance is implied when every generic
+            infinitesimal motion (the kernel of the rigidity matrix over F_p at random positions) keeps
+            it, and the components are the maximal sets of pairwise implied vertices, exact but for a
+            chance below (rank + 1) / (2^61 - 1) per pair; two may share up to dim - 1 vertices (bodies
+            on a hinge). Null from 3-D on when n^2 dim (dim n - rank) / 2 exceeds 10^8.
         rigidity_eigenvalue: {type: ['number', 'null'], minimum: 0}
         suggested_edges:
           type: array

@@ -87,6 +87,11 @@ fn double_banana_counts_right_but_is_flexible_in_3d() {
     let mut with_pole = e.clone();
     with_pole.push([0, 1]);
     assert_eq!(analyze(8, 3, &with_pole, None).rank, 17);
+    // Its rigid components are the two bananas, sharing the poles.
+    assert_eq!(
+        r.rigid_components,
+        Some(vec![vec![0, 1, 2, 3, 4], vec![0, 1, 5, 6, 7]])
+    );
     let a = augment(8, 3, &e, &Candidates::default());
     assert!(a.complete);
     assert_eq!(a.added.len(), 1);
@@ -392,6 +397,80 @@ proptest! {
     }
 }
 
+#[test]
+fn two_tetrahedra_on_a_hinge_are_two_components_sharing_the_hinge() {
+    let tet = |v: [usize; 4]| -> Vec<[usize; 2]> {
+        let mut e = Vec::new();
+        for a in 0..4 {
+            for b in a + 1..4 {
+                e.push([v[a].min(v[b]), v[a].max(v[b])]);
+            }
+        }
+        e
+    };
+    let mut hinge = tet([0, 1, 2, 3]);
+    hinge.extend(tet([0, 1, 4, 5]).into_iter().filter(|&x| x != [0, 1]));
+    let r = analyze(6, 3, &hinge, None);
+    assert!(!r.rigid);
+    assert_eq!(
+        r.rigid_components,
+        Some(vec![vec![0, 1, 2, 3], vec![0, 1, 4, 5]])
+    );
+    // Sharing a triangle instead pins the bodies: one component.
+    let mut face = tet([0, 1, 2, 3]);
+    let other: Vec<[usize; 2]> = tet([0, 1, 2, 4])
+        .into_iter()
+        .filter(|x| !face.contains(x))
+        .collect();
+    face.extend(other);
+    let r = analyze(5, 3, &face, None);
+    assert!(r.minimally_rigid);
+    assert_eq!(r.rigid_components, Some(vec![vec![0, 1, 2, 3, 4]]));
+    // An isolated vertex is a component by itself, and so is a lone edge.
+    let r = analyze(7, 3, &[face.clone(), vec![[5, 6]]].concat(), None);
+    assert_eq!(
+        r.rigid_components,
+        Some(vec![vec![0, 1, 2, 3, 4], vec![5, 6]])
+    );
+    let r = analyze(6, 3, &face, None);
+    assert_eq!(r.rigid_components, Some(vec![vec![0, 1, 2, 3, 4], vec![5]]));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: RngSeed::Fixed(20261216), ..ProptestConfig::default() })]
+
+    /// From 3-D on, the components are exactly the maximal vertex sets whose
+    /// every pair is implied, each pair tested by the rank of the framework
+    /// with that pair added (elimination, not the kernel), the maximal sets
+    /// found by brute force over all subsets.
+    #[test]
+    fn rigid_components_in_3d_and_4d_are_the_maximal_implied_cliques(
+        (n, e) in arb_graph(7), d in 3usize..=4,
+    ) {
+        let comps = analyze(n, d, &e, None).rigid_components.expect("small enough");
+        let rank = generic_rank(n, d, &e);
+        let implied_pair = |a: usize, b: usize| {
+            let mut f = e.clone();
+            if !f.contains(&[a, b]) {
+                f.push([a, b]);
+            }
+            generic_rank(n, d, &f) == rank
+        };
+        let implied: Vec<Vec<bool>> = (0..n)
+            .map(|a| (0..n).map(|b| a == b || implied_pair(a.min(b), a.max(b))).collect())
+            .collect();
+        let clique = |mask: u32| {
+            (0..n).all(|a| (0..n).all(|b| a == b || mask >> a & 1 == 0 || mask >> b & 1 == 0 || implied[a][b]))
+        };
+        let mut want: Vec<Vec<usize>> = (1u32..(1 << n))
+            .filter(|&m| clique(m) && (0..n).all(|v| m >> v & 1 == 1 || !clique(m | 1 << v)))
+            .map(|m| (0..n).filter(|&v| m >> v & 1 == 1).collect())
+            .collect();
+        want.sort();
+        prop_assert_eq!(comps, want);
+    }
+}
+
 /// At sizes where the game re-bases its rigid clusters, its rank and its
 /// redundant edges (in input order) equal exact elimination over F_p.
 #[test]
@@ -455,7 +534,7 @@ fn trilaterations_are_minimally_rigid_in_every_dimension() {
         let r = analyze(n, d, &e, None);
         assert!(r.minimally_rigid, "d = {d}");
         assert_eq!(r.method, Method::GenericRankModP);
-        assert_eq!(r.rigid_components, None);
+        assert_eq!(r.rigid_components, Some(vec![(0..n).collect()]), "d = {d}");
         let r = analyze(n, d, &e[..e.len() - 1], None);
         assert_eq!(r.rank, max_rank(n, d) - 1, "d = {d}");
         // K_{d+2} has one edge more than its rank: exactly one is redundant.

@@ -72,7 +72,8 @@ pub struct RigidityResponse {
     pub independent: bool,
     /// Edges dependent on those before them.
     pub redundant_edges: Vec<[usize; 2]>,
-    /// Maximal rigid vertex sets (2-D); every vertex lies in one.
+    /// Maximal rigid vertex sets; every vertex lies in one (null from 3-D
+    /// on above the work limit of [`rigidity::implied`]).
     pub rigid_components: Option<Vec<Vec<usize>>>,
     /// Rigidity eigenvalue at `positions`.
     pub rigidity_eigenvalue: Option<f64>,

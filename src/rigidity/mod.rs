@@ -24,6 +24,7 @@
 //!   make them more than a partition of the edges.
 
 pub mod augment;
+pub mod implied;
 pub mod matrix;
 pub mod modular;
 pub mod pebble;
@@ -85,7 +86,9 @@ pub struct Report {
     pub independent: bool,
     /// Edges dependent on the ones before them, in input order.
     pub redundant_edges: Vec<[usize; 2]>,
-    /// d <= 2: maximal rigid vertex sets covering every edge.
+    /// Maximal rigid vertex sets covering every edge: exact by counting up
+    /// to 2-D, from implied distances above ([`implied`]; None there when
+    /// over its work limits).
     pub rigid_components: Option<Vec<Vec<usize>>>,
     /// At the given positions, if any.
     pub at_positions: Option<AtPositions>,
@@ -215,7 +218,8 @@ pub fn analyze_until(
         (game.rank(), redundant, Some(comps), Method::PebbleGame)
     } else {
         let (basis, redundant) = modular::generic_basis(n, d, edges, deadline)?;
-        (basis.rank(), redundant, None, Method::GenericRankModP)
+        let comps = implied::rigid_components(&basis, n, d, deadline);
+        (basis.rank(), redundant, comps, Method::GenericRankModP)
     };
     // The SVD cannot poll the deadline: it starts only if it fits.
     if positions.is_some() && !deadline.allows(matrix::svd_seconds(edges.len(), n, d)) {

@@ -164,6 +164,62 @@ impl GenericBasis {
     }
 }
 
+impl GenericBasis {
+    /// The column order's index of coordinate c of vertex v.
+    fn col(&self, v: usize, c: usize) -> usize {
+        self.d * self.block[v] + c
+    }
+
+    /// The kernel of R(p): the infinitesimal motions at the random point,
+    /// dn - rank of them, laid out motion-major by column index (entry of
+    /// column `col` of motion z at `col * k + z`). None when the dense
+    /// kernel or its back substitution (k products per echelon entry)
+    /// would exceed `max_work` entries or products.
+    pub fn motions(&self, max_work: usize) -> Option<(usize, Vec<u64>)> {
+        let cols = self.pivot_of.len();
+        let k = cols - self.rows.len();
+        let entries: usize = self.rows.iter().map(|r| r.cols.len()).sum();
+        if cols.max(entries).checked_mul(k)? > max_work {
+            return None;
+        }
+        let mut x = vec![0u64; cols * k];
+        // Free columns get the unit vectors; pivot columns, in decreasing
+        // order, solve their echelon row (leading 1, later columns known).
+        for (z, c) in (0..cols).filter(|&c| self.pivot_of[c] == NONE).enumerate() {
+            x[c * k + z] = 1;
+        }
+        for c in (0..cols).rev() {
+            let p = self.pivot_of[c];
+            if p == NONE {
+                continue;
+            }
+            let row = &self.rows[p as usize];
+            for (&t, &v) in row.cols.iter().zip(&row.vals).skip(1) {
+                let t = t as usize;
+                for z in 0..k {
+                    x[c * k + z] = sub(x[c * k + z], mul(v, x[t * k + z]));
+                }
+            }
+        }
+        Some((k, x))
+    }
+
+    /// Whether every motion keeps the distance of i and j (to first
+    /// order): the row of {i, j} is in the row space, so the distance is
+    /// implied by the framework. `motions` is [`GenericBasis::motions`].
+    pub fn implied(&self, (k, x): (usize, &[u64]), i: usize, j: usize) -> bool {
+        (0..k).all(|z| {
+            let mut s = 0;
+            for c in 0..self.d {
+                let diff = sub(self.coords[self.d * i + c], self.coords[self.d * j + c]);
+                let dz = sub(x[self.col(i, c) * k + z], x[self.col(j, c) * k + z]);
+                s = add(s, mul(diff, dz));
+            }
+            s == 0
+        })
+    }
+}
+
 /// Independent seeded draws. A draw can only under-report the rank, so the
 /// highest rank over the draws is the generic rank unless every draw is
 /// unlucky: probability below (r/p)^2 < 2e-30 for two draws. One draw would

@@ -51,7 +51,7 @@ async fn positions_ranges_and_3d() {
     assert_eq!(r.status, 200, "{}", r.text);
     assert_valid("RigidityResponse", &r.json);
     assert_eq!(r.json["minimally_rigid"], true);
-    assert_eq!(r.json["rigid_components"], serde_json::Value::Null);
+    assert_eq!(r.json["rigid_components"], json!([[0, 1, 2, 3]]));
     assert_eq!(r.json["method"], "generic_rank_mod_p");
 }
 
