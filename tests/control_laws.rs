@@ -307,7 +307,9 @@ fn distance_formation_on_a_flexible_graph_warns_and_names_the_edges() {
         .unwrap();
     let d = &step.eval.diagnostics;
     assert_eq!(d.warnings.len(), 1, "{:?}", d.warnings);
-    assert_eq!(d.suggested_edges.len(), 1);
+    // The shorter diagonal, 1-3 (1.28 m against 1.49 m for 0-2, which the
+    // lexicographic order would offer first).
+    assert_eq!(d.suggested_edges, vec![[1, 3]]);
     let mut edges = connctl::graph::builders::cycle(4).edges().to_vec();
     edges.extend(&d.suggested_edges);
     assert!(connctl::rigidity::analyze(4, 2, &edges, None).rigid);
@@ -715,4 +717,39 @@ fn the_same_input_gives_the_same_run_bit_for_bit() {
         v.iter().flatten().flatten().map(|x| x.to_bits()).collect()
     };
     assert_eq!(bits(&a), bits(&b));
+}
+
+/// Admission prices each law at its own range when it has one: a
+/// lambda2_max with range 1 m in a scene without a radius costs its SDP at
+/// that range (and a larger range, a denser graph, costs more), not nothing.
+#[test]
+fn each_law_is_priced_at_its_own_range() {
+    use connctl::config::Config;
+    use connctl::control::kim_mesbahi;
+    use connctl::control::laws::CostScene;
+    let x = random_points(40, 4.0, 7);
+    let config = Config::default();
+    let scene = CostScene {
+        dim: 2,
+        range: None,
+        u_max: None,
+        obstacles: 0,
+    };
+    let priced = |r: f64| {
+        let law = Law::Lambda2Max(KimMesbahi {
+            range: Some(r),
+            ..KimMesbahi::default()
+        });
+        law.cost(&x, &scene, &config)
+    };
+    assert_eq!(priced(1.0), kim_mesbahi::cost(&x, 2, 1.0));
+    assert!(priced(1.0).bytes > 0.0 && priced(1.0).step_seconds > 0.0);
+    assert!(priced(3.0).bytes > priced(1.0).bytes);
+    // Without a range of its own the law takes the scene's.
+    let law = Law::Lambda2Max(KimMesbahi::default());
+    let with_radius = CostScene {
+        range: Some(3.0),
+        ..scene
+    };
+    assert_eq!(law.cost(&x, &with_radius, &config), priced(3.0));
 }
