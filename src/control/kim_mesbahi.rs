@@ -173,3 +173,47 @@ impl lambda2_subspace::Reach for TrustRegions {
         self.rho * per_agent.sum::<f64>()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optimize::lambda2_subspace::Reach;
+    use rand::{Rng, SeedableRng};
+
+    /// The support of g over a product of balls of radius rho is
+    /// rho sum_i ||g_i||, attained at rho g_i / ||g_i||: no point of the
+    /// balls does better, and that one does as well.
+    #[test]
+    fn trust_region_support_is_rho_times_the_sum_of_norms() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for d in [2, 3] {
+            let (n, rho) = (5, 0.07);
+            let tr = TrustRegions { rho, n, d };
+            // One column more: the program's t, which the balls leave free of cost.
+            let g: Vec<f64> = (0..n * d + 1)
+                .map(|_| rng.random_range(-1.0..1.0))
+                .collect();
+            let at = |x: &[f64]| -> f64 { g[..n * d].iter().zip(x).map(|(a, b)| a * b).sum() };
+            let best: Vec<f64> = g[..n * d]
+                .chunks_exact(d)
+                .flat_map(|gi| {
+                    let r = gi.iter().map(|z| z * z).sum::<f64>().sqrt();
+                    gi.iter().map(move |z| rho * z / r).collect::<Vec<_>>()
+                })
+                .collect();
+            let s = tr.support(&g);
+            assert!((s - at(&best)).abs() <= 1e-12 * s.abs(), "d = {d}");
+            for _ in 0..200 {
+                let x: Vec<f64> = (0..n)
+                    .flat_map(|_| {
+                        let v: Vec<f64> = (0..d).map(|_| rng.random_range(-1.0..1.0)).collect();
+                        let r = v.iter().map(|z| z * z).sum::<f64>().sqrt();
+                        let scale = rho * rng.random::<f64>() / r;
+                        v.into_iter().map(move |z| z * scale)
+                    })
+                    .collect();
+                assert!(at(&x) <= s + 1e-12);
+            }
+        }
+    }
+}
