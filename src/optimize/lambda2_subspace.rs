@@ -15,9 +15,13 @@
 //!
 //! Maximising lambda_2 pushes the low eigenvalues together, so the optimal
 //! eigenspace is a handful of vectors: V starts as the lowest eigenvectors
-//! at x = 0 and a round or two add the rest. If V grows past
-//! [`MAX_ORDER`] or the rounds run out, the full interior-point program
-//! (the reference) answers instead.
+//! at x = 0 that the step could bring down to lambda_2, and the rounds add
+//! the rest. They converge linearly, as the eigenvectors rotate under the
+//! step: on connected teams of 20 to 200 agents the median is 5 to 11
+//! rounds at order 11 to 24 (`examples/lambda2_steps.rs`), still 3 to 12
+//! times faster than the full program. If V grows past [`MAX_ORDER`] or the
+//! rounds run out, the full interior-point program (the reference) answers
+//! instead.
 
 use std::time::Instant;
 
