@@ -308,6 +308,23 @@ fn tangent_cone_removes_the_inward_part_only_inside_its_band() {
     assert!((got[0][0] * x[0][0] + got[0][1] * x[0][1]).abs() < 1e-12);
 }
 
+/// Only an inward control is projected (and counted): one exactly tangent
+/// to the boundary, radial part 0, is left alone, as is an outward one.
+#[test]
+fn tangent_cone_counts_only_inward_controls() {
+    use connctl::control::task::tangent_cone;
+    let o = obstacle([0.0, 0.0], 1.0);
+    let x = lift(&[[1.05, 0.0], [0.0, 1.1], [-1.02, 0.0]]);
+    let mut u = lift(&[[0.0, 0.3], [0.2, 0.5], [0.4, -0.1]]);
+    let before = u.clone();
+    let count = tangent_cone(&x, &[o], 0.2, &mut u);
+    // Agent 0 moves along the boundary, agent 1 away; agent 2 inward.
+    assert_eq!(count, 1);
+    assert_eq!(u[0], before[0]);
+    assert_eq!(u[1], before[1]);
+    assert_eq!(u[2], [0.0, -0.1, 0.0]);
+}
+
 /// The smooth proximity weight of laws.md: exp((R^2 - d^2)^2 / sigma) - 1,
 /// sigma = R^4 / ln 2, zero beyond R.
 fn smooth(d2: f64, r: f64) -> f64 {

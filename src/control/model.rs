@@ -220,14 +220,12 @@ impl Model {
 
 /// The pose after `dt` at constant (v, omega): the chord of the arc,
 /// v dt sinc(omega dt / 2) along the mid-period heading, which is exact and
-/// tends to the straight line as omega -> 0 without a special case.
+/// tends to the straight line as omega -> 0. Only omega = 0 is special:
+/// sin(h) / h is correctly rounded for every other h (below 1e-8 sin(h)
+/// rounds to h itself).
 pub fn arc(pose: P3, v: f64, omega: f64, dt: f64) -> P3 {
     let half = 0.5 * omega * dt;
-    let sinc = if half.abs() < 1e-8 {
-        1.0 - half * half / 6.0
-    } else {
-        half.sin() / half
-    };
+    let sinc = if half == 0.0 { 1.0 } else { half.sin() / half };
     let mid = pose[2] + half;
     let chord = v * dt * sinc;
     [
