@@ -92,19 +92,6 @@ pub const DEFAULT_SAFETY_DISTANCE: f64 = 0.15;
 /// The Robotarium's barrier gain gamma.
 pub const DEFAULT_GAMMA: f64 = 100.0;
 
-impl Obstacle {
-    /// Checks the obstacle (pointer `at`): a finite centre and a finite
-    /// radius >= 0 (0 is a point obstacle), the same rule on every endpoint.
-    pub fn validate(&self, at: &str, errs: &mut crate::validate::Invalids) {
-        crate::validate::points(errs, &format!("{at}/center"), &[self.center]);
-        let p = format!("{at}/radius");
-        crate::validate::check_finite(errs, || p.clone(), self.radius, crate::validate::MAX_COORD);
-        if self.radius < 0.0 {
-            errs.push(p, format!("must be nonnegative, got {}", self.radius));
-        }
-    }
-}
-
 /// Checks a workspace (pointer `at`): finite corners, and wider than the
 /// safety distance on both axes so every disc fits.
 pub fn check_workspace(
