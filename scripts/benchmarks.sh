@@ -34,6 +34,7 @@ mkdir -p "$OUT"
   echo "(2e-8 here), so a positive difference means the full SDP stopped further from the optimum."
   echo
   ./target/release/examples/lambda2_steps "$OUT"
+  echo
   bash api/load.sh
 } > BENCHMARKS.md
 echo "wrote BENCHMARKS.md"
