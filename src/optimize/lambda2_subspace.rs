@@ -288,16 +288,14 @@ fn push_reduced_block(
             .for_each(|(z, x)| *z += w * x);
     }
     // One dense row block per column, summed over the column's edges.
+    let mut slot: Vec<Option<usize>> = vec![None; p.tvar + 1];
     let mut acc: Vec<(usize, Vec<f64>)> = Vec::new();
     for &(col, e, s) in p.variable {
         outer(e, &mut uu);
-        let k = match acc.iter().position(|(c, _)| *c == col) {
-            Some(k) => k,
-            None => {
-                acc.push((col, vec![0.0; len]));
-                acc.len() - 1
-            }
-        };
+        let k = *slot[col].get_or_insert_with(|| {
+            acc.push((col, vec![0.0; len]));
+            acc.len() - 1
+        });
         acc[k].1.iter_mut().zip(&uu).for_each(|(z, x)| *z -= s * x);
     }
     for (col, rows) in acc {
@@ -317,13 +315,11 @@ fn push_reduced_block(
 /// largest rise never binds (up to second-order terms, which the rounds
 /// catch). At most [`MAX_ORDER`] of them, and at least two.
 fn start(p: &Lambda2Program, w: &[f64], v: &[f64]) -> Vec<usize> {
-    let zero = vec![0.0; p.tvar + 1];
     let ceiling = w[0] + reach(p, &v[..p.n], 1.0);
-    let mut picked: Vec<usize> = (0..w.len())
-        .take_while(|&k| k < 2 || floor(p, w[k], &v[k * p.n..(k + 1) * p.n], &zero) <= ceiling)
-        .collect();
-    picked.truncate(MAX_ORDER.min(p.n - 1));
-    picked
+    (0..w.len())
+        .take_while(|&k| k < 2 || w[k] - reach(p, &v[k * p.n..(k + 1) * p.n], -1.0) <= ceiling)
+        .take(MAX_ORDER.min(p.n - 1))
+        .collect()
 }
 
 /// The support of +-d(q^T L(x) q)/dx over the reach.
@@ -333,16 +329,6 @@ fn reach(p: &Lambda2Program, q: &[f64], sign: f64) -> f64 {
         g[col] += sign * s * (q[i] - q[j]).powi(2);
     }
     p.reach.support(&g)
-}
-
-/// The least q^T L(y) q over the reach, for q an eigenvector of L(x) with
-/// eigenvalue w: q^T L(y) q is affine in y.
-fn floor(p: &Lambda2Program, w: f64, q: &[f64], x: &[f64]) -> f64 {
-    let mut along = 0.0;
-    for &(col, [i, j], s) in p.variable {
-        along += s * (q[i] - q[j]).powi(2) * x[col];
-    }
-    w - along - reach(p, q, -1.0)
 }
 
 /// clarabel's settings for the small programs. Measured on teams of 10 to
@@ -366,13 +352,7 @@ fn subspace(
     deadline: &Deadline,
 ) -> Result<Outcome, RunInfo> {
     let began = Instant::now();
-    let mut spent = RunInfo {
-        status: SolveStatus::NumericalError,
-        iterations: 0,
-        solve_time: std::time::Duration::ZERO,
-        objective: f64::NAN,
-        objective_dual: f64::NAN,
-    };
+    let mut spent = RunInfo::not_started();
     if p.n < 3 {
         return Err(spent);
     }
