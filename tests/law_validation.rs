@@ -1,5 +1,7 @@
 //! Every law refuses out-of-range parameters with a 422 at the parameter's
-//! pointer, and accepts its documented defaults (a bare kind name).
+//! pointer, refuses a scene that lacks what it needs (a range, two agents,
+//! a team within its agent limit), and accepts its documented defaults (a
+//! bare kind name).
 
 use connctl::app::{handle, ServiceError};
 use connctl::config::Config;
@@ -7,19 +9,102 @@ use connctl::deadline::Deadline;
 use serde_json::{json, Value};
 
 fn step(law: Value) -> Result<Value, ServiceError> {
-    let body = json!({
-        "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": law,
-        "goal": [2, 0], "formation": [[0, 0], [0.5, 0], [1, 0]],
-        "graph": {"communication_radius": 1.0},
-    });
+    step_in(
+        &Config::default(),
+        json!({
+            "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": law,
+            "goal": [2, 0], "formation": [[0, 0], [0.5, 0], [1, 0]],
+            "graph": {"communication_radius": 1.0},
+        }),
+    )
+}
+
+fn step_in(config: &Config, body: Value) -> Result<Value, ServiceError> {
     let deadline = Deadline::after(std::time::Duration::from_secs(10));
     handle(
         "/v1/control/step",
         body.to_string().as_bytes(),
-        &Config::default(),
+        config,
         &deadline,
     )
     .unwrap()
+}
+
+/// The detail of the 422 at `pointer`, or a panic naming what came instead.
+fn refusal(out: Result<Value, ServiceError>, pointer: &str, what: &str) -> String {
+    match out {
+        Err(ServiceError::Invalid(e)) => {
+            e.0.iter()
+                .find(|i| i.pointer == pointer)
+                .unwrap_or_else(|| panic!("{what}: no 422 at {pointer}: {e}"))
+                .detail
+                .clone()
+        }
+        other => panic!("{what}: expected a 422 at {pointer}, got {other:?}"),
+    }
+}
+
+/// The laws that act on the proximity graph at a range.
+const RANGED: [&str; 5] = [
+    "connectivity_potential",
+    "hybrid_links",
+    "lambda2_ascent",
+    "lambda2_barrier",
+    "lambda2_max",
+];
+
+#[test]
+fn a_ranged_law_needs_a_range_from_itself_or_the_scene() {
+    let two = json!([[0, 0], [0.5, 0]]);
+    let edges = json!({"edges": [[0, 1]]});
+    for kind in RANGED {
+        let bare = json!({"positions": two, "law": kind, "graph": edges, "goal": [1, 0]});
+        let detail = refusal(step_in(&Config::default(), bare), "/law", kind);
+        assert!(detail.contains("range"), "{kind}: {detail}");
+        // Its own range is enough on a graph without a radius.
+        let own = json!({"positions": two, "law": {"kind": kind, "range": 1.0}, "graph": edges, "goal": [1, 0]});
+        let out = step_in(&Config::default(), own).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert_eq!(out["status"], "ok", "{kind}: {out}");
+    }
+}
+
+#[test]
+fn laws_between_agents_need_two_of_them() {
+    for kind in RANGED.iter().chain(&["cyclic_pursuit"]) {
+        let one = json!({
+            "positions": [[0, 0]], "law": kind, "graph": {"communication_radius": 1.0},
+        });
+        let detail = refusal(step_in(&Config::default(), one), "/positions", kind);
+        assert!(detail.contains("two agents"), "{kind}: {detail}");
+    }
+}
+
+#[test]
+fn a_team_above_a_laws_agent_limit_is_refused_with_the_limits_name() {
+    let config = Config {
+        sdp_max_nodes: 3,
+        dense_max_nodes: 3,
+        ..Config::default()
+    };
+    let team = |n: usize| -> Value { (0..n).map(|i| json!([0.4 * i as f64, 0])).collect() };
+    for (kind, limit) in [
+        ("lambda2_max", "sdp_max_nodes"),
+        ("connectivity_potential", "dense_max_nodes"),
+    ] {
+        let body =
+            |n| json!({"positions": team(n), "law": kind, "graph": {"communication_radius": 1.0}});
+        let at = step_in(&config, body(3)).unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert_eq!(at["status"], "ok", "{kind}: {at}");
+        let detail = refusal(step_in(&config, body(4)), "/positions", kind);
+        assert!(
+            detail.contains(limit) && detail.contains("at most 3"),
+            "{kind}: {detail}"
+        );
+    }
+    // A law without a limit is not held to them.
+    let consensus =
+        json!({"positions": team(4), "law": "consensus", "graph": {"communication_radius": 1.0}});
+    assert!(step_in(&config, consensus).is_ok());
 }
 
 #[test]
@@ -108,12 +193,7 @@ fn out_of_range_parameters_are_refused_at_their_pointer() {
         ),
     ];
     for (law, pointer) in cases {
-        match step(law.clone()) {
-            Err(ServiceError::Invalid(e)) => {
-                assert!(e.0.iter().any(|i| i.pointer == pointer), "{law}: {e}");
-            }
-            other => panic!("{law}: expected a 422 at {pointer}, got {other:?}"),
-        }
+        refusal(step(law.clone()), pointer, &law.to_string());
     }
 }
 

@@ -103,3 +103,29 @@ fn a_tangent_cone_that_stops_the_agent_measures_the_whole_nominal() {
     assert!(f(&m["control_effort"]).abs() < 1e-20);
     assert!((f(&m["min_obstacle_clearance"]) - 0.1).abs() < 1e-12);
 }
+
+#[test]
+fn a_converged_estimator_adds_no_error() {
+    // Two agents held still (ascent gain 0): the Gaussian graph is one edge
+    // of weight a = exp(-d^2 / (2 sigma^2)), so lambda_2 = 2a, and Yang et
+    // al.'s estimates (k3 / k2)(1 - z2_i) converge to it (k3 > k2 lambda_2).
+    // The metric is the mean over periods of the worst agent's
+    // |estimate - lambda_2|: once converged, a period adds nothing, so a run
+    // twice as long has the same sum N m.
+    let (d, sigma, dt): (f64, f64, f64) = (1.2, 0.8, 0.1);
+    let run = |periods: usize| {
+        let m = simulate(json!({
+            "initial": {"kind": "explicit", "positions": [[0, 0], [d, 0]]},
+            "law": {"kind": "lambda2_ascent", "gain": 0, "range": 2.0, "sigma": sigma,
+                    "k1": 6, "k2": 0.5, "k3": 12, "gamma": 20, "kp": 30, "ki": 100},
+            "dt": dt, "horizon": dt * periods as f64, "substeps": 20,
+        }));
+        assert_eq!(m["periods"], periods, "{m}");
+        f(&m["estimator_error"]) * periods as f64
+    };
+    let (short, long) = (run(150), run(300));
+    let lambda2 = 2.0 * (-d * d / (2.0 * sigma * sigma)).exp();
+    // The transient is real: the first estimates are off by a fair part of lambda_2.
+    assert!(short > 0.1 * lambda2 * dt, "{short}");
+    assert!((long - short).abs() < 1e-6, "{short} then {long}");
+}

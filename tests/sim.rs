@@ -1,5 +1,6 @@
 //! The integrators against closed forms: the harmonic oscillator
-//! y'' = -y (exact solution cos t, -sin t) and y' = -y.
+//! y'' = -y (exact solution cos t, -sin t), y' = -y, and the integral of a
+//! narrow Gaussian pulse that only a rejected step can resolve.
 
 use connctl::sim::{dopri5, rk4_step, DopriExhausted, DopriOptions};
 use std::convert::Infallible;
@@ -91,4 +92,35 @@ fn dormand_prince_decays_exponentially() {
     )
     .unwrap();
     assert!((y[0] - (-3.0f64).exp()).abs() < 1e-7);
+}
+
+#[test]
+fn dormand_prince_rejects_the_step_that_lands_on_a_pulse() {
+    // y = (t, x) with x' = A exp(-((t - 1) / w)^2): flat until t ~ 1, where the
+    // steps have grown fivefold per step, so the first stage to land on the
+    // pulse makes a step whose error estimate fails and must be redone
+    // smaller. The integral over [0, 2] is A w sqrt(pi) erf(1 / w), and
+    // erf(1 / w) = 1 to double precision at w = 0.1.
+    let (a, w) = (10.0, 0.1);
+    let opts = DopriOptions {
+        rtol: 1e-9,
+        atol: 1e-12,
+        ..DopriOptions::default()
+    };
+    let mut y = vec![0.0, 0.0];
+    let stats = dopri5(
+        |y: &[f64]| Ok::<_, Exhausted>(vec![1.0, a * (-((y[0] - 1.0) / w).powi(2)).exp()]),
+        &mut y,
+        2.0,
+        &opts,
+    )
+    .unwrap();
+    let exact = a * w * std::f64::consts::PI.sqrt();
+    assert!((y[0] - 2.0).abs() < 1e-12, "{y:?}");
+    assert!(
+        (y[1] - exact).abs() < 1e-6 * exact,
+        "{} against {exact}: {stats:?}",
+        y[1]
+    );
+    assert!(stats.rejected > 0, "{stats:?}");
 }

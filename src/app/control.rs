@@ -427,11 +427,7 @@ pub fn check_law(
     scene_at: &str,
 ) -> Option<Controller> {
     law.visit(&mut |l: &Law| {
-        let limit = match l {
-            Law::Lambda2Max(_) => Some(("sdp_max_nodes", config.sdp_max_nodes)),
-            Law::ConnectivityPotential(_) => Some(("dense_max_nodes", config.dense_max_nodes)),
-            _ => None,
-        };
+        let limit = l.behaviour().agent_limit(config);
         if let Some((name, max)) = limit.filter(|&(_, max)| n > max) {
             errs.push(
                 format!("{scene_at}/positions"),

@@ -445,9 +445,9 @@ pub struct MetricsWire {
     pub solver_time_us_p95: Option<f64>,
     /// Longest solver time (us).
     pub solver_time_us_max: Option<f64>,
-    /// Share of periods whose QP was relaxed.
+    /// Share of solves whose hard problem was infeasible (relaxed or not).
     pub infeasible_rate: Option<f64>,
-    /// Largest final estimator error.
+    /// Mean over periods of the worst agent's |lambda_2 estimate - lambda_2|.
     pub estimator_error: Option<f64>,
     /// Periods run.
     pub periods: usize,
