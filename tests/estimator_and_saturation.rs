@@ -82,6 +82,53 @@ fn stiffness_bounds_the_cubic_term() {
     assert!(stiffness(&g, &gains, &s) >= rho);
 }
 
+/// Only the named gains, the others zero.
+fn only(f: impl FnOnce(&mut Gains)) -> Gains {
+    let mut g = Gains {
+        k1: 0.0,
+        k2: 0.0,
+        k3: 0.0,
+        gamma: 0.0,
+        kp: 0.0,
+        ki: 0.0,
+    };
+    f(&mut g);
+    g
+}
+
+#[test]
+fn stiffness_bounds_the_pi_consensus_on_a_complete_bipartite_graph() {
+    // With only kI, each Laplacian eigenvalue mu gives the block
+    // [[0, kI mu], [-kI mu, 0]] in (z, w): rates +-i kI mu, so the fastest is
+    // kI lambda_max(L) = kI * 6 on K_{3,3}, more than 2 + the degree (5).
+    let edges = (0..3).flat_map(|i| (3..6).map(move |j| [i, j])).collect();
+    let g = Graph::new(6, edges, None, false, &GraphLimits::UNLIMITED).unwrap();
+    let gains = only(|g| g.ki = 7.0);
+    let s = EstimatorState::initial(6);
+    let rho = spectral_radius(&g, &gains, &s);
+    assert!((rho - 42.0).abs() < 1e-5, "{rho}");
+    assert!(stiffness(&g, &gains, &s) >= 42.0);
+}
+
+#[test]
+fn stiffness_bounds_the_coupling_of_y_and_its_square_average() {
+    // With only gamma and k3, at z2 = 1 agent i's (y, z2) block is
+    // [[0, -k3 y], [2 gamma y, -gamma]]: s^2 + gamma s + 2 gamma k3 y^2 = 0, so
+    // |s| = sqrt(2 gamma k3) |y| (complex roots); the z1 rows add -gamma.
+    let g = Graph::new(2, vec![[0, 1]], None, false, &GraphLimits::UNLIMITED).unwrap();
+    let gains = only(|g| {
+        g.gamma = 1.5;
+        g.k3 = 2.0;
+    });
+    let mut s = EstimatorState::initial(2);
+    s.y = vec![1.0, -1.0];
+    s.z2 = vec![1.0, 1.0];
+    let rate = (2.0f64 * 1.5 * 2.0).sqrt();
+    let rho = spectral_radius(&g, &gains, &s);
+    assert!((rho - rate).abs() < 1e-6, "{rho} against {rate}");
+    assert!(stiffness(&g, &gains, &s) >= rate);
+}
+
 #[test]
 fn saturation_counts_only_the_agents_it_scales() {
     // A 3-4-5 vector exactly at the limit is left alone and not counted.
