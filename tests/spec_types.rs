@@ -188,6 +188,56 @@ fn every_law_kind_is_offered_by_name_and_by_object() {
 }
 
 #[test]
+fn the_derived_law_schema_offers_what_the_spec_offers() {
+    // What a nested `nominal` or `terms` item is checked against: the bare
+    // names the spec lists, or one law object per kind.
+    let spec = spec();
+    let law = derived::<Law>();
+    let names = |v: &Value| -> BTreeSet<String> {
+        v.as_array()
+            .unwrap_or_else(|| panic!("an enum, got {v}"))
+            .iter()
+            .filter_map(|k| k.as_str().map(String::from))
+            .collect()
+    };
+    assert_eq!(
+        names(&law["oneOf"][0]["enum"]),
+        names(&spec_schema(&spec, "LawSpec")["oneOf"][0]["enum"]),
+        "{law}"
+    );
+    let objects = law["oneOf"][1]["oneOf"].as_array().expect("law objects");
+    assert_eq!(objects.len(), connctl::control::KINDS.len(), "{law}");
+    let kinds: BTreeSet<&str> = objects
+        .iter()
+        .map(|o| {
+            assert_eq!(o["required"][0], "kind", "{o}");
+            o["properties"]["kind"]["const"]
+                .as_str()
+                .unwrap_or_else(|| panic!("no kind const: {o}"))
+        })
+        .collect();
+    assert_eq!(kinds, connctl::control::KINDS.iter().copied().collect());
+    // Every law at its defaults, as the wire writes it, is valid; so is a
+    // nested one; a stray property, an unknown kind and a bare `sum` are not.
+    let validator = jsonschema::validator_for(&law).expect("the schema compiles");
+    for kind in connctl::control::KINDS {
+        let object = serde_json::to_value(Law::default_of(kind).unwrap()).unwrap();
+        assert!(validator.is_valid(&object), "{object}");
+    }
+    let nested =
+        serde_json::json!({"kind": "tangent_cone", "nominal": {"kind": "goal", "gain": 2}});
+    assert!(validator.is_valid(&nested));
+    for bad in [
+        serde_json::json!({"kind": "goal", "gian": 2}),
+        serde_json::json!({"kind": "tangent_cone", "nominal": {"kind": "goal", "gian": 2}}),
+        serde_json::json!({"kind": "gaol"}),
+        serde_json::json!("sum"),
+    ] {
+        assert!(!validator.is_valid(&bad), "{bad}");
+    }
+}
+
+#[test]
 fn shared_parameter_schemas_match_their_types() {
     let spec = spec();
     let mut problems = Vec::new();

@@ -347,6 +347,13 @@ macro_rules! laws {
             pub fn schemas(generator: &mut schemars::SchemaGenerator) -> Vec<(&'static str, schemars::Schema)> {
                 vec![$((<$name as LawKind>::KIND, generator.subschema_for::<$name>())),+]
             }
+
+            /// Each law's object as the wire has it: its parameter schema
+            /// inlined (a `$ref` could not take the tag beside its closed
+            /// properties) with the `kind` tag required.
+            fn tagged_schemas(generator: &mut schemars::SchemaGenerator) -> Vec<Value> {
+                vec![$(tag_schema(<$name as LawKind>::KIND, <$name as JsonSchema>::json_schema(generator).to_value())),+]
+            }
         }
     };
 }
@@ -453,19 +460,39 @@ impl Serialize for Law {
     }
 }
 
+/// `schema` with the property `kind: const` first among the required ones.
+fn tag_schema(kind: &str, mut schema: Value) -> Value {
+    schema["properties"]["kind"] = serde_json::json!({"const": kind});
+    match schema["required"].as_array_mut() {
+        Some(r) => r.insert(0, "kind".into()),
+        None => schema["required"] = serde_json::json!(["kind"]),
+    }
+    schema
+}
+
 impl JsonSchema for Law {
     fn schema_name() -> std::borrow::Cow<'static, str> {
         "LawSpec".into()
     }
 
     fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
-        let objects: Vec<Value> = Law::schemas(generator)
-            .into_iter()
-            .map(|(_, s)| s.to_value())
+        let objects = Law::tagged_schemas(generator);
+        // A bare name is the law at its defaults, so only the kinds whose
+        // defaults are valid (not `sum`, which needs its terms).
+        let names: Vec<&str> = KINDS
+            .iter()
+            .copied()
+            .filter(|k| {
+                Law::default_of(k).is_some_and(|l| {
+                    let mut errs = Invalids::default();
+                    l.validate("", &mut errs);
+                    errs.is_empty()
+                })
+            })
             .collect();
         schemars::json_schema!({
             "oneOf": [
-                {"type": "string", "enum": KINDS},
+                {"type": "string", "enum": names},
                 {"oneOf": objects},
             ]
         })
