@@ -219,6 +219,21 @@ fn pruning_radius_is_where_the_row_stops_binding() {
 }
 
 #[test]
+fn the_box_norms_pruning_radius_is_at_its_diagonal_speed() {
+    // |u_i|_inf <= u_max lets an agent move at sqrt(2) u_max along a
+    // diagonal, so two agents close at up to 2 sqrt(2) u_max.
+    let p = Problem {
+        u_max: Some(0.2),
+        speed_norm: SpeedNorm::Box,
+        ..Default::default()
+    };
+    let r = pruning_radius(&p, 0.2);
+    let v = 2.0 * 2f64.sqrt() * 0.2;
+    let f = |d: f64| 100.0 * (d * d - 0.0225f64).powi(3) - 2.0 * d * v;
+    assert!(f(r) >= 0.0 && f(r * (1.0 - 1e-9)) < 1e-12, "{r}");
+}
+
+#[test]
 fn the_duality_gap_certifies_each_optimum() {
     for (seed, norm) in [
         (21, SpeedNorm::Euclidean),
