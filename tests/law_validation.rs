@@ -80,6 +80,32 @@ fn laws_between_agents_need_two_of_them() {
 }
 
 #[test]
+fn a_law_is_refused_without_the_scene_part_it_needs() {
+    let cases = [
+        (json!("formation_displacement"), "/formation"),
+        (json!("formation_distance"), "/formation"),
+        (
+            json!({"kind": "edge_tension", "formation": true}),
+            "/formation",
+        ),
+        (json!("goal"), "/goal"),
+    ];
+    for (law, pointer) in cases {
+        let body = json!({
+            "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": law,
+            "graph": {"communication_radius": 1.0},
+        });
+        refusal(step_in(&Config::default(), body), pointer, &law.to_string());
+    }
+    // Without its formation flag, edge_tension needs none.
+    let plain = json!({
+        "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": "edge_tension",
+        "graph": {"communication_radius": 1.0},
+    });
+    assert!(step_in(&Config::default(), plain).is_ok());
+}
+
+#[test]
 fn a_team_above_a_laws_agent_limit_is_refused_with_the_limits_name() {
     let config = Config {
         sdp_max_nodes: 3,
