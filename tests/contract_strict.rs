@@ -84,6 +84,18 @@ fn nested_law_fields_are_strict_with_full_pointers() {
         json!({"positions": x, "law": {"kind": "sum", "terms": ["consensus", {"kind": "goal", "gian": 1}]}}),
     );
     assert_eq!(p, "/law/terms/1/gian");
+    // The barrier reads its nominal apart from its filter fields; the
+    // nominal's errors keep their place under it.
+    let (p, _) = refused(
+        step,
+        json!({"positions": x, "law": {"kind": "lambda2_barrier", "nominal": {"kind": "goal", "gian": 1}}}),
+    );
+    assert_eq!(p, "/law/nominal/gian");
+    let (p, _) = refused(
+        step,
+        json!({"positions": x, "law": {"kind": "lambda2_barrier", "nominal": {"kind": "tangent_cone", "nominal": {"kind": "goal", "gian": 1}}}}),
+    );
+    assert_eq!(p, "/law/nominal/nominal/gian");
 }
 
 #[test]

@@ -224,6 +224,32 @@ fn out_of_range_parameters_are_refused_at_their_pointer() {
 }
 
 #[test]
+fn a_nonnegative_parameter_may_be_zero() {
+    // A zero gain switches its term off; a zero threshold is the plain
+    // connectivity condition lambda_2 > 0.
+    let mut cases: Vec<Value> = [
+        "connectivity_potential",
+        "consensus",
+        "cyclic_pursuit",
+        "edge_tension",
+        "formation_displacement",
+        "formation_distance",
+        "goal",
+        "hybrid_links",
+        "lambda2_ascent",
+        "obstacle_repulsion",
+    ]
+    .iter()
+    .map(|k| json!({"kind": k, "gain": 0}))
+    .collect();
+    cases.push(json!({"kind": "lambda2_ascent", "epsilon": 0}));
+    for law in cases {
+        let out = step(law.clone()).unwrap_or_else(|e| panic!("{law}: {e}"));
+        assert_eq!(out["status"], "ok", "{law}: {out}");
+    }
+}
+
+#[test]
 fn every_law_named_bare_takes_its_defaults() {
     // A bare name means the law object with every parameter at its default:
     // both answer, with the same controls, one finite pair per agent.

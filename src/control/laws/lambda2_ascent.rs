@@ -12,7 +12,7 @@ use crate::control::estimator::{self, Gains};
 use crate::control::{ascent, ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
-use crate::validate::{check_finite, Invalids, MAX_COORD};
+use crate::validate::Invalids;
 
 /// Ascent parameters: estimator gains (1/s), range, Gaussian width, threshold, gain.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -109,13 +109,7 @@ impl Behaviour for Lambda2Ascent {
         }
         positive_opt(errs, at, "range", self.range);
         positive_opt(errs, at, "sigma", self.sigma);
-        check_finite(errs, || format!("{at}/epsilon"), self.epsilon, MAX_COORD);
-        if self.epsilon < 0.0 {
-            errs.push(
-                format!("{at}/epsilon"),
-                format!("must be nonnegative, got {}", self.epsilon),
-            );
-        }
+        nonnegative(errs, at, "epsilon", self.epsilon);
         nonnegative(errs, at, "gain", self.gain);
     }
 
