@@ -130,6 +130,23 @@ fn stiffness_bounds_the_coupling_of_y_and_its_square_average() {
 }
 
 #[test]
+fn stiffness_bounds_each_term_alone_at_small_y() {
+    // With only gamma, z relaxes to its input at rate gamma and y is still:
+    // the rates are -gamma and 0, whatever y is.
+    let g = Graph::new(2, vec![[0, 1]], None, false, &GraphLimits::UNLIMITED).unwrap();
+    let mut s = EstimatorState::initial(2);
+    s.y = vec![0.1, -0.1];
+    s.z2 = vec![3.0, 3.0];
+    let gains = only(|g| g.gamma = 4.0);
+    assert!((spectral_radius(&g, &gains, &s) - 4.0).abs() < 1e-6);
+    assert!(stiffness(&g, &gains, &s) >= 4.0);
+    // With only k3, z2 is frozen and dy_i/dy_i = -k3 (z2_i - 1): rate 2 k3.
+    let gains = only(|g| g.k3 = 5.0);
+    assert!((spectral_radius(&g, &gains, &s) - 10.0).abs() < 1e-6);
+    assert!(stiffness(&g, &gains, &s) >= 10.0);
+}
+
+#[test]
 fn saturation_counts_only_the_agents_it_scales() {
     // A 3-4-5 vector exactly at the limit is left alone and not counted.
     let mut u = vec![[0.3, 0.4, 0.0], [0.6, 0.8, 0.0], [0.0, 0.0, 0.1]];
