@@ -62,26 +62,6 @@ fn stiffness_bounds_the_fastest_rate_on_a_dense_graph() {
     );
 }
 
-#[test]
-fn stiffness_bounds_the_cubic_term() {
-    // Only the normalisation term: dy_i/dy_i = -k3 (z2_i - 1) = -180.
-    let g = Graph::new(2, vec![[0, 1]], None, false, &GraphLimits::UNLIMITED).unwrap();
-    let gains = Gains {
-        k1: 0.0,
-        k2: 0.0,
-        k3: 20.0,
-        gamma: 0.0,
-        kp: 0.0,
-        ki: 0.0,
-    };
-    let mut s = EstimatorState::initial(2);
-    s.y = vec![3.0, -3.0];
-    s.z2 = vec![10.0, 10.0];
-    let rho = spectral_radius(&g, &gains, &s);
-    assert!((rho - 180.0).abs() < 1e-4, "{rho}");
-    assert!(stiffness(&g, &gains, &s) >= rho);
-}
-
 /// Only the named gains, the others zero.
 fn only(f: impl FnOnce(&mut Gains)) -> Gains {
     let mut g = Gains {
@@ -94,6 +74,19 @@ fn only(f: impl FnOnce(&mut Gains)) -> Gains {
     };
     f(&mut g);
     g
+}
+
+#[test]
+fn stiffness_bounds_the_cubic_term() {
+    // Only the normalisation term: dy_i/dy_i = -k3 (z2_i - 1) = -180.
+    let g = complete(2);
+    let gains = only(|g| g.k3 = 20.0);
+    let mut s = EstimatorState::initial(2);
+    s.y = vec![3.0, -3.0];
+    s.z2 = vec![10.0, 10.0];
+    let rho = spectral_radius(&g, &gains, &s);
+    assert!((rho - 180.0).abs() < 1e-4, "{rho}");
+    assert!(stiffness(&g, &gains, &s) >= rho);
 }
 
 #[test]
@@ -115,7 +108,7 @@ fn stiffness_bounds_the_coupling_of_y_and_its_square_average() {
     // With only gamma and k3, at z2 = 1 agent i's (y, z2) block is
     // [[0, -k3 y], [2 gamma y, -gamma]]: s^2 + gamma s + 2 gamma k3 y^2 = 0, so
     // |s| = sqrt(2 gamma k3) |y| (complex roots); the z1 rows add -gamma.
-    let g = Graph::new(2, vec![[0, 1]], None, false, &GraphLimits::UNLIMITED).unwrap();
+    let g = complete(2);
     let gains = only(|g| {
         g.gamma = 1.5;
         g.k3 = 2.0;
@@ -133,7 +126,7 @@ fn stiffness_bounds_the_coupling_of_y_and_its_square_average() {
 fn stiffness_bounds_each_term_alone_at_small_y() {
     // With only gamma, z relaxes to its input at rate gamma and y is still:
     // the rates are -gamma and 0, whatever y is.
-    let g = Graph::new(2, vec![[0, 1]], None, false, &GraphLimits::UNLIMITED).unwrap();
+    let g = complete(2);
     let mut s = EstimatorState::initial(2);
     s.y = vec![0.1, -0.1];
     s.z2 = vec![3.0, 3.0];

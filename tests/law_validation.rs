@@ -9,14 +9,14 @@ use connctl::deadline::Deadline;
 use serde_json::{json, Value};
 
 fn step(law: Value) -> Result<Value, ServiceError> {
-    step_in(
-        &Config::default(),
-        json!({
-            "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": law,
-            "goal": [2, 0], "formation": [[0, 0], [0.5, 0], [1, 0]],
-            "graph": {"communication_radius": 1.0},
-        }),
-    )
+    let mut body = in_radius(three(), law);
+    body["goal"] = json!([2, 0]);
+    body["formation"] = json!([[0, 0], [0.5, 0], [1, 0]]);
+    step_in(&Config::default(), body)
+}
+
+fn three() -> Value {
+    json!([[0, 0], [0.5, 0], [1.0, 0.2]])
 }
 
 fn step_in(config: &Config, body: Value) -> Result<Value, ServiceError> {
@@ -28,6 +28,11 @@ fn step_in(config: &Config, body: Value) -> Result<Value, ServiceError> {
         &deadline,
     )
     .unwrap()
+}
+
+/// A step request: `law` on `positions` with a 1 m communication radius.
+fn in_radius(positions: Value, law: Value) -> Value {
+    json!({"positions": positions, "law": law, "graph": {"communication_radius": 1.0}})
 }
 
 /// The detail of the 422 at `pointer`, or a panic naming what came instead.
@@ -71,9 +76,7 @@ fn a_ranged_law_needs_a_range_from_itself_or_the_scene() {
 #[test]
 fn laws_between_agents_need_two_of_them() {
     for kind in RANGED.iter().chain(&["cyclic_pursuit"]) {
-        let one = json!({
-            "positions": [[0, 0]], "law": kind, "graph": {"communication_radius": 1.0},
-        });
+        let one = in_radius(json!([[0, 0]]), json!(kind));
         let detail = refusal(step_in(&Config::default(), one), "/positions", kind);
         assert!(detail.contains("two agents"), "{kind}: {detail}");
     }
@@ -91,17 +94,11 @@ fn a_law_is_refused_without_the_scene_part_it_needs() {
         (json!("goal"), "/goal"),
     ];
     for (law, pointer) in cases {
-        let body = json!({
-            "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": law,
-            "graph": {"communication_radius": 1.0},
-        });
+        let body = in_radius(three(), law.clone());
         refusal(step_in(&Config::default(), body), pointer, &law.to_string());
     }
     // Without its formation flag, edge_tension needs none.
-    let plain = json!({
-        "positions": [[0, 0], [0.5, 0], [1.0, 0.2]], "law": "edge_tension",
-        "graph": {"communication_radius": 1.0},
-    });
+    let plain = in_radius(three(), json!("edge_tension"));
     assert!(step_in(&Config::default(), plain).is_ok());
 }
 
@@ -117,8 +114,7 @@ fn a_team_above_a_laws_agent_limit_is_refused_with_the_limits_name() {
         ("lambda2_max", "sdp_max_nodes"),
         ("connectivity_potential", "dense_max_nodes"),
     ] {
-        let body =
-            |n| json!({"positions": team(n), "law": kind, "graph": {"communication_radius": 1.0}});
+        let body = |n| in_radius(team(n), json!(kind));
         let at = step_in(&config, body(3)).unwrap_or_else(|e| panic!("{kind}: {e}"));
         assert_eq!(at["status"], "ok", "{kind}: {at}");
         let detail = refusal(step_in(&config, body(4)), "/positions", kind);
@@ -128,8 +124,7 @@ fn a_team_above_a_laws_agent_limit_is_refused_with_the_limits_name() {
         );
     }
     // A law without a limit is not held to them.
-    let consensus =
-        json!({"positions": team(4), "law": "consensus", "graph": {"communication_radius": 1.0}});
+    let consensus = in_radius(team(4), json!("consensus"));
     assert!(step_in(&config, consensus).is_ok());
 }
 
