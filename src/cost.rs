@@ -10,6 +10,8 @@
 //! rates below are declared once, for a single modern core.
 
 use std::fmt;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 /// Dense BLAS-3 style kernels (faer's eigensolvers, LAPACK): floating-point
 /// operations per second on one core (faer's `self_adjoint_eigen` reaches
@@ -62,6 +64,23 @@ impl Cost {
         }
     }
 
+    /// Both at once and in one uninterruptible run (the laws of one
+    /// evaluation): memory and step time add.
+    pub fn plus(self, o: Self) -> Self {
+        Self {
+            bytes: self.bytes + o.bytes,
+            step_seconds: self.step_seconds + o.step_seconds,
+        }
+    }
+
+    /// `ops` scalar operations that do not poll the deadline.
+    pub fn scalar(ops: f64) -> Self {
+        Self {
+            bytes: 0.0,
+            step_seconds: ops / SPARSE_FLOPS,
+        }
+    }
+
     /// One after the other: the larger of each.
     pub fn then(self, o: Self) -> Self {
         Self {
@@ -88,6 +107,18 @@ const MIB: f64 = (1u64 << 20) as f64;
 
 /// The largest estimate [`Cost::is_trivial`] accepts.
 pub const INLINE_BYTES: f64 = 64.0 * 1024.0;
+
+/// The most scalar operations a request may take to run on the async thread
+/// that parsed it (`UseCase::inline_work`), outside the solve budget and
+/// its deadline: about a millisecond at [`SPARSE_FLOPS`], so a burst of them
+/// cannot keep `/healthz` waiting.
+pub const INLINE_WORK: f64 = 1e6;
+
+/// Scalar operations per agent-obstacle or agent-agent pair of a law's
+/// evaluation (a difference, a norm, a falloff, an add): 67 s measured for
+/// 5e9 agent-obstacle pairs of `obstacle_repulsion` is 13 ns a pair, about
+/// ten operations at [`SPARSE_FLOPS`].
+pub const PAIR_OPS: f64 = 12.0;
 
 /// How much one request may cost.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -171,7 +202,11 @@ pub fn human_seconds(s: f64) -> String {
 
 /// `12.5M`, `40k`, `950`: counts in messages.
 pub fn human_count(x: f64) -> String {
-    if x >= 1e6 {
+    if x.is_infinite() {
+        "over 1e308".into()
+    } else if x >= 1e9 {
+        format!("{x:.1e}")
+    } else if x >= 1e6 {
         format!("{:.1}M", x / 1e6)
     } else if x >= 1e4 {
         format!("{:.0}k", x / 1e3)
@@ -190,17 +225,68 @@ pub fn dense_eigen(n: usize, vectors: bool) -> Cost {
     Cost::memory(if vectors { 4.0 } else { 2.0 } * 8.0 * n * n)
 }
 
-/// Seconds of a dense eigensolve of order `n` (Golub & Van Loan: about
-/// 4/3 n^3 flops for the values, 9 n^3 with vectors; a nonsymmetric one
-/// about 25 n^3).
-pub fn dense_eigen_seconds(n: usize, vectors: bool, nonsymmetric: bool) -> f64 {
+/// Flops of a dense eigensolve of order `n` (Golub & Van Loan: about
+/// 4/3 n^3 for the values, 9 n^3 with vectors; a nonsymmetric one about
+/// 25 n^3).
+pub fn dense_eigen_flops(n: usize, vectors: bool, nonsymmetric: bool) -> f64 {
     let n = n as f64;
     let per = match (nonsymmetric, vectors) {
         (true, _) => 25.0,
         (false, true) => 9.0,
         (false, false) => 4.0 / 3.0,
     };
-    per * n * n * n / DENSE_FLOPS
+    per * n * n * n
+}
+
+/// Seconds of a dense eigensolve of order `n` at the rate this machine
+/// has shown ([`dense_rate`]): what a kernel that cannot poll checks against
+/// the time left before it starts.
+pub fn dense_eigen_seconds(n: usize, vectors: bool, nonsymmetric: bool) -> f64 {
+    dense_eigen_flops(n, vectors, nonsymmetric) / dense_rate()
+}
+
+/// The dense rate the pre-checks use, as f64 bits; 0 until a kernel was
+/// timed. Admission's limits keep the declared [`DENSE_FLOPS`] (a request
+/// is accepted or refused the same way on every machine and under any
+/// load); the checks that decide whether a kernel may start in the time
+/// left follow what kernels really took here, so a loaded machine stops
+/// them early instead of overrunning the deadline.
+static DENSE_RATE: AtomicU64 = AtomicU64::new(0);
+
+/// Kernels shorter than this are not timed: their clock noise is their size.
+const TIMED_AT_LEAST: f64 = 2e-3;
+
+/// Dense flops per second as observed: it falls at once to a slower
+/// measurement and rises a quarter of the way to a faster one, within
+/// [`DENSE_FLOPS`] / 100 and 4 [`DENSE_FLOPS`].
+pub fn dense_rate() -> f64 {
+    match DENSE_RATE.load(Ordering::Relaxed) {
+        0 => DENSE_FLOPS,
+        bits => f64::from_bits(bits),
+    }
+}
+
+/// Runs a dense kernel of about `flops` and learns the machine's rate from it.
+pub fn observed_dense<T>(flops: f64, kernel: impl FnOnce() -> T) -> T {
+    let t0 = Instant::now();
+    let out = kernel();
+    learn_dense(flops, t0.elapsed().as_secs_f64());
+    out
+}
+
+fn learn_dense(flops: f64, seconds: f64) {
+    if seconds < TIMED_AT_LEAST || !(flops > 0.0) {
+        return;
+    }
+    let measured = flops / seconds;
+    let now = dense_rate();
+    let next = if measured < now {
+        measured
+    } else {
+        now + 0.25 * (measured - now)
+    };
+    let next = next.clamp(DENSE_FLOPS / 100.0, 4.0 * DENSE_FLOPS);
+    DENSE_RATE.store(next.to_bits(), Ordering::Relaxed);
 }
 
 /// A JSON response of `numbers` numbers: the typed answer and its text.
@@ -228,6 +314,22 @@ mod tests {
             e.to_string(),
             "one uninterruptible step of about 10 s (limit 500 ms)"
         );
+    }
+
+    #[test]
+    fn the_dense_rate_falls_to_a_slow_kernel_at_once_and_recovers_slowly() {
+        // One test owns the global rate: the order of the steps matters.
+        learn_dense(DENSE_FLOPS, 1e-4);
+        assert_eq!(dense_rate(), DENSE_FLOPS, "too short to time");
+        learn_dense(DENSE_FLOPS, 4.0);
+        assert_eq!(dense_rate(), DENSE_FLOPS / 4.0);
+        let slow = dense_eigen_seconds(1000, true, false);
+        assert!((slow - 4.0 * 9e9 / DENSE_FLOPS).abs() < 1e-9, "{slow}");
+        learn_dense(DENSE_FLOPS, 1.0);
+        assert_eq!(dense_rate(), DENSE_FLOPS / 4.0 + 0.25 * 0.75 * DENSE_FLOPS);
+        learn_dense(1.0, 1e9);
+        assert_eq!(dense_rate(), DENSE_FLOPS / 100.0, "floored");
+        DENSE_RATE.store(0, Ordering::Relaxed);
     }
 
     #[test]

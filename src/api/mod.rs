@@ -103,8 +103,10 @@ pub async fn endpoint<U: UseCase>(
     let _running = state.in_flight.enter(U::PATH);
     let encode =
         |res: U::Response| serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()));
-    let body = if U::INLINE_WHEN_CHEAP && cost.is_trivial() {
-        // Microseconds of work: the blocking-pool hop would cost more.
+    let inline = cost.is_trivial()
+        && U::inline_work(&config, &req).is_some_and(|w| w <= crate::cost::INLINE_WORK);
+    let body = if inline {
+        // Bounded microseconds of work: the blocking-pool hop would cost more.
         axum::body::Body::from(encode(U::run(&config, req, &Deadline::after(timeout))?)?)
     } else {
         let (bytes, held) = state

@@ -743,11 +743,54 @@ pub fn step_response(
     })
 }
 
+/// The most agents a step may have to run inline.
+pub const INLINE_AGENTS: usize = 32;
+
+/// A bound on the scalar operations of a whole step, for a small team whose
+/// laws are all [`Behaviour::local`](crate::control::laws::Behaviour::local)
+/// and which has no filter: each law visits every agent pair, agent-obstacle
+/// pair and given edge, formation row and link at most once (at
+/// [`crate::cost::PAIR_OPS`] each), the report's lambda_2 is one dense
+/// eigensolve of order n (at most 10 n^3), and a distance formation's
+/// rigidity warning (a pebble game and a greedy augmentation over the
+/// non-edges) at most 100 n^3. `None` for everything else.
+fn inline_work(req: &StepRequest) -> Option<f64> {
+    let rows = |r: &Option<Vec<Row>>| r.as_ref().map_or(0, Vec::len);
+    let n = rows(&req.positions)
+        .max(rows(&req.poses))
+        .max(rows(&req.velocities));
+    if n > INLINE_AGENTS || req.filter.is_some() {
+        return None;
+    }
+    let laws = req.law.law.local_nodes()? as f64;
+    let edges = req
+        .graph
+        .as_ref()
+        .and_then(|g| g.edges.as_ref())
+        .map_or(0, Vec::len);
+    let links = req
+        .state
+        .as_ref()
+        .and_then(|s| s.links.as_ref())
+        .map_or(0, Vec::len);
+    let given = (edges + links + rows(&req.formation)) as f64;
+    let n = n as f64;
+    let pairs = n * n + n * req.obstacles.len() as f64 + given;
+    let mut rigidity = false;
+    req.law
+        .law
+        .visit(&mut |l| rigidity |= l.behaviour().needs_rigidity());
+    let rigidity = if rigidity { 100.0 * n.powi(3) } else { 0.0 };
+    Some(laws * crate::cost::PAIR_OPS * pairs + 10.0 * n.powi(3) + rigidity)
+}
+
 /// `POST /v1/control/step`.
 pub struct Step;
 
 impl super::UseCase for Step {
-    const INLINE_WHEN_CHEAP: bool = true;
+    fn inline_work(_: &Config, req: &StepRequest) -> Option<f64> {
+        inline_work(req)
+    }
 
     fn cost(config: &Config, req: &StepRequest) -> Result<Cost, ServiceError> {
         // The points the law runs at; a bad model state costs nothing here.

@@ -4,19 +4,23 @@
 //! - the body is a JSON object, and so is every nested struct ([`Strict`]);
 //! - `null` in an object member means the member is absent (what generated
 //!   clients send for unset optional fields); `null` inside an array is an
-//!   error naming its index;
+//!   error naming its index ([`super::nulls`], on the bytes);
+//! - a key given twice is refused, with or without `null` in the body;
 //! - a value error carries the JSON pointer of the offending field, also for
 //!   fields nested in laws (whose messages start `at /pointer: ...`).
 
 use serde::de::DeserializeOwned;
-use serde_json::Value;
 
 use super::ServiceError;
 use crate::strict::Strict;
-use crate::validate::{escape, pointer_of, Invalids};
+use crate::validate::{escape, pointer_of};
 
 /// Parses a JSON document into `T` (see the module docs for the rules).
 pub fn parse<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ServiceError> {
+    crate::control::laws::bounded::with_budget(|| parse_unbounded(bytes))
+}
+
+fn parse_unbounded<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ServiceError> {
     match bytes.iter().find(|b| !b.is_ascii_whitespace()) {
         Some(b'{') | None => {}
         Some(_) if serde_json::from_slice::<serde::de::IgnoredAny>(bytes).is_ok() => {
@@ -27,15 +31,9 @@ pub fn parse<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ServiceError> {
         }
         Some(_) => {}
     }
-    // Only bodies that contain the bytes `null` pay for the second parse.
-    if bytes.windows(4).any(|w| w == b"null") {
-        if let Ok(mut v) = serde_json::from_slice::<Value>(bytes) {
-            let mut errs = Invalids::default();
-            strip_nulls(&mut v, &mut String::new(), &mut errs);
-            errs.into_result()?;
-            return typed(serde_path_to_error::deserialize(Strict(v)));
-        }
-    }
+    // Null members are dropped on the bytes (at most one copy of the body).
+    let stripped = super::nulls::strip(bytes)?;
+    let bytes = stripped.as_deref().unwrap_or(bytes);
     let de = &mut serde_json::Deserializer::from_slice(bytes);
     let value = typed(serde_path_to_error::deserialize(Strict(&mut *de)))?;
     de.end()
@@ -89,36 +87,6 @@ fn typed<T>(
         }
     }
     Err(ServiceError::invalid(pointer, detail))
-}
-
-/// Removes null object members (absent fields); reports nulls in arrays.
-fn strip_nulls(v: &mut Value, at: &mut String, errs: &mut Invalids) {
-    if errs.is_full() {
-        return;
-    }
-    let len = at.len();
-    match v {
-        Value::Array(items) => {
-            for (k, item) in items.iter_mut().enumerate() {
-                at.push_str(&format!("/{k}"));
-                if item.is_null() {
-                    errs.push(at.clone(), "null is not a value here");
-                }
-                strip_nulls(item, at, errs);
-                at.truncate(len);
-            }
-        }
-        Value::Object(map) => {
-            map.retain(|_, item| !item.is_null());
-            for (key, item) in map.iter_mut() {
-                at.push('/');
-                at.push_str(&escape(key));
-                strip_nulls(item, at, errs);
-                at.truncate(len);
-            }
-        }
-        _ => {}
-    }
 }
 
 /// serde_json appends " at line 1 column 42"; the pointer already says where.

@@ -20,6 +20,7 @@ pub mod control;
 pub mod decode;
 pub mod graph;
 pub mod graph_input;
+pub mod nulls;
 pub mod optimize;
 pub mod rigidity;
 pub mod row;
@@ -86,11 +87,17 @@ pub trait UseCase: 'static {
         let _ = (config, req);
         Ok(Cost::default())
     }
-    /// Whether a request whose estimate [`Cost::is_trivial`] may run on
-    /// the async thread, outside the solve budget. Only for use cases whose
-    /// estimate covers all of their work (a law step: yes; rigidity, whose
-    /// generic rank the estimate does not cover: no).
-    const INLINE_WHEN_CHEAP: bool = false;
+    /// A bound on the scalar operations of the whole request (validation,
+    /// the work, the report) that holds by construction, for requests small
+    /// enough to run on the async thread that parsed them, outside the solve
+    /// budget (see [`crate::cost::INLINE_WORK`]). `None` (the default) is
+    /// "not bounded without a deadline": the request is admitted by the
+    /// solve budget. An estimate that can read 0 for work it does not know
+    /// must never be returned here.
+    fn inline_work(config: &Config, req: &Self::Request) -> Option<f64> {
+        let _ = (config, req);
+        None
+    }
     /// Whether [`UseCase::cost`] may take long enough (a symbolic
     /// factorisation) that it must not run on an async thread.
     const COST_BLOCKS: bool = false;

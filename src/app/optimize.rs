@@ -364,6 +364,37 @@ impl super::UseCase for AddEdges {
     type Request = AddEdgesRequest;
     type Response = AddEdgesResponse;
 
+    /// The relaxation's PSD block of order n - 1 at the bandwidth of the
+    /// base graph with every candidate (the coupling the block sees), its
+    /// candidates as variables, and the greedy's graphs; invalid input costs
+    /// its copies (validation names it).
+    fn cost(config: &Config, req: &AddEdgesRequest) -> Result<Cost, ServiceError> {
+        let c = req.candidate_edges.len();
+        let m = req.edges.len() + c;
+        let linear = Cost::memory(250.0 * m as f64 + 64.0 * req.n as f64);
+        if req.n < 2 || req.n > config.sdp_max_nodes {
+            return Ok(linear);
+        }
+        let union = req.edges.iter().chain(&req.candidate_edges).map(|e| e.0);
+        let Ok(g) = Graph::new(req.n, union.collect(), None, false, &config.graph) else {
+            return Ok(linear);
+        };
+        let pos = crate::graph::ordering::reverse_cuthill_mckee(&g);
+        let b = crate::graph::ordering::bandwidth(&g, &pos);
+        let cost = crate::optimize::laplacian_sdp::cost(req.n - 1, b, c + 1).and(linear);
+        super::admit(
+            config,
+            cost,
+            "/candidate_edges",
+            format!(
+                "the SDP relaxation over {} nodes with {} candidates at bandwidth {b}",
+                req.n,
+                crate::cost::human_count(c as f64)
+            ),
+            "offer fewer candidate edges (those between the parts a Fiedler vector separates)",
+        )
+    }
+
     fn run(
         config: &Config,
         req: AddEdgesRequest,

@@ -92,6 +92,9 @@ pub const MAX_3D_NODES: usize = 5000;
 
 pub use crate::rigidity::augment::MAX_ALL_PAIRS_NODES;
 
+/// Bytes per edge of the generic rank's bookkeeping (measured about 100).
+const GENERIC_EDGE_BYTES: f64 = 160.0;
+
 /// The rigidity endpoint without HTTP (also the CLI's `rigidity`).
 pub fn rigidity_response(
     config: &Config,
@@ -227,13 +230,17 @@ impl super::UseCase for Rigidity {
 
     /// The dense rigidity matrix at the given positions and its SVD.
     fn cost(config: &Config, req: &RigidityRequest) -> Result<Cost, ServiceError> {
-        if req.positions.is_none() {
-            return Ok(Cost::default());
-        }
         let m = req.edges.len();
+        // The generic game: its copies of the edges, the adjacency (both
+        // ways), the pairs covered by components (a hash set) and the
+        // per-node pebbles and scratch; it polls the deadline between edges.
+        let generic = Cost::memory(GENERIC_EDGE_BYTES * m as f64 + 96.0 * req.n as f64);
+        if req.positions.is_none() {
+            return Ok(generic);
+        }
         super::admit(
             config,
-            rigidity::matrix::cost(m, req.n, req.dim),
+            rigidity::matrix::cost(m, req.n, req.dim).and(generic),
             "/edges",
             format!(
                 "the rigidity matrix of {} edges over {} nodes in {}-D is {} x {} dense",

@@ -306,11 +306,15 @@ impl ScenarioWire {
         if self.horizon.is_finite() && self.dt.is_finite() && self.horizon < self.dt {
             errs.push("/horizon", format!("must be at least dt = {}", self.dt));
         }
-        if steps.is_finite() && steps > config.max_sim_steps as f64 {
+        // Checked after the division: 1e9 / 1e-300 overflows to infinity,
+        // which is as far over the limit as a count can be (NaN only when
+        // horizon or dt is already refused above).
+        if !steps.is_nan() && !(steps <= config.max_sim_steps as f64) {
             errs.push(
                 "/horizon",
                 format!(
-                    "horizon / dt = {steps} periods exceed the limit of {}",
+                    "horizon / dt = {} periods exceed the limit of {}",
+                    crate::cost::human_count(steps),
                     config.max_sim_steps
                 ),
             );

@@ -319,6 +319,13 @@ impl Controller {
         if !distance {
             return;
         }
+        if self.n > RIGIDITY_CHECK_MAX_AGENTS {
+            diagnostics.warnings.push(format!(
+                "the formation graph's rigidity was not checked: {} agents exceed the {RIGIDITY_CHECK_MAX_AGENTS} the check runs on (it weighs every non-edge)",
+                self.n
+            ));
+            return;
+        }
         let g = self.scene.graph_at(x);
         let edges: Vec<[usize; 2]> = g.edges().iter().map(|&[i, j]| super::pair(i, j)).collect();
         let report = crate::rigidity::analyze(self.n, 2, &edges, None);
@@ -383,6 +390,12 @@ pub enum StepError {
     #[error(transparent)]
     Control(ControlError),
 }
+
+/// The most agents a step checks a distance formation's rigidity for: the
+/// greedy augmentation weighs every non-edge (n^2 / 2 candidates, each a
+/// pebble-game insertion), which at 5000 agents held 870 MiB for seconds
+/// without a deadline; at 500 it is about a hundredth of that.
+pub const RIGIDITY_CHECK_MAX_AGENTS: usize = 500;
 
 /// Most RK4 substeps one estimator advance may take.
 pub const MAX_ESTIMATOR_SUBSTEPS: usize = 100_000;

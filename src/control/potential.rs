@@ -16,6 +16,7 @@
 use faer::{Mat, Side};
 
 use super::{axpy, disk_graph, norm2, sub, ControlError, PotentialVariant, P3};
+use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::matrices::laplacian;
 use crate::spectral::gradient::lambda2_position_gradient;
@@ -27,12 +28,28 @@ pub fn value_and_gradient(
     x: &[P3],
     range: f64,
 ) -> Result<(f64, Vec<P3>), ControlError> {
+    value_and_gradient_by(variant, x, range, &Deadline::never())
+}
+
+/// [`value_and_gradient`] within `deadline`: the dense eigensolve starts
+/// only when its estimated time fits what is left, and the determinant's
+/// gradient (every link against every eigenvector) polls between links.
+pub fn value_and_gradient_by(
+    variant: PotentialVariant,
+    x: &[P3],
+    range: f64,
+    deadline: &Deadline,
+) -> Result<(f64, Vec<P3>), ControlError> {
     let n = x.len();
     let g = disk_graph(x, range, ProximityWeight::Smooth);
+    if deadline.expired() || !deadline.allows(crate::cost::dense_eigen_seconds(n, true, false)) {
+        return Err(ControlError::OutOfTime);
+    }
     let l = laplacian(&g);
-    let evd = l
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| ControlError::Numerical(format!("eigensolver failed: {e:?}")))?;
+    let evd = crate::cost::observed_dense(crate::cost::dense_eigen_flops(n, true, false), || {
+        l.self_adjoint_eigen(Side::Lower)
+    })
+    .map_err(|e| ControlError::Numerical(format!("eigensolver failed: {e:?}")))?;
     let vals: Vec<f64> = evd.S().column_vector().iter().copied().collect();
     let tol = zero_tolerance(&g);
     if n < 2 || vals[1] <= tol {
@@ -59,7 +76,10 @@ pub fn value_and_gradient(
             let phi = (-logdet).exp();
             // Effective resistance of each link from L^+ = sum_{k>=1} v_k v_k^T / lambda_k.
             let mut grad = vec![[0.0; 3]; n];
-            for &[i, j] in g.edges() {
+            for (k, &[i, j]) in g.edges().iter().enumerate() {
+                if k % 256 == 0 && deadline.expired() {
+                    return Err(ControlError::OutOfTime);
+                }
                 let rij: f64 = (1..n)
                     .map(|k| (v[(i, k)] - v[(j, k)]).powi(2) / vals[k])
                     .sum();
@@ -82,8 +102,9 @@ pub fn velocity(
     x: &[P3],
     range: f64,
     u: &mut [P3],
+    deadline: &Deadline,
 ) -> Result<f64, ControlError> {
-    let (phi, grad) = value_and_gradient(variant, x, range)?;
+    let (phi, grad) = value_and_gradient_by(variant, x, range, deadline)?;
     for (ui, gi) in u.iter_mut().zip(&grad) {
         axpy(ui, -gain, *gi);
     }

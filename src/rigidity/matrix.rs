@@ -66,7 +66,7 @@ pub fn cost(m: usize, n: usize, d: usize) -> crate::cost::Cost {
 pub fn svd_seconds(m: usize, n: usize, d: usize) -> f64 {
     let (a, b) = (m as f64, (d * n) as f64);
     let (long, short) = if a >= b { (a, b) } else { (b, a) };
-    4.0 * long * short * short / crate::cost::DENSE_FLOPS
+    4.0 * long * short * short / crate::cost::dense_rate()
 }
 
 /// Singular values, descending. Computed on the smaller Gram side's

@@ -189,8 +189,8 @@ pub fn analyze(n: usize, d: usize, edges: &[[usize; 2]], positions: Option<&[Vec
     analyze_until(n, d, edges, positions, &Deadline::never()).expect("no deadline")
 }
 
-/// [`analyze`] that gives up (None) when `deadline` passes during the 3-D
-/// elimination (the 2-D pebble game is near-linear and runs to the end).
+/// [`analyze`] that gives up (None) when `deadline` passes: the pebble
+/// game polls between edges, the 3-D elimination between rows.
 pub fn analyze_until(
     n: usize,
     d: usize,
@@ -203,12 +203,16 @@ pub fn analyze_until(
         line(n, edges)
     } else if d == 2 {
         let mut game = pebble::PebbleGame::new(n);
-        let redundant: Vec<[usize; 2]> = edges
-            .iter()
-            .copied()
-            .filter(|&[u, v]| !game.add(u, v))
-            .collect();
-        let mut comps = game.rigid_components(edges);
+        let mut redundant: Vec<[usize; 2]> = Vec::new();
+        for (k, &[u, v]) in edges.iter().enumerate() {
+            if k % pebble::POLL_EVERY == 0 && deadline.expired() {
+                return None;
+            }
+            if !game.add(u, v) {
+                redundant.push([u, v]);
+            }
+        }
+        let mut comps = game.rigid_components_until(edges, deadline)?;
         // A vertex is a rigid set by itself: every vertex lies in a
         // component, an isolated one in its own (as PyRigi reports it).
         let mut covered = vec![false; n];

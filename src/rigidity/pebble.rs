@@ -18,6 +18,10 @@
 //! so every search inside reaches a free pebble in a step or two.
 
 use super::regions::Regions;
+use crate::deadline::Deadline;
+
+/// Edges between two polls of the deadline (each is one pebble search).
+pub const POLL_EVERY: usize = 1024;
 
 /// Pebble-game state over a growing edge set.
 #[derive(Debug, Clone)]
@@ -282,6 +286,18 @@ impl PebbleGame {
     /// each listed once, sorted; every offered edge lies in exactly one.
     /// `edges` must be the edges offered with [`PebbleGame::add`].
     pub fn rigid_components(&mut self, edges: &[[usize; 2]]) -> Vec<Vec<usize>> {
+        self.rigid_components_until(edges, &Deadline::never())
+            .expect("no deadline")
+    }
+
+    /// [`PebbleGame::rigid_components`] that gives up (None) when
+    /// `deadline` passes: it polls between edges, each a search bounded by
+    /// the graph.
+    pub fn rigid_components_until(
+        &mut self,
+        edges: &[[usize; 2]],
+        deadline: &Deadline,
+    ) -> Option<Vec<Vec<usize>>> {
         let n = self.pebbles.len();
         let mut comp_of_pair = std::collections::HashSet::new();
         let mut out = Vec::new();
@@ -294,6 +310,9 @@ impl PebbleGame {
         };
         let mut in_comp = vec![usize::MAX; n];
         for (idx, &[u, v]) in edges.iter().enumerate() {
+            if idx % POLL_EVERY == 0 && deadline.expired() {
+                return None;
+            }
             let key = (u.min(v), u.max(v));
             if comp_of_pair.contains(&key) {
                 continue;
@@ -343,7 +362,7 @@ impl PebbleGame {
             out.push(members);
         }
         out.sort();
-        out
+        Some(out)
     }
 
     fn next_epoch(&mut self) {

@@ -4,6 +4,7 @@
 
 pub mod builtin;
 pub mod metrics;
+pub mod placement;
 
 use crate::control::model::{Body, Model};
 use crate::control::{Controller, GraphRule, Law, LawState, Scene, P3};
@@ -19,7 +20,7 @@ pub enum Initial {
     /// These positions.
     Explicit(Vec<P3>),
     /// n points uniform in the box [min, max], seeded (ChaCha8), at least
-    /// `min_separation` apart (rejection sampling, at most 1000 n draws).
+    /// `min_separation` apart ([`placement`]: bounded draws on a grid).
     Random {
         /// Agents.
         n: usize,
@@ -68,34 +69,34 @@ impl Initial {
             } => {
                 use rand::{Rng, SeedableRng};
                 let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(*seed);
-                let mut pts: Vec<P3> = Vec::with_capacity(*n);
-                let mut draws = 0usize;
-                while pts.len() < *n {
-                    draws += 1;
-                    if draws > 1000 * n.max(&1) {
-                        return Err(Invalids::one(
-                            "/initial/min_separation",
-                            format!(
-                                "could not place {n} agents {min_separation} m apart in the box"
-                            ),
-                        ));
-                    }
-                    // A planar draw takes two numbers, so planar scenarios
-                    // keep the positions their seeds always gave.
-                    let p: P3 = std::array::from_fn(|k| {
+                // A planar draw takes two numbers, so planar scenarios
+                // keep the positions their seeds always gave.
+                let draw = || -> P3 {
+                    std::array::from_fn(|k| {
                         if k < *dim {
                             rng.random_range(min[k]..=max[k])
                         } else {
                             0.0
                         }
-                    });
-                    if pts.iter().all(|&q| {
-                        crate::control::norm(crate::control::sub(p, q)) >= *min_separation
-                    }) {
-                        pts.push(p);
-                    }
-                }
-                Ok(pts)
+                    })
+                };
+                placement::place(*n, *min, *max, *dim, *min_separation, draw).map_err(|e| {
+                    let why = match e {
+                        placement::Unplaceable::TooDense { coverage, limit } => format!(
+                            "agents {min_separation} m apart would cover {:.0} % of the box, and random placement fills at most {:.0} %",
+                            coverage.min(9.99) * 100.0,
+                            limit * 100.0
+                        ),
+                        placement::Unplaceable::DrawsExhausted => format!(
+                            "{} random draws did not find room",
+                            placement::DRAWS_PER_AGENT * n.max(&1)
+                        ),
+                    };
+                    Invalids::one(
+                        "/initial/min_separation",
+                        format!("could not place {n} agents {min_separation} m apart in the box: {why}; give a larger box, fewer agents or a smaller min_separation"),
+                    )
+                })
             }
             Self::Square { center, side } => {
                 let h = side / 2.0;

@@ -42,20 +42,23 @@ pub fn spectrum_of(
         return Err(SpectralError::TimedOut);
     }
     let comb = combinatorial(g);
-    let (values, values_imag, vectors, fiedler, tol) = if g.is_directed() {
-        let l = matrices::laplacian_of(g, normalization);
-        let tol = tolerance(g, normalization, &l);
-        let (re, im, vecs) = general(&l, want_vectors)?;
-        (re, im, vecs, None, tol)
-    } else {
-        undirected(
-            g,
-            normalization,
-            want_vectors,
-            comb.components,
-            &comb.labels,
-        )?
-    };
+    let flops = crate::cost::dense_eigen_flops(g.n(), want_vectors, g.is_directed());
+    let (values, values_imag, vectors, fiedler, tol) = crate::cost::observed_dense(flops, || {
+        if g.is_directed() {
+            let l = matrices::laplacian_of(g, normalization);
+            let tol = tolerance(g, normalization, &l);
+            let (re, im, vecs) = general(&l, want_vectors)?;
+            Ok((re, im, vecs, None, tol))
+        } else {
+            undirected(
+                g,
+                normalization,
+                want_vectors,
+                comb.components,
+                &comb.labels,
+            )
+        }
+    })?;
     let zero_multiplicity = values
         .iter()
         .zip(&values_imag)

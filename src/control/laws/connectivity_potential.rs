@@ -81,8 +81,9 @@ impl Behaviour for ConnectivityPotential {
             cx.accumulate(nom, x, state, u, eval, deadline)?;
         }
         let range = cx.range(self.range);
-        match potential::velocity(self.variant, self.gain, x, range, u) {
+        match potential::velocity(self.variant, self.gain, x, range, u, deadline) {
             Ok(phi) => eval.diagnostics.potential = Some(phi),
+            Err(ControlError::OutOfTime) => return Err(ControlError::OutOfTime),
             Err(e) => eval.diagnostics.warnings.push(e.to_string()),
         }
         Ok(false)

@@ -29,6 +29,11 @@ impl LawKind for CyclicPursuit {
 }
 
 impl Behaviour for CyclicPursuit {
+    /// O(pairs) arithmetic, no solver.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);
     }

@@ -46,6 +46,11 @@ impl LawKind for EdgeTension {
 }
 
 impl Behaviour for EdgeTension {
+    /// O(pairs) arithmetic, no solver.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         positive(errs, at, "delta", self.delta);
         positive(errs, at, "epsilon", self.epsilon);

@@ -28,6 +28,11 @@ impl LawKind for FormationDisplacement {
 }
 
 impl Behaviour for FormationDisplacement {
+    /// O(pairs) arithmetic, no solver.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);
     }

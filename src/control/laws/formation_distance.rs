@@ -29,6 +29,11 @@ impl LawKind for FormationDistance {
 }
 
 impl Behaviour for FormationDistance {
+    /// O(pairs) arithmetic, no solver.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);
     }

@@ -97,6 +97,11 @@ impl LawKind for Goal {
 }
 
 impl Behaviour for Goal {
+    /// O(pairs) arithmetic, no solver.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);
         match (self.mode, self.distance) {

@@ -51,6 +51,11 @@ impl LawKind for HybridLinks {
 }
 
 impl Behaviour for HybridLinks {
+    /// O(pairs) arithmetic, no solver.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         positive_opt(errs, at, "range", self.range);
         positive_opt(errs, at, "add_radius", self.add_radius);

@@ -70,6 +70,7 @@ macro_rules! required_nominal {
     };
 }
 
+pub mod bounded;
 mod connectivity_potential;
 mod consensus;
 mod cyclic_pursuit;
@@ -127,6 +128,15 @@ pub trait Behaviour {
     /// must not assume valid values. Default: linear work.
     fn cost(&self, _x: &[P3], _scene: &CostScene, _config: &Config) -> Cost {
         Cost::default()
+    }
+
+    /// True when one evaluation of this law alone (not its nested laws) is
+    /// at most [`crate::cost::PAIR_OPS`] per agent pair and agent-obstacle
+    /// pair, with no solver, eigensolve or inner iteration: a small team's
+    /// step with only such laws is bounded by construction and may run
+    /// inline ([`Law::local_nodes`]). Default: not known to be, so never inline.
+    fn local(&self) -> bool {
+        false
     }
 
     /// The nested laws and where each sits (`/nominal`, `/terms/0`).
@@ -190,6 +200,11 @@ pub trait LinkLaw {
     fn initial_links(&self, cx: &Controller, x: &[P3]) -> Vec<[usize; 2]>;
     /// The discrete update at x: links added, deleted, refused or lost.
     fn update_links(&self, cx: &Controller, x: &[P3], links: &mut Vec<[usize; 2]>) -> Vec<Event>;
+}
+
+/// A law that visits every agent-obstacle pair once per evaluation.
+pub(crate) fn obstacle_pairs(x: &[P3], scene: &CostScene) -> Cost {
+    Cost::scalar(x.len() as f64 * scene.obstacles as f64 * crate::cost::PAIR_OPS)
 }
 
 /// A positive finite parameter.
@@ -408,9 +423,21 @@ impl Law {
                 range: b.range().flatten().or(scene.range),
                 ..*scene
             };
-            total = total.and(b.cost(x, &own, config));
+            // One evaluation runs every law of the tree without polling.
+            total = total.plus(b.cost(x, &own, config));
         });
         total
+    }
+
+    /// How many laws this tree holds when every one of them is
+    /// [`Behaviour::local`]; `None` when any is not.
+    pub fn local_nodes(&self) -> Option<usize> {
+        let (mut nodes, mut local) = (0usize, true);
+        self.visit(&mut |l| {
+            nodes += 1;
+            local &= l.behaviour().local();
+        });
+        local.then_some(nodes)
     }
 
     /// Visits this law and every law nested in it.
@@ -430,25 +457,27 @@ impl Law {
     }
 }
 
-impl<'de> Deserialize<'de> for Law {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        match Value::deserialize(d)? {
-            Value::String(name) => {
-                Law::default_of(&name).ok_or_else(|| D::Error::custom(unknown(&name)))
-            }
+impl Law {
+    /// A law from its JSON: a kind name or an object with `kind`.
+    fn from_json(v: Value) -> Result<Self, String> {
+        match v {
+            Value::String(name) => Law::default_of(&name).ok_or_else(|| unknown(&name)),
             Value::Object(mut m) => {
                 let kind = match m.remove("kind") {
                     Some(Value::String(k)) => k,
-                    Some(_) => return Err(D::Error::custom("at /kind: must be a law name")),
-                    None => return Err(D::Error::custom("missing field `kind`")),
+                    Some(_) => return Err("at /kind: must be a law name".into()),
+                    None => return Err("missing field `kind`".into()),
                 };
-                Law::parse_kind(&kind, Value::Object(m)).map_err(D::Error::custom)
+                Law::parse_kind(&kind, Value::Object(m))
             }
-            _ => Err(D::Error::custom(
-                "expected a law object {\"kind\": ...} or a kind name",
-            )),
+            _ => Err("expected a law object {\"kind\": ...} or a kind name".into()),
         }
+    }
+}
+
+impl<'de> Deserialize<'de> for Law {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Law::from_json(bounded::read(d)?).map_err(serde::de::Error::custom)
     }
 }
 
@@ -536,9 +565,9 @@ impl LawSpec {
 
 impl<'de> Deserialize<'de> for LawSpec {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = Value::deserialize(d)?;
+        let v = bounded::read(d)?;
         let bare = v.is_string();
-        let law = Law::deserialize(v).map_err(serde::de::Error::custom)?;
+        let law = Law::from_json(v).map_err(serde::de::Error::custom)?;
         Ok(Self { law, bare })
     }
 }

@@ -21,6 +21,11 @@ impl LawKind for Sum {
 }
 
 impl Behaviour for Sum {
+    /// Nothing of its own beyond adding its terms.
+    fn local(&self) -> bool {
+        true
+    }
+
     fn validate(&self, at: &str, errs: &mut Invalids) {
         if self.terms.is_empty() {
             errs.push(format!("{at}/terms"), "needs at least one law");
