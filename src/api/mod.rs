@@ -88,18 +88,21 @@ pub async fn endpoint<U: UseCase>(
     extract::JsonBody(req): extract::JsonBody<U::Request>,
 ) -> Result<impl axum::response::IntoResponse, ApiError> {
     let config = state.config.clone();
-    // Estimating is O(n) or O(edges), inline; one that can take a second
-    // (a symbolic factorisation) runs off the async threads, outside the budget.
-    let (cost, req) = if U::COST_BLOCKS {
-        let config = config.clone();
-        tokio::task::spawn_blocking(move || (U::cost(&config, &req), req))
-            .await
-            .map_err(|e| ApiError::Internal(format!("cost estimate failed: {e}")))?
-    } else {
-        (U::cost(&config, &req), req)
+    // Estimating is O(n) or O(edges), inline; one that is work of its own
+    // (a symbolic factorisation) is admitted by the budget at its price.
+    let timeout = config.request_timeout;
+    let (cost, req) = match U::estimate_price(&config, &req) {
+        Some(price) => {
+            let config = config.clone();
+            state
+                .budget
+                .run(timeout, price, move |_| Ok((U::cost(&config, &req), req)))
+                .await?
+                .0
+        }
+        None => (U::cost(&config, &req), req),
     };
     let cost = cost?;
-    let timeout = config.request_timeout;
     let _running = state.in_flight.enter(U::PATH);
     let encode =
         |res: U::Response| serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()));

@@ -478,29 +478,47 @@ impl super::UseCase for Laplacian {
 /// `POST /v1/graph/spectrum`.
 pub struct Spectrum;
 
+/// What to do about a sparse factor that fills in.
+pub const SPARSE_ADVICE: &str = "graphs without local structure (random graphs, expanders) fill in almost densely: give a smaller graph, or at most the dense limit's nodes with method dense";
+
+/// The graph's size and whether the dense path answers.
+fn spectrum_path(config: &Config, req: &SpectrumRequest) -> (GraphSize, bool) {
+    let g = GraphSize::of(
+        req.n,
+        req.edges.as_ref().map(Vec::len),
+        req.directed,
+        req.proximity.as_ref(),
+    );
+    let dense = match req.method {
+        MethodWire::Dense => true,
+        MethodWire::Sparse => false,
+        MethodWire::Auto => {
+            g.n <= config.dense_max_nodes
+                || g.directed
+                || req.normalization != NormalizationWire::Combinatorial
+        }
+    };
+    (g, dense)
+}
+
+
 impl super::UseCase for Spectrum {
     const PATH: &'static str = "/v1/graph/spectrum";
     type Request = SpectrumRequest;
     type Response = SpectrumResponse;
-    // The sparse path reads the fill off a symbolic factorisation.
-    const COST_BLOCKS: bool = true;
+    /// The sparse path of an explicit graph reads its fill off a symbolic
+    /// factorisation (bounded: [`spectral::sparse::bounded_factor_nonzeros`]):
+    /// AMD's quotient graph and the symbolic structure, a few hundred bytes
+    /// per edge, and the RCM order beside it.
+    fn estimate_price(config: &Config, req: &SpectrumRequest) -> Option<Cost> {
+        let (g, dense) = spectrum_path(config, req);
+        let m = req.edges.as_ref()?.len() as f64;
+        (req.proximity.is_none() && !dense && !g.directed)
+            .then(|| spectral::cost::symbolic(g.n, m as usize))
+    }
 
     fn cost(config: &Config, req: &SpectrumRequest) -> Result<Cost, ServiceError> {
-        let g = GraphSize::of(
-            req.n,
-            req.edges.as_ref().map(Vec::len),
-            req.directed,
-            req.proximity.as_ref(),
-        );
-        let dense = match req.method {
-            MethodWire::Dense => true,
-            MethodWire::Sparse => false,
-            MethodWire::Auto => {
-                g.n <= config.dense_max_nodes
-                    || g.directed
-                    || req.normalization != NormalizationWire::Combinatorial
-            }
-        };
+        let (g, dense) = spectrum_path(config, req);
         let n = g.n as f64;
         let out = if req.eigenvectors { n * n } else { 2.0 * n };
         let cost = spectral::cost::spectrum(&spectral::cost::Shape {
@@ -515,23 +533,24 @@ impl super::UseCase for Spectrum {
         let fill = match (&req.edges, dense, g.directed) {
             (Some(e), false, false) if req.proximity.is_none() => {
                 let edges = e.iter().map(|e| e.0).collect();
+                let limit = config.max_request_memory as f64 / 16.0;
                 Graph::new(g.n, edges, None, false, &config.graph)
                     .ok()
-                    .and_then(|gr| spectral::sparse::factor_nonzeros(&gr))
+                    .and_then(|gr| spectral::cost::lanczos_factor(&gr, limit))
             }
             _ => None,
         };
-        if let Some(z) = fill {
+        if let Some((factor, z, what)) = fill {
             super::admit(
                 config,
-                cost.and(spectral::cost::sparse_factor(z)),
+                cost.and(factor),
                 "/edges",
                 format!(
-                    "the sparse Cholesky factor of this {}-node graph holds {} nonzeros",
+                    "the sparse Cholesky factor of this {}-node graph {what} {} nonzeros",
                     g.n,
-                    human_count(z as f64)
+                    human_count(z)
                 ),
-                "graphs without local structure (random graphs, expanders) fill in almost densely: give a smaller graph, or at most the dense limit's nodes with method dense",
+                SPARSE_ADVICE,
             )?;
         }
         super::admit(

@@ -98,9 +98,14 @@ pub trait UseCase: 'static {
         let _ = (config, req);
         None
     }
-    /// Whether [`UseCase::cost`] may take long enough (a symbolic
-    /// factorisation) that it must not run on an async thread.
-    const COST_BLOCKS: bool = false;
+    /// `Some(price)` when [`UseCase::cost`] is itself work worth admitting
+    /// (a symbolic factorisation): it then runs inside the solve budget,
+    /// holding `price`, instead of on an async thread. `None` (the default):
+    /// the estimate is O(n) or O(edges), no more than parsing the body.
+    fn estimate_price(config: &Config, req: &Self::Request) -> Option<Cost> {
+        let _ = (config, req);
+        None
+    }
     /// Validates, computes and encodes.
     fn run(
         config: &Config,

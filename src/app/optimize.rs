@@ -321,17 +321,42 @@ impl super::UseCase for EdgeWeights {
     /// the first-order methods hold a few vectors per edge, the graphs they
     /// certify, and the sparse Laplacian (about 250 bytes per edge measured
     /// on K2000, allocator included).
+    /// The large-scale methods evaluate lambda_2 by shift-invert Lanczos
+    /// from [`crate::spectral::LAMBDA2_DENSE_BELOW`] nodes on: its factor's
+    /// fill is read off a symbolic analysis, admitted at its price.
+    fn estimate_price(_: &Config, req: &EdgeWeightsRequest) -> Option<Cost> {
+        (req.n >= crate::spectral::LAMBDA2_DENSE_BELOW)
+            .then(|| crate::spectral::cost::symbolic(req.n, req.edges.len()))
+    }
+
     fn cost(config: &Config, req: &EdgeWeightsRequest) -> Result<Cost, ServiceError> {
         let m = req.edges.len() as f64;
         let linear = Cost::memory(250.0 * m + 64.0 * req.n as f64);
-        let method = req.method.resolve(req.n, config.sdp_max_nodes);
-        if method != EdgeWeightMethod::InteriorPoint || req.n > config.sdp_max_nodes || req.n < 2 {
-            return Ok(linear);
-        }
         let edges = req.edges.iter().map(|e| e.0).collect();
         let Ok(g) = Graph::new(req.n, edges, None, false, &config.graph) else {
             return Ok(linear);
         };
+        let method = req.method.resolve(req.n, config.sdp_max_nodes);
+        if method != EdgeWeightMethod::InteriorPoint || req.n > config.sdp_max_nodes || req.n < 2 {
+            if req.n < crate::spectral::LAMBDA2_DENSE_BELOW {
+                return Ok(linear);
+            }
+            let limit = config.max_request_memory as f64 / 16.0;
+            let Some((factor, z, what)) = crate::spectral::cost::lanczos_factor(&g, limit) else {
+                return Ok(linear);
+            };
+            return super::admit(
+                config,
+                factor.and(linear),
+                "/edges",
+                format!(
+                    "lambda_2 of each iterate is a sparse Cholesky factorisation, and the factor of this {}-node graph {what} {} nonzeros",
+                    req.n,
+                    crate::cost::human_count(z)
+                ),
+                super::graph::SPARSE_ADVICE,
+            );
+        }
         let pos = crate::graph::ordering::reverse_cuthill_mckee(&g);
         let b = crate::graph::ordering::bandwidth(&g, &pos);
         let cost = crate::optimize::laplacian_sdp::cost(req.n - 1, b, g.m() + 1).and(linear);

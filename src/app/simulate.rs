@@ -119,6 +119,10 @@ fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceErr
     }
 }
 
+/// Bytes per agent pair the metrics keep: the near graph's edge and weight,
+/// the link and close-pair hash sets, the smooth-weight graph.
+const METRIC_PAIR_BYTES: f64 = 160.0;
+
 /// What runs of `laws` over the scenario cost, one after the other, each
 /// keeping its sampled trajectory until the response is written. An invalid
 /// scenario costs nothing here: the run reports what is wrong with it.
@@ -152,8 +156,22 @@ fn runs_cost(
         GraphRule::Radius(r) => Crowding::of(&sc.x0, *r).pairs,
         GraphRule::Complete => Crowding::all(sc.x0.len()).pairs,
     };
+    // The metrics hold every pair within max(range, safety distance) each
+    // period: the graph, the link and close-pair sets, the smooth graph.
+    let near = Crowding::of(&sc.x0, sc.safety_distance.max(sc.range)).pairs;
+    let metrics = super::admit(
+        config,
+        Cost::memory(METRIC_PAIR_BYTES * near),
+        "/scenario/safety_distance",
+        format!(
+            "the metrics track {} agent pairs within {} m of each other",
+            crate::cost::human_count(near),
+            sc.safety_distance.max(sc.range)
+        ),
+        "give a safety distance (and communication range) of the order of the agents' spacing",
+    )?;
     let mut total = Cost::default();
-    let mut kept = Cost::default();
+    let mut kept = metrics;
     for law in laws
         .iter()
         .copied()

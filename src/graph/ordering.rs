@@ -60,10 +60,33 @@ pub fn bandwidth(g: &Graph, pos: &[usize]) -> usize {
         .unwrap_or(0)
 }
 
+/// The envelope (profile) of the order `pos`, diagonal included: the sum
+/// over rows of how far left the row's first nonzero lies. A Cholesky factor
+/// in this order has no entry outside the envelope (George & Liu), so this
+/// bounds its nonzeros, in O(edges).
+pub fn envelope(g: &Graph, pos: &[usize]) -> f64 {
+    let mut first: Vec<usize> = pos.to_vec();
+    for &[i, j] in g.edges() {
+        let (a, b) = if pos[i] < pos[j] { (i, j) } else { (j, i) };
+        first[b] = first[b].min(pos[a]);
+    }
+    (0..g.n()).map(|v| (pos[v] - first[v] + 1) as f64).sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::graph::builders;
+
+    #[test]
+    fn the_envelope_of_a_path_and_of_a_complete_graph() {
+        // A path in order has one subdiagonal: 2n - 1 entries; a complete
+        // graph has the whole lower triangle, n (n + 1) / 2.
+        let path = builders::path(6);
+        let id: Vec<usize> = (0..6).collect();
+        assert_eq!(envelope(&path, &id), 11.0);
+        assert_eq!(envelope(&builders::complete(6), &id), 21.0);
+    }
 
     #[test]
     fn rcm_is_a_permutation_that_shrinks_a_scrambled_path() {

@@ -56,3 +56,28 @@ pub fn sparse_factor(nonzeros: usize) -> Cost {
     let z = nonzeros as f64;
     Cost::dense(16.0 * z, (2.0 * z).powf(1.5) / 3.0)
 }
+
+/// Bytes per edge of the symbolic analysis that reads a sparse factor's
+/// fill (AMD's workspace is about 1.2 (2 nnz + n) integers, faer's
+/// `order_scratch`; the structure it returns is bounded by the envelope
+/// check of [`sparse::bounded_factor_nonzeros`]), plus the RCM order.
+const SYMBOLIC_EDGE_BYTES: f64 = 160.0;
+
+/// The symbolic analysis of a graph of `n` nodes and `m` edges, priced
+/// before it runs: it is work of its own, admitted by the solve budget.
+pub fn symbolic(n: usize, m: usize) -> Cost {
+    Cost::memory(SYMBOLIC_EDGE_BYTES * m as f64 + 128.0 * n as f64)
+}
+
+/// The sparse factor shift-invert Lanczos would compute for `g`, priced
+/// from its fill when that is bounded within `limit` nonzeros
+/// ([`sparse::bounded_factor_nonzeros`]): the cost, the nonzeros counted,
+/// and whether they are exact ("holds") or an upper bound ("may hold up
+/// to"). `None` when the factorisation fails symbolically.
+pub fn lanczos_factor(g: &crate::graph::Graph, limit: f64) -> Option<(Cost, f64, &'static str)> {
+    let (z, what) = match sparse::bounded_factor_nonzeros(g, limit)? {
+        sparse::Fill::Exact(z) => (z as f64, "holds"),
+        sparse::Fill::Unbounded { envelope } => (envelope, "may hold up to"),
+    };
+    Some((sparse_factor(z as usize), z, what))
+}

@@ -224,7 +224,7 @@ pub fn fiedler(g: &Graph, deadline: &Deadline) -> Result<Fiedler, SpectralError>
 }
 
 /// Below this many nodes [`lambda2`] uses dense eigenvalues.
-const LAMBDA2_DENSE_BELOW: usize = 64;
+pub const LAMBDA2_DENSE_BELOW: usize = 64;
 
 /// lambda_2 alone, as cheaply as the graph allows: 0 with no eigensolve
 /// when union-find finds the graph disconnected, dense eigenvalues for small

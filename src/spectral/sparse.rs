@@ -81,6 +81,41 @@ pub fn factor_nonzeros(g: &Graph) -> Option<usize> {
     .map(|s| s.len_val())
 }
 
+/// Graphs with at most this many edges get faer's symbolic analysis
+/// whatever their envelope: its ordering (AMD) then takes at most about
+/// 0.15 s, measured on random graphs (whose fill is the worst).
+pub const ALWAYS_ANALYSED_EDGES: usize = 100_000;
+
+/// The sparse factor's nonzeros, or why they are not computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Fill {
+    /// From faer's symbolic analysis.
+    Exact(usize),
+    /// The analysis was not run: the RCM envelope (this many nonzeros)
+    /// exceeds `limit`, and AMD's time grows with the fill (4.8 s for a
+    /// 100k-node random graph of 2M edges, 49 s at 1M nodes), which
+    /// nothing cheaper bounds.
+    Unbounded {
+        /// The RCM envelope.
+        envelope: f64,
+    },
+}
+
+/// [`factor_nonzeros`] when its cost is bounded: the graph is small
+/// ([`ALWAYS_ANALYSED_EDGES`]) or its RCM envelope, an upper bound on the
+/// fill of one ordering computed in O(edges), is within `limit` nonzeros
+/// (then AMD, which eliminates no worse on such graphs, stays cheap).
+pub fn bounded_factor_nonzeros(g: &Graph, limit: f64) -> Option<Fill> {
+    if g.m() > ALWAYS_ANALYSED_EDGES {
+        let pos = crate::graph::ordering::reverse_cuthill_mckee(g);
+        let envelope = crate::graph::ordering::envelope(g, &pos);
+        if envelope > limit {
+            return Some(Fill::Unbounded { envelope });
+        }
+    }
+    factor_nonzeros(g).map(Fill::Exact)
+}
+
 /// Shift-invert Lanczos for a connected undirected graph with n >= 2.
 pub fn lanczos_fiedler(g: &Graph, deadline: &Deadline) -> Result<Fiedler, SpectralError> {
     let n = g.n();
