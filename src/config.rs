@@ -32,6 +32,13 @@ pub struct Config {
     pub max_sim_steps: usize,
     /// Largest accepted request body. Default 32 MiB (`CONNCTL_MAX_BODY_BYTES`).
     pub max_body_bytes: usize,
+    /// Request body bytes all requests may hold at once while they are read
+    /// and parsed (`CONNCTL_MAX_BODY_IN_FLIGHT_MB`); past it a request
+    /// waits a second for room, then gets a 503.
+    pub max_body_in_flight: usize,
+    /// Open connections at once (`CONNCTL_MAX_CONNECTIONS`); past it new
+    /// connections wait in the kernel's backlog until one closes.
+    pub max_connections: usize,
     /// Concurrent CPU-bound solves. Default: the number of cores.
     pub solve_workers: usize,
     /// Requests waiting for or holding a solve slot before new ones get 503.
@@ -68,6 +75,11 @@ pub struct Config {
     /// authentication (`CONNCTL_TOKENS`, comma-separated, or
     /// `CONNCTL_TOKENS_FILE`, one per line; both may be given).
     pub tokens: Vec<String>,
+    /// Host names the server answers besides the defaults of a loopback
+    /// bind (`localhost`, `127.0.0.1`, `::1` and the bind address);
+    /// `--allowed-host` or `CONNCTL_ALLOWED_HOSTS` (comma-separated). A
+    /// non-loopback bind checks `Host` only when some are given.
+    pub allowed_hosts: Vec<String>,
 }
 
 impl Default for Config {
@@ -83,6 +95,8 @@ impl Default for Config {
             sdp_max_nodes: 300,
             max_sim_steps: 100_000,
             max_body_bytes: 32 << 20,
+            max_body_in_flight: 64 << 20,
+            max_connections: 1024,
             solve_workers: cores,
             max_pending: 64 * cores,
             request_timeout: Duration::from_secs(10),
@@ -93,6 +107,7 @@ impl Default for Config {
             memory_budget: 768 << 20,
             max_step: Duration::from_millis(700),
             tokens: Vec::new(),
+            allowed_hosts: Vec::new(),
         }
     }
 }
@@ -108,6 +123,23 @@ impl Config {
             self.bind
         );
         Ok(())
+    }
+
+    /// The `Host` names this server answers, or `None` for any: on by
+    /// default for a loopback bind, so a web page the operator visits cannot
+    /// reach it through DNS rebinding (its requests carry the attacker's
+    /// host name); names are lowercase, IPv6 without brackets.
+    pub fn host_allow_list(&self) -> Option<Vec<String>> {
+        let loopback = self.bind.ip().is_loopback();
+        if !loopback && self.allowed_hosts.is_empty() {
+            return None;
+        }
+        let mut list: Vec<String> = self.allowed_hosts.iter().map(|h| h.to_ascii_lowercase()).collect();
+        list.push(self.bind.ip().to_string());
+        if loopback {
+            list.extend(["localhost", "127.0.0.1", "::1"].map(String::from));
+        }
+        Some(list)
     }
 
     /// What one request may cost.
@@ -149,6 +181,12 @@ impl Config {
         if let Some(v) = var("CONNCTL_MAX_BODY_BYTES")? {
             c.max_body_bytes = v;
         }
+        if let Some(v) = var::<usize>("CONNCTL_MAX_BODY_IN_FLIGHT_MB")? {
+            c.max_body_in_flight = v << 20;
+        }
+        if let Some(v) = var("CONNCTL_MAX_CONNECTIONS")? {
+            c.max_connections = v;
+        }
         if let Some(v) = var("CONNCTL_SOLVE_WORKERS")? {
             c.solve_workers = v;
         }
@@ -181,6 +219,14 @@ impl Config {
                     .map(String::from),
             );
         }
+        if let Ok(list) = std::env::var("CONNCTL_ALLOWED_HOSTS") {
+            c.allowed_hosts.extend(
+                list.split(',')
+                    .map(str::trim)
+                    .filter(|h| !h.is_empty())
+                    .map(String::from),
+            );
+        }
         if let Ok(path) = std::env::var("CONNCTL_TOKENS_FILE") {
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| anyhow::anyhow!("CONNCTL_TOKENS_FILE={path:?}: {e}"))?;
@@ -198,6 +244,14 @@ impl Config {
         anyhow::ensure!(
             c.max_request_memory <= c.memory_budget,
             "CONNCTL_MAX_REQUEST_MEMORY_MB must not exceed CONNCTL_MEMORY_BUDGET_MB"
+        );
+        anyhow::ensure!(
+            c.max_body_bytes <= c.max_body_in_flight,
+            "CONNCTL_MAX_BODY_BYTES must not exceed CONNCTL_MAX_BODY_IN_FLIGHT_MB"
+        );
+        anyhow::ensure!(
+            c.max_connections > 0,
+            "CONNCTL_MAX_CONNECTIONS must be positive"
         );
         anyhow::ensure!(
             c.solve_workers > 0,

@@ -36,9 +36,21 @@ pub fn accepts(tokens: &[String], presented: &str) -> bool {
         .into()
 }
 
+/// True when the query string names a token parameter, however it is
+/// spelt: pairs split on `&` or `;` (both are separators to some servers
+/// and proxies), each percent-decoded (and `+` read as a space) before its
+/// name is cut at the first `=`, so `%74oken=`, `access%5Ftoken=` and the
+/// wholly encoded `token%3DX` are all recognised.
 fn token_in_query(q: &str) -> bool {
-    q.split('&').any(|kv| {
-        let key = kv.split('=').next().unwrap_or("").to_ascii_lowercase();
+    q.split(['&', ';']).any(|kv| {
+        let plus = kv.replace('+', " ");
+        let decoded = percent_encoding::percent_decode_str(&plus).decode_utf8_lossy();
+        let key = decoded
+            .split('=')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
         matches!(
             key.as_str(),
             "token" | "access_token" | "bearer" | "auth" | "authorization"
@@ -75,9 +87,53 @@ pub async fn require(State(state): State<AppState>, req: Request, next: Next) ->
     }
 }
 
+/// The host part of a `Host` value: lowercase, without port, brackets
+/// or a trailing dot.
+fn host_name(value: &str) -> String {
+    let v = value.trim();
+    let host = if let Some(rest) = v.strip_prefix('[') {
+        rest.split(']').next().unwrap_or("")
+    } else {
+        match v.rsplit_once(':') {
+            Some((h, port)) if port.bytes().all(|b| b.is_ascii_digit()) => h,
+            _ => v,
+        }
+    };
+    host.trim_end_matches('.').to_ascii_lowercase()
+}
+
+/// Middleware: answers only the hosts of [`crate::config::Config::host_allow_list`]
+/// (a 421 otherwise). A request with no `Host` (HTTP/1.0, or a test
+/// calling the router directly) passes: a browser always sends one, and
+/// DNS rebinding is a browser's attack.
+pub async fn allowed_host(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    let Some(list) = &state.hosts else {
+        return next.run(req).await;
+    };
+    let given = req
+        .headers()
+        .get(header::HOST)
+        .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned())
+        .or_else(|| req.uri().authority().map(|a| a.to_string()));
+    match given {
+        Some(h) if !list.contains(&host_name(&h)) => {
+            ApiError::MisdirectedHost(h.chars().take(100).collect()).into_response()
+        }
+        _ => next.run(req).await,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn host_names_lose_port_brackets_case_and_trailing_dot() {
+        assert_eq!(host_name("LocalHost:8080"), "localhost");
+        assert_eq!(host_name("127.0.0.1"), "127.0.0.1");
+        assert_eq!(host_name("[::1]:9000"), "::1");
+        assert_eq!(host_name("evil.example.:80"), "evil.example");
+    }
 
     #[test]
     fn every_configured_token_is_accepted_and_nothing_else() {
@@ -94,6 +150,10 @@ mod tests {
     fn tokens_in_a_query_string_are_recognised() {
         assert!(token_in_query("token=abc"));
         assert!(token_in_query("x=1&Access_Token=abc"));
+        for spelt in ["%74oken=X", "a=1;token=X", "access%5Ftoken=X", "token%3DX", "+token=X", "%54OKEN=X"] {
+            assert!(token_in_query(spelt), "{spelt}");
+        }
+        assert!(!token_in_query("tokens=3&atoken=1&token_count=2"));
         assert!(!token_in_query("scenario=stress_split&laws=consensus"));
     }
 }

@@ -39,6 +39,9 @@ pub enum ApiError {
     /// 403: a bearer token that matches none of the configured ones.
     #[error("the bearer token is not one of this server's tokens")]
     Forbidden,
+    /// 421: the `Host` is not one this server answers (its allow-list).
+    #[error("this server does not answer for the host {0:?}; an operator can add it with --allowed-host")]
+    MisdirectedHost(String),
     /// 503: the solve budget is full (sent with Retry-After).
     #[error("the solve budget is full; retry shortly")]
     Overloaded,
@@ -83,6 +86,7 @@ impl ApiError {
             Self::NotFound(_) => StatusCode::NOT_FOUND,
             Self::Unauthorized(_) => StatusCode::UNAUTHORIZED,
             Self::Forbidden => StatusCode::FORBIDDEN,
+            Self::MisdirectedHost(_) => StatusCode::MISDIRECTED_REQUEST,
             Self::Invalid(_) => StatusCode::UNPROCESSABLE_ENTITY,
             Self::Overloaded => StatusCode::SERVICE_UNAVAILABLE,
             Self::Timeout(_) => StatusCode::GATEWAY_TIMEOUT,
@@ -163,6 +167,7 @@ impl Problem {
             408 => "request-timeout",
             413 => "body-too-large",
             415 => "unsupported-media-type",
+            421 => "misdirected-host",
             422 => "validation",
             503 => "overloaded",
             504 => "timeout",

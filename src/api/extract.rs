@@ -6,18 +6,68 @@ use axum::extract::{FromRequest, Request};
 use axum::http::header;
 use serde::de::DeserializeOwned;
 
+use std::sync::Arc;
+use std::time::Duration;
+
+use tokio::sync::Semaphore;
+
 use super::error::ApiError;
+use super::AppState;
 use crate::app::decode::parse;
 
 /// Like `axum::Json`, but failures carry JSON pointers (via
 /// `serde_path_to_error`) and are split as the API promises: 415 wrong
 /// content type, 413 too large, 400 not JSON, 422 JSON of the wrong shape.
-pub struct JsonBody<T>(pub T);
+///
+/// The body is read and parsed inside the server's body budget
+/// ([`BodyBudget`]): the permit for its bytes is taken before the first
+/// byte is read and travels with the parsed value, so the handler holds it
+/// until it answers.
+pub struct JsonBody<T>(pub T, pub BodyPermit);
 
-impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for JsonBody<T> {
+/// A request's share of the body budget.
+pub type BodyPermit = tokio::sync::OwnedSemaphorePermit;
+
+/// Body bytes in flight across all requests, in KiB permits.
+#[derive(Debug, Clone)]
+pub struct BodyBudget {
+    kib: Arc<Semaphore>,
+    max_body: usize,
+}
+
+/// How long a request waits for room in the body budget before its 503.
+const BODY_WAIT: Duration = Duration::from_secs(1);
+
+impl BodyBudget {
+    /// `total` bytes at once, one body at most `max_body`.
+    pub fn new(total: usize, max_body: usize) -> Self {
+        Self {
+            kib: Arc::new(Semaphore::new(total.div_ceil(1024).max(1))),
+            max_body,
+        }
+    }
+
+    /// KiB free now.
+    pub fn free_kib(&self) -> usize {
+        self.kib.available_permits()
+    }
+
+    /// A permit for a body of `declared` bytes (the body limit when the
+    /// length is not declared, as with chunked bodies).
+    pub async fn take(&self, declared: Option<u64>) -> Result<BodyPermit, ApiError> {
+        let bytes = declared.map_or(self.max_body, |d| (d as usize).min(self.max_body));
+        let kib = bytes.div_ceil(1024).max(1) as u32;
+        tokio::time::timeout(BODY_WAIT, self.kib.clone().acquire_many_owned(kib))
+            .await
+            .map_err(|_| ApiError::Overloaded)?
+            .map_err(|_| ApiError::Internal("body budget closed".into()))
+    }
+}
+
+impl<T: DeserializeOwned> FromRequest<AppState> for JsonBody<T> {
     type Rejection = axum::response::Response;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+    async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         use axum::response::IntoResponse;
         let json = req
             .headers()
@@ -31,6 +81,21 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for JsonBody<T> {
         if !json {
             return Err(ApiError::UnsupportedMediaType.into_response());
         }
+        let declared = req
+            .headers()
+            .get(header::CONTENT_LENGTH)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.parse::<u64>().ok());
+        if declared.is_some_and(|d| d > state.config.max_body_bytes as u64) {
+            // Refused before any room is taken: axum's limit would say 413
+            // only after the permit.
+            return Err(axum::http::StatusCode::PAYLOAD_TOO_LARGE.into_response());
+        }
+        let permit = state
+            .body_budget
+            .take(declared)
+            .await
+            .map_err(IntoResponse::into_response)?;
         let bytes = Bytes::from_request(req, state).await.map_err(|e| {
             // A slow client's body trips the body timeout deep in the
             // error chain: answer 408, not axum's generic 400.
@@ -44,7 +109,7 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for JsonBody<T> {
             e.into_response()
         })?;
         parse(&bytes)
-            .map(JsonBody)
+            .map(|v| JsonBody(v, permit))
             .map_err(|e| ApiError::from(e).into_response())
     }
 }

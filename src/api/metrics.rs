@@ -83,6 +83,28 @@ impl Metrics {
     }
 }
 
+/// The method as a label from a closed set: any other name a client
+/// invents is `other`, so no request can grow `/metrics` (the route is a
+/// template of the router's, the status a number).
+pub fn method_label(m: &axum::http::Method) -> &'static str {
+    use axum::http::Method;
+    const KNOWN: [(Method, &str); 9] = [
+        (Method::GET, "GET"),
+        (Method::POST, "POST"),
+        (Method::HEAD, "HEAD"),
+        (Method::PUT, "PUT"),
+        (Method::DELETE, "DELETE"),
+        (Method::OPTIONS, "OPTIONS"),
+        (Method::PATCH, "PATCH"),
+        (Method::TRACE, "TRACE"),
+        (Method::CONNECT, "CONNECT"),
+    ];
+    KNOWN
+        .iter()
+        .find(|(k, _)| k == m)
+        .map_or("other", |(_, name)| name)
+}
+
 /// Middleware: counts and times every request by its route template, and
 /// tells the client its handling time in a `Server-Timing: app;dur=<ms>`
 /// header (W3C), so a client can measure its own overhead against it.
@@ -92,7 +114,7 @@ pub async fn track(State(state): State<AppState>, req: Request, next: Next) -> R
         .extensions()
         .get::<MatchedPath>()
         .map_or_else(|| "unmatched".to_string(), |p| p.as_str().to_string());
-    let method = req.method().to_string();
+    let method = method_label(req.method()).to_string();
     let mut res = next.run(req).await;
     let took = start.elapsed();
     if let Ok(v) =
@@ -113,4 +135,17 @@ pub async fn track(State(state): State<AppState>, req: Request, next: Next) -> R
         .observe(took.as_secs_f64());
     m.pending.set(state.budget.pending() as i64);
     res
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invented_methods_share_one_label() {
+        let invented = axum::http::Method::from_bytes(b"XYZZY").unwrap();
+        assert_eq!(method_label(&invented), "other");
+        assert_eq!(method_label(&axum::http::Method::POST), "POST");
+        assert_eq!(method_label(&axum::http::Method::PATCH), "PATCH");
+    }
 }

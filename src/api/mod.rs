@@ -20,6 +20,7 @@ pub mod budget;
 pub mod catalog;
 pub mod error;
 pub mod extract;
+pub mod listener;
 pub mod metrics;
 pub mod ops;
 pub mod ui;
@@ -56,6 +57,10 @@ pub struct AppState {
     pub ready: Arc<AtomicBool>,
     /// The requests running now (named when a shutdown abandons them).
     pub in_flight: Arc<budget::InFlight>,
+    /// The `Host` names answered (`None`: any).
+    pub hosts: Option<Arc<Vec<String>>>,
+    /// Request body bytes being read and parsed, across all requests.
+    pub body_budget: extract::BodyBudget,
 }
 
 impl AppState {
@@ -67,6 +72,8 @@ impl AppState {
                 config.max_pending,
                 config.memory_budget,
             )),
+            hosts: config.host_allow_list().map(Arc::new),
+            body_budget: extract::BodyBudget::new(config.max_body_in_flight, config.max_body_bytes),
             config: Arc::new(config),
             metrics: Arc::new(metrics::Metrics::default()),
             ready: Arc::new(AtomicBool::new(true)),
@@ -85,7 +92,7 @@ impl AppState {
 /// its memory.
 pub async fn endpoint<U: UseCase>(
     State(state): State<AppState>,
-    extract::JsonBody(req): extract::JsonBody<U::Request>,
+    extract::JsonBody(req, _body): extract::JsonBody<U::Request>,
 ) -> Result<impl axum::response::IntoResponse, ApiError> {
     let config = state.config.clone();
     // Estimating is O(n) or O(edges), inline; one that is work of its own
@@ -180,6 +187,10 @@ pub fn with_middleware(routes: Router<AppState>, state: AppState) -> Router {
         ))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
+            auth::allowed_host,
+        ))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
             metrics::track,
         ))
         .layer(TraceLayer::new_for_http())
@@ -197,6 +208,7 @@ pub async fn serve(
     config: Config,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
+    let max_connections = config.max_connections;
     let state = AppState::new(config);
     let ready = state.ready.clone();
     let in_flight = state.in_flight.clone();
@@ -205,6 +217,7 @@ pub async fn serve(
     let stopping = Arc::new(tokio::sync::Notify::new());
     let signalled = stopping.clone();
     tracing::info!(addr = %listener.local_addr()?, "connctl listening");
+    let listener = listener::Limited::new(listener, max_connections);
     let server = axum::serve(listener, app).with_graceful_shutdown(async move {
         shutdown.await;
         ready.store(false, Ordering::Release);

@@ -40,6 +40,10 @@ pub enum Command {
         /// can command the robots).
         #[arg(long)]
         insecure: bool,
+        /// Another `Host` name to answer (repeatable); a loopback bind
+        /// answers only `localhost`, its loopback addresses and these.
+        #[arg(long = "allowed-host")]
+        allowed_host: Vec<String>,
     },
     /// Print the spectrum of the graph in FILE (`-` for stdin), as POST /v1/graph/spectrum.
     Spectrum {
@@ -139,10 +143,15 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<i32> {
     let mut config = Config::from_env()?;
     match cli.command {
-        Command::Serve { bind, insecure } => {
+        Command::Serve {
+            bind,
+            insecure,
+            allowed_host,
+        } => {
             if let Some(b) = bind {
                 config.bind = b;
             }
+            config.allowed_hosts.extend(allowed_host);
             config.check_exposure(insecure)?;
             let rt = tokio::runtime::Builder::new_multi_thread()
                 .enable_all()
