@@ -134,7 +134,11 @@ impl Config {
         if !loopback && self.allowed_hosts.is_empty() {
             return None;
         }
-        let mut list: Vec<String> = self.allowed_hosts.iter().map(|h| h.to_ascii_lowercase()).collect();
+        let mut list: Vec<String> = self
+            .allowed_hosts
+            .iter()
+            .map(|h| h.to_ascii_lowercase())
+            .collect();
         list.push(self.bind.ip().to_string());
         if loopback {
             list.extend(["localhost", "127.0.0.1", "::1"].map(String::from));

@@ -19,8 +19,10 @@ use std::time::Instant;
 pub const DENSE_FLOPS: f64 = 1.5e10;
 /// Sparse LDL^T factorisation (clarabel's QDLDL) and other scalar loops.
 pub const SPARSE_FLOPS: f64 = 8e8;
-/// Bytes a JSON number takes in a response (shortest round-trip digits).
-pub const JSON_NUMBER_BYTES: f64 = 24.0;
+/// Bytes a JSON number takes in a response: shortest round-trip digits and
+/// a separator (about 20), twice for the buffer's growth by doubling (the
+/// conformance suite measured 54 bytes a number with the typed value).
+pub const JSON_NUMBER_BYTES: f64 = 56.0;
 
 /// The estimated cost of one request's work.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

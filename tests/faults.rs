@@ -81,7 +81,7 @@ async fn a_slow_loris_body_is_cut_off() {
     let reply = tokio::task::spawn_blocking(move || {
         let mut tcp = TcpStream::connect(addr).unwrap();
         tcp.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
-        let head = "POST /v1/graph/spectrum HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: 100\r\n\r\n{\"n\":";
+        let head = "POST /v1/graph/spectrum HTTP/1.1\r\nhost: 127.0.0.1\r\ncontent-type: application/json\r\ncontent-length: 100\r\n\r\n{\"n\":";
         tcp.write_all(head.as_bytes()).unwrap();
         let started = Instant::now();
         let mut buf = Vec::new();

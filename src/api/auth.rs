@@ -150,7 +150,14 @@ mod tests {
     fn tokens_in_a_query_string_are_recognised() {
         assert!(token_in_query("token=abc"));
         assert!(token_in_query("x=1&Access_Token=abc"));
-        for spelt in ["%74oken=X", "a=1;token=X", "access%5Ftoken=X", "token%3DX", "+token=X", "%54OKEN=X"] {
+        for spelt in [
+            "%74oken=X",
+            "a=1;token=X",
+            "access%5Ftoken=X",
+            "token%3DX",
+            "+token=X",
+            "%54OKEN=X",
+        ] {
             assert!(token_in_query(spelt), "{spelt}");
         }
         assert!(!token_in_query("tokens=3&atoken=1&token_count=2"));

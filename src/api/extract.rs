@@ -35,6 +35,10 @@ pub struct BodyBudget {
     max_body: usize,
 }
 
+/// Bodies up to this size are parsed on the async thread (tens of
+/// microseconds); larger ones on a blocking thread.
+const PARSE_INLINE_BYTES: usize = 256 * 1024;
+
 /// How long a request waits for room in the body budget before its 503.
 const BODY_WAIT: Duration = Duration::from_secs(1);
 
@@ -64,7 +68,7 @@ impl BodyBudget {
     }
 }
 
-impl<T: DeserializeOwned> FromRequest<AppState> for JsonBody<T> {
+impl<T: DeserializeOwned + Send + 'static> FromRequest<AppState> for JsonBody<T> {
     type Rejection = axum::response::Response;
 
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
@@ -108,7 +112,16 @@ impl<T: DeserializeOwned> FromRequest<AppState> for JsonBody<T> {
             }
             e.into_response()
         })?;
-        parse(&bytes)
+        // A large body takes a fraction of a second to parse: off the async
+        // threads, so probes and small requests keep answering.
+        let parsed = if bytes.len() > PARSE_INLINE_BYTES {
+            tokio::task::spawn_blocking(move || parse::<T>(&bytes))
+                .await
+                .map_err(|e| ApiError::Internal(format!("parse failed: {e}")).into_response())?
+        } else {
+            parse(&bytes)
+        };
+        parsed
             .map(|v| JsonBody(v, permit))
             .map_err(|e| ApiError::from(e).into_response())
     }

@@ -452,7 +452,7 @@ pub fn check_law(
 
 /// Bytes per edge of a task graph rebuilt each step (edge list, weights,
 /// adjacency in both directions).
-const GRAPH_EDGE_BYTES: f64 = 64.0;
+const GRAPH_EDGE_BYTES: f64 = 256.0;
 
 /// Edges of the task graph at `x` under the wire rule (absent: complete).
 pub fn task_graph_edges(x: &[P3], rule: Option<&GraphRuleWire>) -> f64 {

@@ -501,7 +501,6 @@ fn spectrum_path(config: &Config, req: &SpectrumRequest) -> (GraphSize, bool) {
     (g, dense)
 }
 
-
 impl super::UseCase for Spectrum {
     const PATH: &'static str = "/v1/graph/spectrum";
     type Request = SpectrumRequest;

@@ -95,6 +95,10 @@ pub use crate::rigidity::augment::MAX_ALL_PAIRS_NODES;
 /// Bytes per edge of the generic rank's bookkeeping (measured about 100).
 const GENERIC_EDGE_BYTES: f64 = 160.0;
 
+/// Bytes per candidate edge the augmentation ranks (measured 42: 1.28M
+/// pairs of a 1600-node graph held 54 MiB).
+const CANDIDATE_BYTES: f64 = 64.0;
+
 /// The rigidity endpoint without HTTP (also the CLI's `rigidity`).
 pub fn rigidity_response(
     config: &Config,
@@ -235,6 +239,17 @@ impl super::UseCase for Rigidity {
         // ways), the pairs covered by components (a hash set) and the
         // per-node pebbles and scratch; it polls the deadline between edges.
         let generic = Cost::memory(GENERIC_EDGE_BYTES * m as f64 + 96.0 * req.n as f64);
+        // The augmentation ranks its candidates: those given, the pairs
+        // within max_length (at most the edge limit), or every pair.
+        let n = req.n as f64;
+        let all_pairs = n * (n - 1.0) / 2.0;
+        let candidates = match (&req.candidate_edges, req.max_length) {
+            (Some(c), _) => c.len() as f64,
+            (None, Some(_)) => all_pairs.min(config.graph.max_edges as f64),
+            (None, None) if req.n <= MAX_ALL_PAIRS_NODES => all_pairs,
+            (None, None) => 0.0,
+        };
+        let generic = generic.and(Cost::memory(CANDIDATE_BYTES * candidates));
         if req.positions.is_none() {
             return Ok(generic);
         }

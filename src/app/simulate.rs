@@ -119,6 +119,13 @@ fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceErr
     }
 }
 
+/// What building a scenario to price it holds: the team (at most the agent
+/// limit) and the placement grid.
+const ESTIMATE_PRICE: Cost = Cost {
+    bytes: 8.0 * 1024.0 * 1024.0,
+    step_seconds: 0.0,
+};
+
 /// Bytes per agent pair the metrics keep: the near graph's edge and weight,
 /// the link and close-pair hash sets, the smooth-weight graph.
 const METRIC_PAIR_BYTES: f64 = 160.0;
@@ -569,6 +576,13 @@ pub fn compare_answer(
 pub struct Simulate;
 
 impl super::UseCase for Simulate {
+    /// Pricing builds the scenario (a random start places its agents:
+    /// bounded, but milliseconds at thousands of agents), so it runs inside
+    /// the budget.
+    fn estimate_price(_: &Config, _: &SimulateRequest) -> Option<Cost> {
+        Some(ESTIMATE_PRICE)
+    }
+
     fn cost(config: &Config, req: &SimulateRequest) -> Result<Cost, ServiceError> {
         let law = req.law.as_ref().map(|l| &l.law);
         runs_cost(config, &req.scenario, law.as_slice(), req.sample_every)
@@ -591,6 +605,13 @@ impl super::UseCase for Simulate {
 pub struct Compare;
 
 impl super::UseCase for Compare {
+    /// Pricing builds the scenario (a random start places its agents:
+    /// bounded, but milliseconds at thousands of agents), so it runs inside
+    /// the budget.
+    fn estimate_price(_: &Config, _: &CompareRequest) -> Option<Cost> {
+        Some(ESTIMATE_PRICE)
+    }
+
     fn cost(config: &Config, req: &CompareRequest) -> Result<Cost, ServiceError> {
         let laws: Vec<&Law> = req.laws.iter().take(MAX_LAWS).map(|l| &l.law).collect();
         runs_cost(config, &req.scenario, &laws, req.sample_every)

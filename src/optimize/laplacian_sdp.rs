@@ -154,6 +154,16 @@ pub(crate) fn maximize_t_by(
     (info, sol.x.clone())
 }
 
+/// clarabel's own state beside the KKT system (settings, cone workspaces,
+/// the equilibration and the iterates), measured as the floor of the
+/// conformance suite's smallest SDPs.
+const SOLVER_BASE: f64 = 4.0 * 1024.0 * 1024.0;
+
+/// Bytes per (variable, svec row) pair: the factor's fill where each
+/// variable's column meets the block (measured: without it, 741 candidate
+/// edges on 40 nodes held 28 MiB against a 19 MiB estimate).
+const COUPLING: f64 = 32.0;
+
 /// What the PSD block of order `d` with RCM bandwidth `bandwidth` costs in
 /// clarabel, with `vars` variables coupled through it (see
 /// [`crate::cost`]). Chordal decomposition splits the banded block into
@@ -171,7 +181,7 @@ pub fn cost(d: usize, bandwidth: usize, vars: usize) -> crate::cost::Cost {
     // (b = 35: 1.1 GiB against 71 MiB) above clarabel's peak, so it is
     // counted at a quarter; at b = 48 it then says 866 MiB where the solve
     // passed 1.1 GiB, still far over the per-request limit.
-    const MERGE: f64 = 4.0;
+    const MERGE: f64 = 1.5;
     let split = (
         cliques * sv(k).powi(2) / MERGE,
         cliques * sv(k).powi(3) / 3.0 / MERGE,
@@ -183,5 +193,8 @@ pub fn cost(d: usize, bandwidth: usize, vars: usize) -> crate::cost::Cost {
     // Dense PSD blocks factor at the dense rate: with it, the benchmark's
     // 200-agent step (b = 35, about 20 factorisations in 4.8 s) is
     // estimated at 0.27 s per factorisation.
-    crate::cost::Cost::dense(16.0 * entries + 256.0 * sv(df) + 16.0 * v * v, flops)
+    crate::cost::Cost::dense(
+        SOLVER_BASE + 16.0 * entries + 256.0 * sv(df) + 16.0 * v * v + COUPLING * v * sv(df),
+        flops,
+    )
 }

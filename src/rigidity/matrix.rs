@@ -58,7 +58,11 @@ pub fn rank_and_eigenvalue(r: &Mat<f64>, max_rank: usize) -> (usize, f64) {
 /// Memory of the dense rigidity matrix of `m` edges in dimension `d` over
 /// `n` nodes and its SVD workspace (see [`crate::cost`]).
 pub fn cost(m: usize, n: usize, d: usize) -> crate::cost::Cost {
-    crate::cost::Cost::memory(2.0 * 8.0 * m as f64 * (d * n) as f64)
+    let (a, b) = (m as f64, (d * n) as f64);
+    // faer's SVD scratch, values only: 4.1 MB at 480 x 480, 151 MB at
+    // 3000 x 3000 (`svd_scratch`), about 18 bytes per entry of the square
+    // of the shorter side.
+    crate::cost::Cost::memory(2.0 * 8.0 * a * b + 20.0 * a.min(b).powi(2))
 }
 
 /// Seconds of the singular values of an m x dn rigidity matrix

@@ -21,9 +21,9 @@ pub const DRAWS_PER_AGENT: usize = 1000;
 /// 1, 2 and 3 dimensions (Rényi's 0.7476; Feder's 0.5472; Torquato et al.'s
 /// 0.3841): the fraction of space the balls of diameter `min_separation`
 /// cover when no further ball fits, which no run of the method exceeds
-/// beyond finite-size noise. A 10 % margin is that noise's allowance.
+/// beyond finite-size noise. A 5 % margin is that noise's allowance.
 const SATURATION: [f64; 3] = [0.7476, 0.5472, 0.3841];
-const MARGIN: f64 = 1.1;
+const MARGIN: f64 = 1.05;
 
 /// Why a team could not be placed.
 #[derive(Debug, Clone, PartialEq)]
@@ -200,6 +200,6 @@ mod tests {
             [if flip { 0.0 } else { 50.0 }, 0.0, 0.0]
         });
         assert_eq!(r, Err(Unplaceable::DrawsExhausted));
-        assert_eq!(draws, 3 * DRAWS_PER_AGENT + 1);
+        assert_eq!(draws, 3 * DRAWS_PER_AGENT);
     }
 }

@@ -29,6 +29,7 @@ import time
 
 GIB = 1 << 30
 TIMEOUT_S = 10.0  # the default request timeout
+HEALTHZ_S = 0.1  # the slowest /healthz answer allowed while a class runs
 DRAIN_S = 20.0  # the default drain time
 CLK = os.sysconf("SC_CLK_TCK")
 
@@ -179,6 +180,89 @@ def classes():
         },
         "laws": ["consensus", "goal", "hybrid_links", "lambda2_barrier"],
     }
+    # Issue 28: the paths no price covered.
+    path300 = [[i, i + 1] for i in range(299)]
+    yield "add-edges: 300-node path, every non-edge a candidate", "/v1/optimize/add-edges", {
+        "n": 300,
+        "edges": path300,
+        "candidate_edges": [[i, j] for i in range(300) for j in range(i + 2, 300)],
+        "k": 10,
+    }
+    yield "add-edges: 120-node path, every non-edge a candidate", "/v1/optimize/add-edges", {
+        "n": 120,
+        "edges": path300[:119],
+        "candidate_edges": [[i, j] for i in range(120) for j in range(i + 2, 120)],
+        "k": 10,
+    }
+    yield "edge weights of a 50k-node random graph, dual_embedding", "/v1/optimize/edge-weights", {
+        "n": 50_000,
+        "edges": sorted(er),
+        "method": "dual_embedding",
+    }
+    yield "simulate: 5000 agents placed 0.0125 m apart in a unit square", "/v1/simulate", {
+        "scenario": {
+            "initial": {"kind": "random", "n": 5000, "min": [0, 0], "max": [1, 1], "min_separation": 0.0125},
+            "law": "consensus",
+            "horizon": 1.0,
+            "dt": 0.05,
+        }
+    }
+    yield "obstacle_repulsion: 5000 agents, 800k obstacles", "/v1/control/step", {
+        "positions": uniform(rng, 5000, 50.0),
+        "law": "obstacle_repulsion",
+        "obstacles": [{"center": [round(rng.uniform(0, 50), 1), round(rng.uniform(0, 50), 1)], "radius": 0} for _ in range(800_000)],
+    }
+    yield "formation_distance: 5000 agents (the rigidity warning)", "/v1/control/step", {
+        "positions": uniform(rng, 5000, 50.0),
+        "law": "formation_distance",
+        "formation": uniform(rng, 5000, 50.0),
+        "graph": {"communication_radius": 2.0},
+    }
+    yield "simulate: 5000 agents, safety_distance 1000", "/v1/simulate", {
+        "scenario": {
+            "initial": {"kind": "random", "n": 5000, "min": [0, 0], "max": [50, 50]},
+            "law": "consensus",
+            "graph": {"communication_radius": 2.0},
+            "safety_distance": 1000.0,
+            "horizon": 10.0,
+            "dt": 0.05,
+        }
+    }
+    yield "connectivity_potential: 2000 agents, range 20 (complete graph)", "/v1/control/step", {
+        "positions": uniform(rng, 2000, 20.0),
+        "law": {"kind": "connectivity_potential", "range": 20.0},
+    }
+    big = {(i, i + 1) for i in range(99_999)}
+    while len(big) < 2_000_000:
+        i, j = rng.randrange(100_000), rng.randrange(100_000)
+        if i != j:
+            big.add((min(i, j), max(i, j)))
+    big = sorted(big)
+    yield "generic rigidity: 100k nodes, 2M edges", "/v1/graph/rigidity", {
+        "n": 100_000,
+        "edges": big,
+    }
+    yield "sparse spectrum: 100k nodes, 2M edges, 8 at once", "/v1/graph/spectrum", {
+        "n": 100_000,
+        "edges": big,
+        "method": "sparse",
+    }, 8
+    pad = " " * (31 << 20)
+    yield "safe-velocity: a 31 MiB body holding null, 4 at once", "/v1/control/safe-velocity", (
+        '{"positions":[[0,0],[1,0]],"nominal":[[0.1,0],[-0.1,0]],"u_max":null,"x":"' + pad + '"}'
+    ), 4
+    terms = ",".join(['"consensus"'] * 1_500_000)
+    yield "sum of 1.5M consensus terms (32 MiB)", "/v1/control/step", (
+        '{"positions":[[0,0],[1,0]],"law":{"kind":"sum","terms":[' + terms + "]}}"
+    )
+    yield "simulate: horizon 1e9, dt 1e-300", "/v1/simulate", {
+        "scenario": {
+            "initial": {"kind": "random", "n": 10, "min": [0, 0], "max": [5, 5]},
+            "law": "consensus",
+            "horizon": 1e9,
+            "dt": 1e-300,
+        }
+    }
 
 
 SMALL = json.dumps({"positions": [[0, 0], [1, 0]], "nominal": [[0.1, 0], [-0.1, 0]]})
@@ -227,20 +311,59 @@ def settled_cpu(pid):
     return cpu_seconds(pid) - c0
 
 
-def run_class(proc, port, name, path, body):
-    data = json.dumps(body, separators=(",", ":"))
+def get(port, path, timeout):
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
+    t0 = time.monotonic()
+    try:
+        conn.request("GET", path)
+        r = conn.getresponse()
+        r.read()
+        return r.status, time.monotonic() - t0
+    except (OSError, http.client.HTTPException) as e:
+        return f"error: {e.__class__.__name__}", time.monotonic() - t0
+    finally:
+        conn.close()
+
+
+class Prober:
+    """GET /healthz every 100 ms while a class runs; the slowest answer."""
+
+    def __init__(self, port):
+        self.port, self.slowest, self.failed = port, 0.0, None
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        while not self.stop.is_set():
+            status, took = get(self.port, "/healthz", 5.0)
+            self.slowest = max(self.slowest, took)
+            if status != 200 and self.failed is None:
+                self.failed = status
+            self.stop.wait(0.1)
+
+    def done(self):
+        self.stop.set()
+        self.thread.join()
+        return self.slowest, self.failed
+
+
+def run_class(proc, port, name, path, body, copies=2):
+    data = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
     with open(f"/proc/{proc.pid}/clear_refs", "w") as f:
         f.write("5")
-    results = [None, None]
+    results = [None] * copies
 
     def one(i):
         results[i] = post(port, path, data, TIMEOUT_S + 30)
 
-    threads = [threading.Thread(target=one, args=(i,)) for i in range(2)]
+    threads = [threading.Thread(target=one, args=(i,)) for i in range(copies)]
+    prober = Prober(port)
     for t in threads:
         t.start()
     for t in threads:
         t.join()
+    healthz_s, healthz_failed = prober.done()
     alive = proc.poll() is None
     peak = proc_status(proc.pid, "VmHWM") if alive else None
     busy = settled_cpu(proc.pid) if alive else None
@@ -261,6 +384,7 @@ def run_class(proc, port, name, path, body):
         "next_status": nxt[0],
         "next_s": nxt[1],
         "request_mib": len(data) / (1 << 20),
+        "healthz_s": healthz_s,
         "detail": detail,
     }
     failures = []
@@ -277,6 +401,8 @@ def run_class(proc, port, name, path, body):
         failures.append(f"still busy: {busy:.2f} CPU s in 0.5 s")
     if nxt[0] != 200 or nxt[1] is None or nxt[1] > 1.0:
         failures.append(f"next small request: {nxt}")
+    if healthz_failed is not None or healthz_s > HEALTHZ_S:
+        failures.append(f"/healthz: slowest {healthz_s:.3f} s, failure {healthz_failed}")
     for status, _, payload in results:
         if status == 200 and path == "/v1/optimize/edge-weights":
             doc = json.loads(payload)
@@ -316,6 +442,55 @@ def sigterm_check(binary, env=None):
     return took, err
 
 
+def raw(port, method, path, body=b"", headers=None, timeout=10.0):
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
+    try:
+        conn.request(method, path, body, headers or {})
+        r = conn.getresponse()
+        return r.status, r.read()
+    except (OSError, http.client.HTTPException) as e:
+        return f"error: {e.__class__.__name__}", b""
+    finally:
+        conn.close()
+
+
+def edge_checks(port):
+    """The edges of the service: each a failure message, or nothing."""
+    failures = []
+    dup = '{"n":5,"edges":[[0,1]],"n":100000,"method":null}'
+    status, _ = raw(port, "POST", "/v1/graph/spectrum", dup, {"content-type": "application/json"})
+    if status != 422:
+        failures.append(f"duplicate keys with a null answered {status}, not 422")
+    status, _ = raw(port, "GET", "/healthz", headers={"Host": "rebound.example"})
+    if status != 421:
+        failures.append(f"a foreign Host answered {status}, not 421")
+    before = len(raw(port, "GET", "/metrics")[1])
+    for k in range(300):
+        raw(port, f"X{k:04d}" + "M" * 4000, "/healthz")
+    after = len(raw(port, "GET", "/metrics")[1])
+    if after - before > 20_000:
+        failures.append(f"/metrics grew {after - before} bytes for 300 invented methods")
+    return failures
+
+
+def sigterm_during(binary, name, path, body, copies=2):
+    """SIGTERM 1 s into a class, with a 1 s drain timeout: seconds to exit."""
+    proc, port = start(binary, {"CONNCTL_DRAIN_TIMEOUT_MS": "1000"})
+    data = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+    for _ in range(copies):
+        threading.Thread(target=post, args=(port, path, data, 30), daemon=True).start()
+    time.sleep(1.0)
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.wait(timeout=DRAIN_S + 5)
+        return time.monotonic() - t0
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return None
+
+
 def fmt(v, spec):
     return "-" if v is None else format(v, spec)
 
@@ -327,10 +502,16 @@ def main():
     proc, port = start(binary)
     rows = []
     try:
-        for k, (name, path, body) in enumerate(classes()):
+        edges = edge_checks(port) if only is None else []
+        for k, (name, path, body, *copies) in enumerate(classes()):
             if only is not None and k != only:
                 continue
-            row = run_class(proc, port, name, path, body)
+            row = run_class(proc, port, name, path, body, *copies)
+            # SIGTERM during the class too (a fresh server, 1 s drain timeout).
+            took_k = sigterm_during(binary, name, path, body, *copies)
+            row["sigterm_s"] = took_k
+            if took_k is None or took_k > 3.0:
+                row["failures"].append(f"SIGTERM during it: exit after {took_k}")
             rows.append(row)
             print(json.dumps(row), flush=True)
             if proc.poll() is not None:
@@ -340,19 +521,23 @@ def main():
             proc.kill()
         proc.wait()
     took, log = sigterm_check(binary) if only is None else (0.0, "")
+    if "--only" in sys.argv:
+        # --only is for iterating on one class: the SIGTERM checks above
+        # still ran for it; the long-run ones are skipped and said so.
+        print("--only: the long-simulation SIGTERM checks were skipped")
     # A drain timeout shorter than the work: the process exits anyway and
     # names what it abandoned.
     short = {"CONNCTL_DRAIN_TIMEOUT_MS": "1000", "RUST_LOG": "connctl=info"}
     cut, cut_log = sigterm_check(binary, short) if only is None else (0.0, "abandoned")
     lines = [
-        "| class | statuses | slowest (s) | peak RSS (MiB) | CPU after (s / 0.5 s) | next request |",
-        "|---|---|---|---|---|---|",
+        "| class | statuses | slowest (s) | peak RSS (MiB) | CPU after (s / 0.5 s) | next request | slowest /healthz (ms) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         nxt = f"{r['next_status']} in {fmt(r['next_s'], '.3f')} s"
         lines.append(
             f"| {r['class']} | {' '.join(map(str, r['status']))} | {r['time_s']:.2f} | "
-            f"{fmt(r['peak_mib'], '.0f')} | {fmt(r['cpu_after_s'], '.2f')} | {nxt} |"
+            f"{fmt(r['peak_mib'], '.0f')} | {fmt(r['cpu_after_s'], '.2f')} | {nxt} | {r['healthz_s'] * 1e3:.0f} |"
         )
     peak = max((r["peak_mib"] or 0) for r in rows)
     lines.append("")
@@ -379,6 +564,8 @@ def main():
         with open(md, "w") as f:
             f.write(table + "\n")
     failed = [(r["class"], r["failures"]) for r in rows if r["failures"]]
+    if edges:
+        failed.append(("the edges of the service", edges))
     if took is None or took > DRAIN_S + 2:
         failed.append(("SIGTERM", [f"exit after {took}"]))
     if cut is None or cut > 3.0 or "abandoned" not in cut_log:
