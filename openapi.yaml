@@ -639,7 +639,13 @@ components:
         request but /healthz, /readyz and /metrics carries
         `Authorization: Bearer <token>`; without tokens the server is open
         (and refuses to bind beyond loopback unless started with --insecure).
-        A token in the query string is refused even when it is right.
+        A token in the query string is refused even when it is right,
+        however it is spelt (percent-encoded names, `;` separators). The
+        dashboard's static files (/, /ui, /ui/*) and /openapi.yaml are open.
+        A loopback server answers only the Host names localhost, 127.0.0.1,
+        ::1, its bind address and those given with --allowed-host
+        (CONNCTL_ALLOWED_HOSTS); any other Host gets a 421 problem, so a web
+        page cannot reach it through DNS rebinding.
   responses:
     Unauthorized:
       description: No bearer token (or one in the URL) while the server has tokens.
@@ -734,7 +740,7 @@ components:
         limits:
           type: object
           required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_agents, sdp_max_nodes, max_sim_steps, max_body_bytes,
-                     solve_workers, max_pending, request_timeout_ms, body_timeout_ms, drain_delay_ms, drain_timeout_ms,
+                     max_body_in_flight_bytes, max_connections, solve_workers, max_pending, request_timeout_ms, body_timeout_ms, drain_delay_ms, drain_timeout_ms,
                      max_request_memory_bytes, memory_budget_bytes, max_step_ms]
           properties:
             max_nodes: {type: integer, minimum: 1}
@@ -746,6 +752,8 @@ components:
             sdp_max_nodes: {type: integer, minimum: 1}
             max_sim_steps: {type: integer, minimum: 1, description: Most control periods (horizon / dt) in one simulated run.}
             max_body_bytes: {type: integer, minimum: 1}
+            max_body_in_flight_bytes: {type: integer, minimum: 1, description: Request body bytes all requests may hold at once while they are read and parsed; past it a request gets a 503.}
+            max_connections: {type: integer, minimum: 1, description: Open connections at once; further ones wait in the listen backlog.}
             solve_workers: {type: integer, minimum: 1}
             max_pending: {type: integer, minimum: 1}
             request_timeout_ms: {type: integer, minimum: 0}

@@ -277,7 +277,7 @@ pub fn observed_dense<T>(flops: f64, kernel: impl FnOnce() -> T) -> T {
 }
 
 fn learn_dense(flops: f64, seconds: f64) {
-    if seconds < TIMED_AT_LEAST || !(flops > 0.0) {
+    if seconds < TIMED_AT_LEAST || flops.is_nan() || flops <= 0.0 {
         return;
     }
     let measured = flops / seconds;

@@ -11,11 +11,27 @@ export class ProblemError extends Error {
   }
 }
 
+const TOKEN_KEY = "connctl.token";
+
+/** The bearer token this tab was given (sessionStorage: never in the URL). */
+export function token() {
+  try { return sessionStorage.getItem(TOKEN_KEY) || ""; } catch { return ""; }
+}
+
+/** Keeps `t` for this tab's API calls (empty forgets it). */
+export function setToken(t) {
+  try {
+    if (t) sessionStorage.setItem(TOKEN_KEY, t); else sessionStorage.removeItem(TOKEN_KEY);
+  } catch { /* storage disabled: calls go without a token */ }
+}
+
 /** GET or POST JSON to this origin; throws ProblemError on any non-2xx. */
 export async function call(path, body) {
+  const headers = body === undefined ? {} : { "Content-Type": "application/json" };
+  if (token()) headers.Authorization = `Bearer ${token()}`;
   const init = body === undefined
-    ? { method: "GET" }
-    : { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) };
+    ? { method: "GET", headers }
+    : { method: "POST", headers, body: JSON.stringify(body) };
   let res;
   try {
     res = await fetch(path, init);
@@ -29,6 +45,9 @@ export async function call(path, body) {
   } catch {
     doc = { title: res.statusText, detail: text.slice(0, 500) };
   }
+  if (res.status === 401 || res.status === 403) {
+    doc = { ...doc, detail: `${doc.detail || ""} Enter this server's token in the Token field above.`.trim() };
+  }
   if (!res.ok) throw new ProblemError(res.status, doc);
   return doc;
 }
@@ -41,7 +60,7 @@ export function showProblem(box, err) {
     h("li", { class: "field-error" }, h("code", { class: "pointer" }, e.pointer || "(body)"), ": ", e.detail));
   box.replaceChildren(
     h("h3", {}, `${status}${p.title || "Error"}`),
-    h("p", { class: "detail" }, p.detail || ""),
+    p.detail ? h("p", { class: "detail" }, p.detail) : null,
     items.length ? h("ul", {}, items) : null,
   );
   box.hidden = false;

@@ -192,6 +192,13 @@ export async function initCompare(query) {
       showProblem($("compare-error"), localProblem("law_params is not JSON", e.message));
       return;
     }
+    const named = (l) => typeof l === "string" || (l !== null && typeof l === "object" && !Array.isArray(l) && typeof l.kind === "string");
+    if (!Array.isArray(laws) || !laws.every(named)) {
+      showProblem($("compare-error"), localProblem("law_params is not a list of laws",
+        "law_params must be a JSON list of law names or objects with a \"kind\", e.g. [{\"kind\": \"consensus\"}]"));
+      return;
+    }
+    laws = laws.map((l) => (typeof l === "string" ? lawDefaults.get(l) || { kind: l } : l));
   }
   // Unknown names and repeats still go to the server, whose 422 names them.
   setLaws(laws).forEach((law, k) => $("law-list").append(lawItem(law.kind, law, `law-extra-${k}`, true)));

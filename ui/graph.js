@@ -172,11 +172,28 @@ function changed() {
   analyze();
 }
 
-/** Replaces the graph with a document {n, edges, positions?, directed?}. */
+/** The most nodes this page draws (the API takes far larger graphs). */
+export const MAX_DRAWN_NODES = 2000;
+
+/** Replaces the graph with a document {n, edges, positions?, directed?};
+ *  throws a readable Error for one this page cannot draw. */
 function setGraph(doc) {
   if (typeof doc !== "object" || doc === null || Array.isArray(doc)) throw new Error("the graph must be a JSON object");
   const edges = doc.edges ?? [];
-  const n = doc.n ?? 1 + Math.max(-1, ...edges.flat());
+  if (!Array.isArray(edges) || !edges.every((e) => Array.isArray(e) && e.length === 2 && e.every(Number.isInteger))) {
+    throw new Error("edges must be a list of [i, j] pairs of node numbers");
+  }
+  let hi = -1;
+  for (const [i, j] of edges) hi = Math.max(hi, i, j);
+  const n = doc.n ?? hi + 1;
+  if (!Number.isInteger(n) || n < 0) throw new Error(`n must be a whole number of nodes, got ${JSON.stringify(n)}`);
+  if (n > MAX_DRAWN_NODES) {
+    throw new Error(`this page draws at most ${MAX_DRAWN_NODES} nodes, and the graph has ${n}; POST it to /v1/graph/spectrum instead`);
+  }
+  if (doc.positions !== undefined && !(Array.isArray(doc.positions) && doc.positions.length === n
+      && doc.positions.every((p) => Array.isArray(p) && p.length >= 2 && p.every(Number.isFinite)))) {
+    throw new Error(`positions must be ${n} [x, y] points`);
+  }
   // Values go to the server as given: its 422 names any bad field.
   g = { n, edges, positions: doc.positions ?? circle(Number(n) || 0), directed: !!doc.directed };
 }
@@ -185,7 +202,8 @@ function applyJson() {
   try {
     setGraph(JSON.parse($("graph-json").value));
   } catch (e) {
-    showProblem($("graph-error"), new ProblemError(0, { title: "The graph is not valid JSON", detail: e.message }));
+    const title = e instanceof SyntaxError ? "The graph is not valid JSON" : "This graph cannot be drawn";
+    showProblem($("graph-error"), new ProblemError(0, { title, detail: e.message }));
     return;
   }
   changed();

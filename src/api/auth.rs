@@ -9,6 +9,11 @@
 //! is compared in constant time (`subtle`), and every configured token is
 //! tried, so the time taken says nothing about which one nearly matched.
 //!
+//! The dashboard's own files (`/`, `/ui`, `/ui/*`) and `/openapi.yaml` are
+//! open too: they are static, and a browser cannot send a header when it
+//! navigates; the dashboard then sends the token it is given (kept in the
+//! tab's `sessionStorage`) as a Bearer header on every API call.
+//!
 //! No credentials is a 401 with `WWW-Authenticate`; a token in the query
 //! string is a 401 even when it is right (URLs are logged by balancers and
 //! proxies, so a token there is already leaked); a well-formed token that
@@ -23,8 +28,13 @@ use subtle::ConstantTimeEq;
 use super::error::ApiError;
 use super::AppState;
 
-/// Paths that stay open for probes.
-pub const OPEN_PATHS: [&str; 3] = ["/healthz", "/readyz", "/metrics"];
+/// Paths that stay open for probes, and the static dashboard and spec.
+pub const OPEN_PATHS: [&str; 6] = ["/healthz", "/readyz", "/metrics", "/", "/ui", "/openapi.yaml"];
+
+/// True for the open paths and the dashboard's files.
+fn open(path: &str) -> bool {
+    OPEN_PATHS.contains(&path) || path.starts_with("/ui/")
+}
 
 /// True when `presented` is one of `tokens` (constant time per candidate).
 pub fn accepts(tokens: &[String], presented: &str) -> bool {
@@ -62,7 +72,7 @@ fn token_in_query(q: &str) -> bool {
 /// it is a probe, or when it carries one of the tokens.
 pub async fn require(State(state): State<AppState>, req: Request, next: Next) -> Response {
     let tokens = &state.config.tokens;
-    if tokens.is_empty() || OPEN_PATHS.contains(&req.uri().path()) {
+    if tokens.is_empty() || open(req.uri().path()) {
         return next.run(req).await;
     }
     if req.uri().query().is_some_and(token_in_query) {

@@ -43,6 +43,8 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
             "sdp_max_nodes": c.sdp_max_nodes,
             "max_sim_steps": c.max_sim_steps,
             "max_body_bytes": c.max_body_bytes,
+            "max_body_in_flight_bytes": c.max_body_in_flight,
+            "max_connections": c.max_connections,
             "solve_workers": c.solve_workers,
             "max_pending": c.max_pending,
             "request_timeout_ms": c.request_timeout.as_millis() as u64,

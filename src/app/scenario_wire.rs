@@ -309,7 +309,7 @@ impl ScenarioWire {
         // Checked after the division: 1e9 / 1e-300 overflows to infinity,
         // which is as far over the limit as a count can be (NaN only when
         // horizon or dt is already refused above).
-        if !steps.is_nan() && !(steps <= config.max_sim_steps as f64) {
+        if !steps.is_nan() && steps > config.max_sim_steps as f64 {
             errs.push(
                 "/horizon",
                 format!(

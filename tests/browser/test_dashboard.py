@@ -348,3 +348,64 @@ def test_moving_obstacles_move_and_teams_in_space_link_by_3d_distance(page, api)
     pairs = {f"{i}-{j}" for i in range(n) for j in range(i + 1, n) if d[i, j] < R}
     drawn = set(page.locator("#playback svg.playback").nth(0).locator("line.link").evaluate_all("ls => ls.map(l => l.dataset.pair)"))
     assert drawn == pairs, drawn ^ pairs
+
+
+def test_deep_links_the_page_cannot_draw_are_refused_readably(page):
+    # A billion nodes would spin the page for minutes: refused at once.
+    page.goto(f"{page.base}/ui?" + urllib.parse.urlencode({"view": "graph", "graph": json.dumps({"n": 1_000_000_000})}))
+    page.wait_for_selector("#graph-error:not([hidden])", timeout=5_000)
+    text = page.locator("#graph-error").inner_text()
+    assert "at most 2000 nodes" in text and "1000000000" in text, text
+    page.goto(f"{page.base}/ui?" + urllib.parse.urlencode({"view": "graph", "graph": json.dumps({"n": 3, "edges": [[0, "x"]]})}))
+    page.wait_for_selector("#graph-error:not([hidden])", timeout=5_000)
+    assert "pairs of node numbers" in page.locator("#graph-error").inner_text()
+    # law_params must be a list of laws; null used to throw in the page.
+    page.goto(f"{page.base}/ui?scenario=stress_split&law_params=null")
+    page.wait_for_selector("#compare-error:not([hidden])", timeout=30_000)
+    text = page.locator("#compare-error").inner_text()
+    assert "not a list of laws" in text and "null" not in text.split("\n")[-1], text
+
+
+def test_the_dashboard_sends_its_token_and_never_in_the_url(browser, tmp_path):
+    import subprocess
+    from conftest import ROOT, free_port
+    import os
+    import time
+    import urllib.request
+
+    token = "dashboard-token-0123456789"
+    port = free_port()
+    binary = os.environ.get("CONNCTL", str(ROOT / "target" / "release" / "connctl"))
+    env = {**os.environ, "CONNCTL_TOKENS": token}
+    proc = subprocess.Popen([binary, "serve", "--bind", f"127.0.0.1:{port}"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        for _ in range(200):
+            try:
+                urllib.request.urlopen(base + "/readyz", timeout=1)
+                break
+            except OSError:
+                time.sleep(0.05)
+        ctx = browser.new_context(viewport={"width": 1280, "height": 800})
+        pg = ctx.new_page()
+        auth = []
+        pg.on("request", lambda r: r.url.startswith(base + "/v1/") and auth.append((r.url, r.headers.get("authorization"))))
+        # Without a token the page loads (static files are open) and says
+        # what it needs instead of failing silently.
+        pg.goto(f"{base}/ui?scenario=stress_split&laws=consensus")
+        pg.wait_for_selector("#compare-error:not([hidden])", timeout=30_000)
+        assert "Token field" in pg.locator("#compare-error").inner_text()
+        pg.fill("#api-token", token)
+        pg.dispatch_event("#api-token", "change")
+        pg.goto(f"{base}/ui?scenario=stress_split&laws=consensus")
+        pg.wait_for_selector("#compare-results:not([hidden])", timeout=60_000)
+        sent = [h for u, h in auth if h]
+        assert sent and all(h == f"Bearer {token}" for h in sent), auth
+        assert all(token not in u for u, _ in auth), "the token went into a URL"
+        assert pg.evaluate("sessionStorage.getItem('connctl.token')") == token
+        shot(pg, "token")
+        ctx.close()
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
