@@ -365,6 +365,14 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
         ),
     ));
     f.push((
+        "/v1/optimize/edge-weights",
+        "dual_embedding, complete graphs".into(),
+        grow(&[100, 400], &|n| {
+            let k: Vec<[usize; 2]> = (0..n).flat_map(|i| (i + 1..n).map(move |j| [i, j])).collect();
+            json!({"n": n, "edges": k, "method": "dual_embedding"})
+        }),
+    ));
+    f.push((
         "/v1/optimize/add-edges",
         "path with every non-edge a candidate, nodes".into(),
         grow(&[6, 12, 24, 40], &|n| {
@@ -544,7 +552,12 @@ fn warm_up_dense_threads() {
 #[test]
 fn every_price_covers_what_its_request_really_takes() {
     warm_up_dense_threads();
-    let config = Config::default();
+    // Iterative methods reach their peak memory in their first iterations;
+    // a shorter budget than the default keeps the suite quick.
+    let config = Config {
+        request_timeout: Duration::from_secs(3),
+        ..Config::default()
+    };
     let families = families();
     let mut runner = Runner {
         config: &config,

@@ -39,8 +39,6 @@ pub struct BodyBudget {
 /// microseconds); larger ones on a blocking thread.
 const PARSE_INLINE_BYTES: usize = 256 * 1024;
 
-/// How long a request waits for room in the body budget before its 503.
-const BODY_WAIT: Duration = Duration::from_secs(1);
 
 impl BodyBudget {
     /// `total` bytes at once, one body at most `max_body`.
@@ -57,15 +55,30 @@ impl BodyBudget {
     }
 
     /// A permit for a body of `declared` bytes (the body limit when the
-    /// length is not declared, as with chunked bodies).
-    pub async fn take(&self, declared: Option<u64>) -> Result<BodyPermit, ApiError> {
+    /// length is not declared, as with chunked bodies), waiting at most
+    /// `wait` for room.
+    pub async fn take(&self, declared: Option<u64>, wait: Duration) -> Result<BodyPermit, ApiError> {
         let bytes = declared.map_or(self.max_body, |d| (d as usize).min(self.max_body));
         let kib = bytes.div_ceil(1024).max(1) as u32;
-        tokio::time::timeout(BODY_WAIT, self.kib.clone().acquire_many_owned(kib))
+        tokio::time::timeout(wait, self.kib.clone().acquire_many_owned(kib))
             .await
             .map_err(|_| ApiError::Overloaded)?
             .map_err(|_| ApiError::Internal("body budget closed".into()))
     }
+}
+
+/// Reads `body` chunk by chunk and drops each, for at most `limit`.
+async fn discard(body: axum::body::Body, limit: Duration) {
+    use http_body_util::BodyExt;
+    let mut body = body;
+    let _ = tokio::time::timeout(limit, async {
+        while let Some(frame) = body.frame().await {
+            if frame.is_err() {
+                break;
+            }
+        }
+    })
+    .await;
 }
 
 impl<T: DeserializeOwned + Send + 'static> FromRequest<AppState> for JsonBody<T> {
@@ -95,11 +108,19 @@ impl<T: DeserializeOwned + Send + 'static> FromRequest<AppState> for JsonBody<T>
             // only after the permit.
             return Err(axum::http::StatusCode::PAYLOAD_TOO_LARGE.into_response());
         }
-        let permit = state
-            .body_budget
-            .take(declared)
-            .await
-            .map_err(IntoResponse::into_response)?;
+        // A body waits for room as a solve waits for a worker: at most half
+        // the request's time budget.
+        let wait = state.config.request_timeout / 2;
+        let permit = match state.body_budget.take(declared, wait).await {
+            Ok(p) => p,
+            Err(e) => {
+                // Read the refused body to its end without keeping it, so a
+                // client that writes the whole body before reading (most
+                // do) gets the 503 instead of a reset connection.
+                discard(req.into_body(), state.config.body_timeout).await;
+                return Err(e.into_response());
+            }
+        };
         let bytes = Bytes::from_request(req, state).await.map_err(|e| {
             // A slow client's body trips the body timeout deep in the
             // error chain: answer 408, not axum's generic 400.
@@ -124,5 +145,24 @@ impl<T: DeserializeOwned + Send + 'static> FromRequest<AppState> for JsonBody<T>
         parsed
             .map(|v| JsonBody(v, permit))
             .map_err(|e| ApiError::from(e).into_response())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test]
+    async fn bodies_share_the_budget_and_wait_for_room() {
+        let b = BodyBudget::new(64 << 20, 32 << 20);
+        let first = b.take(Some(30 << 20), Duration::ZERO).await.unwrap();
+        let _second = b.take(Some(30 << 20), Duration::ZERO).await.unwrap();
+        let third = b.take(Some(30 << 20), Duration::from_millis(50)).await;
+        assert!(matches!(third, Err(ApiError::Overloaded)), "{third:?}");
+        // An undeclared length takes the whole body limit.
+        drop(first);
+        let chunked = b.take(None, Duration::from_millis(50)).await;
+        assert!(chunked.is_ok());
+        assert_eq!(b.free_kib(), (64 << 10) - (30 << 10) - (32 << 10));
     }
 }

@@ -331,9 +331,10 @@ impl super::UseCase for EdgeWeights {
 
     fn cost(config: &Config, req: &EdgeWeightsRequest) -> Result<Cost, ServiceError> {
         let m = req.edges.len() as f64;
-        // The weighted graphs, the iterates and each lambda_2's Lanczos
-        // basis (measured 2.2 MiB at 400 nodes and 1200 edges).
-        let linear = Cost::memory(LINEAR_EDGE_BYTES * m + 1024.0 * req.n as f64);
+        // The weighted graphs and the iterates per edge; each lambda_2's
+        // Lanczos basis per node (measured: 2.2 MiB at 400 nodes and 1200
+        // edges, where the nodes dominate).
+        let linear = Cost::memory(LINEAR_EDGE_BYTES * m + LINEAR_NODE_BYTES * req.n as f64);
         let edges = req.edges.iter().map(|e| e.0).collect();
         let Ok(g) = Graph::new(req.n, edges, None, false, &config.graph) else {
             return Ok(linear);
@@ -387,7 +388,10 @@ impl super::UseCase for EdgeWeights {
 pub struct AddEdges;
 
 /// Bytes per edge of the large-scale edge-weight methods beyond the factor.
-const LINEAR_EDGE_BYTES: f64 = 1500.0;
+const LINEAR_EDGE_BYTES: f64 = 230.0;
+
+/// Bytes per node of the same (the Lanczos bases of every lambda_2).
+const LINEAR_NODE_BYTES: f64 = 6000.0;
 
 impl super::UseCase for AddEdges {
     const PATH: &'static str = "/v1/optimize/add-edges";
