@@ -215,22 +215,21 @@ impl Config {
         if let Some(v) = var::<u64>("CONNCTL_MAX_STEP_MS")? {
             c.max_step = Duration::from_millis(v);
         }
-        if let Ok(list) = std::env::var("CONNCTL_TOKENS") {
-            c.tokens.extend(
-                list.split(',')
-                    .map(str::trim)
-                    .filter(|t| !t.is_empty())
-                    .map(String::from),
-            );
-        }
-        if let Ok(list) = std::env::var("CONNCTL_ALLOWED_HOSTS") {
-            c.allowed_hosts.extend(
-                list.split(',')
-                    .map(str::trim)
-                    .filter(|h| !h.is_empty())
-                    .map(String::from),
-            );
-        }
+        // Comma-separated lists; blank entries are ignored.
+        let list = |name: &str| -> Vec<String> {
+            std::env::var(name).map_or_else(
+                |_| Vec::new(),
+                |v| {
+                    v.split(',')
+                        .map(str::trim)
+                        .filter(|t| !t.is_empty())
+                        .map(String::from)
+                        .collect()
+                },
+            )
+        };
+        c.tokens.extend(list("CONNCTL_TOKENS"));
+        c.allowed_hosts.extend(list("CONNCTL_ALLOWED_HOSTS"));
         if let Ok(path) = std::env::var("CONNCTL_TOKENS_FILE") {
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| anyhow::anyhow!("CONNCTL_TOKENS_FILE={path:?}: {e}"))?;

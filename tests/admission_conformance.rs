@@ -368,7 +368,9 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
         "/v1/optimize/edge-weights",
         "dual_embedding, complete graphs".into(),
         grow(&[100, 400], &|n| {
-            let k: Vec<[usize; 2]> = (0..n).flat_map(|i| (i + 1..n).map(move |j| [i, j])).collect();
+            let k: Vec<[usize; 2]> = (0..n)
+                .flat_map(|i| (i + 1..n).map(move |j| [i, j]))
+                .collect();
             json!({"n": n, "edges": k, "method": "dual_embedding"})
         }),
     ));

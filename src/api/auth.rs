@@ -29,7 +29,14 @@ use super::error::ApiError;
 use super::AppState;
 
 /// Paths that stay open for probes, and the static dashboard and spec.
-pub const OPEN_PATHS: [&str; 6] = ["/healthz", "/readyz", "/metrics", "/", "/ui", "/openapi.yaml"];
+pub const OPEN_PATHS: [&str; 6] = [
+    "/healthz",
+    "/readyz",
+    "/metrics",
+    "/",
+    "/ui",
+    "/openapi.yaml",
+];
 
 /// True for the open paths and the dashboard's files.
 fn open(path: &str) -> bool {

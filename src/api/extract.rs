@@ -23,7 +23,7 @@ use crate::app::decode::parse;
 /// ([`BodyBudget`]): the permit for its bytes is taken before the first
 /// byte is read and travels with the parsed value, so the handler holds it
 /// until it answers.
-pub struct JsonBody<T>(pub T, pub BodyPermit);
+pub struct JsonBody<T>(pub T, pub BodyPermit, pub std::time::Instant);
 
 /// A request's share of the body budget.
 pub type BodyPermit = tokio::sync::OwnedSemaphorePermit;
@@ -38,7 +38,6 @@ pub struct BodyBudget {
 /// Bodies up to this size are parsed on the async thread (tens of
 /// microseconds); larger ones on a blocking thread.
 const PARSE_INLINE_BYTES: usize = 256 * 1024;
-
 
 impl BodyBudget {
     /// `total` bytes at once, one body at most `max_body`.
@@ -57,7 +56,11 @@ impl BodyBudget {
     /// A permit for a body of `declared` bytes (the body limit when the
     /// length is not declared, as with chunked bodies), waiting at most
     /// `wait` for room.
-    pub async fn take(&self, declared: Option<u64>, wait: Duration) -> Result<BodyPermit, ApiError> {
+    pub async fn take(
+        &self,
+        declared: Option<u64>,
+        wait: Duration,
+    ) -> Result<BodyPermit, ApiError> {
         let bytes = declared.map_or(self.max_body, |d| (d as usize).min(self.max_body));
         let kib = bytes.div_ceil(1024).max(1) as u32;
         tokio::time::timeout(wait, self.kib.clone().acquire_many_owned(kib))
@@ -85,6 +88,9 @@ impl<T: DeserializeOwned + Send + 'static> FromRequest<AppState> for JsonBody<T>
     type Rejection = axum::response::Response;
 
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
+        // The request's time budget runs from here: waiting for room,
+        // reading and parsing count against it.
+        let arrived = std::time::Instant::now();
         use axum::response::IntoResponse;
         let json = req
             .headers()
@@ -143,7 +149,7 @@ impl<T: DeserializeOwned + Send + 'static> FromRequest<AppState> for JsonBody<T>
             parse(&bytes)
         };
         parsed
-            .map(|v| JsonBody(v, permit))
+            .map(|v| JsonBody(v, permit, arrived))
             .map_err(|e| ApiError::from(e).into_response())
     }
 }

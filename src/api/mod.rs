@@ -92,18 +92,20 @@ impl AppState {
 /// its memory.
 pub async fn endpoint<U: UseCase>(
     State(state): State<AppState>,
-    extract::JsonBody(req, _body): extract::JsonBody<U::Request>,
+    extract::JsonBody(req, _body, arrived): extract::JsonBody<U::Request>,
 ) -> Result<impl axum::response::IntoResponse, ApiError> {
     let config = state.config.clone();
     // Estimating is O(n) or O(edges), inline; one that is work of its own
     // (a symbolic factorisation) is admitted by the budget at its price.
-    let timeout = config.request_timeout;
+    // One time budget for the whole request, from its arrival: each phase
+    // admitted by the budget gets what is left of it.
+    let left = || config.request_timeout.saturating_sub(arrived.elapsed());
     let (cost, req) = match U::estimate_price(&config, &req) {
         Some(price) => {
             let config = config.clone();
             state
                 .budget
-                .run(timeout, price, move |_| Ok((U::cost(&config, &req), req)))
+                .run(left(), price, move |_| Ok((U::cost(&config, &req), req)))
                 .await?
                 .0
         }
@@ -117,11 +119,11 @@ pub async fn endpoint<U: UseCase>(
         && U::inline_work(&config, &req).is_some_and(|w| w <= crate::cost::INLINE_WORK);
     let body = if inline {
         // Bounded microseconds of work: the blocking-pool hop would cost more.
-        axum::body::Body::from(encode(U::run(&config, req, &Deadline::after(timeout))?)?)
+        axum::body::Body::from(encode(U::run(&config, req, &Deadline::after(left()))?)?)
     } else {
         let (bytes, held) = state
             .budget
-            .run(timeout, cost, move |d| encode(U::run(&config, req, &d)?))
+            .run(left(), cost, move |d| encode(U::run(&config, req, &d)?))
             .await?;
         axum::body::Body::new(body::HeldBody::new(bytes, held))
     };

@@ -46,22 +46,27 @@ class Api:
             return json.load(r)
 
 
-@pytest.fixture(scope="session")
-def server():
+def start_server(env=None):
+    """A connctl server on a free loopback port: (process, base URL)."""
     binary = os.environ.get("CONNCTL", str(ROOT / "target" / "release" / "connctl"))
     port = free_port()
     proc = subprocess.Popen([binary, "serve", "--bind", f"127.0.0.1:{port}"],
+                            env={**os.environ, **(env or {})},
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     base = f"http://127.0.0.1:{port}"
     for _ in range(200):
         try:
             urllib.request.urlopen(base + "/readyz", timeout=1)
-            break
+            return proc, base
         except OSError:
             time.sleep(0.05)
-    else:
-        proc.kill()
-        raise RuntimeError("connctl did not become ready")
+    proc.kill()
+    raise RuntimeError("connctl did not become ready")
+
+
+@pytest.fixture(scope="session")
+def server():
+    proc, base = start_server()
     yield base
     proc.terminate()
     proc.wait(timeout=30)

@@ -366,27 +366,12 @@ def test_deep_links_the_page_cannot_draw_are_refused_readably(page):
     assert "not a list of laws" in text and "null" not in text.split("\n")[-1], text
 
 
-def test_the_dashboard_sends_its_token_and_never_in_the_url(browser, tmp_path):
-    import subprocess
-    from conftest import ROOT, free_port
-    import os
-    import time
-    import urllib.request
+def test_the_dashboard_sends_its_token_and_never_in_the_url(browser):
+    from conftest import start_server
 
     token = "dashboard-token-0123456789"
-    port = free_port()
-    binary = os.environ.get("CONNCTL", str(ROOT / "target" / "release" / "connctl"))
-    env = {**os.environ, "CONNCTL_TOKENS": token}
-    proc = subprocess.Popen([binary, "serve", "--bind", f"127.0.0.1:{port}"], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    base = f"http://127.0.0.1:{port}"
+    proc, base = start_server({"CONNCTL_TOKENS": token})
     try:
-        for _ in range(200):
-            try:
-                urllib.request.urlopen(base + "/readyz", timeout=1)
-                break
-            except OSError:
-                time.sleep(0.05)
         ctx = browser.new_context(viewport={"width": 1280, "height": 800})
         pg = ctx.new_page()
         auth = []

@@ -54,11 +54,12 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / CLK
 
 
-def post(port, path, body, timeout):
+def request(port, method, path, body=None, headers=None, timeout=10.0):
+    """(status or an error name, seconds, body bytes) of one request."""
     conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
     t0 = time.monotonic()
     try:
-        conn.request("POST", path, body, {"content-type": "application/json"})
+        conn.request(method, path, body, headers or {})
         r = conn.getresponse()
         data = r.read()
         return r.status, time.monotonic() - t0, data
@@ -66,6 +67,10 @@ def post(port, path, body, timeout):
         return f"error: {e.__class__.__name__}", time.monotonic() - t0, b""
     finally:
         conn.close()
+
+
+def post(port, path, body, timeout):
+    return request(port, "POST", path, body, {"content-type": "application/json"}, timeout)
 
 
 def uniform(rng, n, side, dim=2):
@@ -312,17 +317,8 @@ def settled_cpu(pid):
 
 
 def get(port, path, timeout):
-    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
-    t0 = time.monotonic()
-    try:
-        conn.request("GET", path)
-        r = conn.getresponse()
-        r.read()
-        return r.status, time.monotonic() - t0
-    except (OSError, http.client.HTTPException) as e:
-        return f"error: {e.__class__.__name__}", time.monotonic() - t0
-    finally:
-        conn.close()
+    status, took, _ = request(port, "GET", path, timeout=timeout)
+    return status, took
 
 
 class Prober:
@@ -442,16 +438,9 @@ def sigterm_check(binary, env=None):
     return took, err
 
 
-def raw(port, method, path, body=b"", headers=None, timeout=10.0):
-    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
-    try:
-        conn.request(method, path, body, headers or {})
-        r = conn.getresponse()
-        return r.status, r.read()
-    except (OSError, http.client.HTTPException) as e:
-        return f"error: {e.__class__.__name__}", b""
-    finally:
-        conn.close()
+def raw(port, method, path, body=None, headers=None, timeout=10.0):
+    status, _, data = request(port, method, path, body, headers, timeout)
+    return status, data
 
 
 def edge_checks(port):

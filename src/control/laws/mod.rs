@@ -71,6 +71,27 @@ macro_rules! required_nominal {
 }
 
 pub mod bounded;
+/// The [`Behaviour`] methods of a law whose evaluation is one pass over
+/// every agent-obstacle pair: local, and priced as that pass.
+macro_rules! obstacle_pass {
+    () => {
+        /// O(pairs) arithmetic, no solver.
+        fn local(&self) -> bool {
+            true
+        }
+
+        /// Every agent against every obstacle, without polling the deadline.
+        fn cost(
+            &self,
+            x: &[P3],
+            scene: &super::CostScene,
+            _: &crate::config::Config,
+        ) -> crate::cost::Cost {
+            super::obstacle_pairs(x, scene)
+        }
+    };
+}
+
 mod connectivity_potential;
 mod consensus;
 mod cyclic_pursuit;

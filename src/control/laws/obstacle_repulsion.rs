@@ -37,20 +37,7 @@ impl LawKind for ObstacleRepulsion {
 }
 
 impl Behaviour for ObstacleRepulsion {
-    /// O(pairs) arithmetic, no solver.
-    fn local(&self) -> bool {
-        true
-    }
-
-    /// Every agent against every obstacle, without polling the deadline.
-    fn cost(
-        &self,
-        x: &[P3],
-        scene: &super::CostScene,
-        _: &crate::config::Config,
-    ) -> crate::cost::Cost {
-        super::obstacle_pairs(x, scene)
-    }
+    obstacle_pass!();
 
     fn validate(&self, at: &str, errs: &mut Invalids) {
         nonnegative(errs, at, "gain", self.gain);

@@ -34,20 +34,7 @@ impl LawKind for TangentCone {
 }
 
 impl Behaviour for TangentCone {
-    /// O(pairs) arithmetic, no solver.
-    fn local(&self) -> bool {
-        true
-    }
-
-    /// Every agent against every obstacle, without polling the deadline.
-    fn cost(
-        &self,
-        x: &[P3],
-        scene: &super::CostScene,
-        _: &crate::config::Config,
-    ) -> crate::cost::Cost {
-        super::obstacle_pairs(x, scene)
-    }
+    obstacle_pass!();
 
     fn validate(&self, at: &str, errs: &mut Invalids) {
         positive(errs, at, "band", self.band);
