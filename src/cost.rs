@@ -91,10 +91,11 @@ impl Cost {
         }
     }
 
-    /// Small enough to run on the async thread that parsed it: no solver
-    /// step and at most [`INLINE_BYTES`] (a linear law over a few hundred
-    /// agents, some microseconds). The blocking-pool hop and the budget's
-    /// bookkeeping would cost more than the work.
+    /// Small enough in memory to run on the async thread that parsed it: no
+    /// solver step and at most [`INLINE_BYTES`]. Necessary, not sufficient:
+    /// the request must also bound its whole work by construction
+    /// (`UseCase::inline_work`, at most [`INLINE_WORK`]), since an estimate
+    /// can read 0 for work it does not know.
     pub fn is_trivial(&self) -> bool {
         self.step_seconds == 0.0 && self.bytes <= INLINE_BYTES
     }
