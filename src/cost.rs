@@ -256,12 +256,15 @@ pub fn dense_eigen_seconds(n: usize, vectors: bool, nonsymmetric: bool) -> f64 {
 /// them early instead of overrunning the deadline.
 static DENSE_RATE: AtomicU64 = AtomicU64::new(0);
 
-/// Kernels shorter than this are not timed: their clock noise is their size.
-const TIMED_AT_LEAST: f64 = 2e-3;
+/// Kernels smaller than this many estimated flops (a symmetric eigensolve
+/// with vectors of order ~500) are not timed: a small kernel runs below the
+/// BLAS-3 rate of a large one and its clock noise is its size, so it would
+/// teach a rate that refuses large kernels the machine runs well.
+const TIMED_AT_LEAST_FLOPS: f64 = 1e9;
 
-/// Dense flops per second as observed: it falls at once to a slower
-/// measurement and rises a quarter of the way to a faster one, within
-/// [`DENSE_FLOPS`] / 100 and 4 [`DENSE_FLOPS`].
+/// Dense flops per second as observed on large kernels: each measurement
+/// moves it halfway down to a slower one and a quarter of the way up to a
+/// faster one, within [`DENSE_FLOPS`] / 4 and 4 [`DENSE_FLOPS`].
 pub fn dense_rate() -> f64 {
     match DENSE_RATE.load(Ordering::Relaxed) {
         0 => DENSE_FLOPS,
@@ -278,17 +281,13 @@ pub fn observed_dense<T>(flops: f64, kernel: impl FnOnce() -> T) -> T {
 }
 
 fn learn_dense(flops: f64, seconds: f64) {
-    if seconds < TIMED_AT_LEAST || flops.is_nan() || flops <= 0.0 {
+    if flops.is_nan() || flops < TIMED_AT_LEAST_FLOPS || seconds <= 0.0 {
         return;
     }
     let measured = flops / seconds;
     let now = dense_rate();
-    let next = if measured < now {
-        measured
-    } else {
-        now + 0.25 * (measured - now)
-    };
-    let next = next.clamp(DENSE_FLOPS / 100.0, 4.0 * DENSE_FLOPS);
+    let step = if measured < now { 0.5 } else { 0.25 };
+    let next = (now + step * (measured - now)).clamp(DENSE_FLOPS / 4.0, 4.0 * DENSE_FLOPS);
     DENSE_RATE.store(next.to_bits(), Ordering::Relaxed);
 }
 
@@ -320,18 +319,26 @@ mod tests {
     }
 
     #[test]
-    fn the_dense_rate_falls_to_a_slow_kernel_at_once_and_recovers_slowly() {
+    fn the_dense_rate_falls_halfway_to_a_slow_kernel_and_recovers_slowly() {
         // One test owns the global rate: the order of the steps matters.
-        learn_dense(DENSE_FLOPS, 1e-4);
-        assert_eq!(dense_rate(), DENSE_FLOPS, "too short to time");
-        learn_dense(DENSE_FLOPS, 4.0);
-        assert_eq!(dense_rate(), DENSE_FLOPS / 4.0);
+        learn_dense(1e8, 10.0);
+        assert_eq!(
+            dense_rate(),
+            DENSE_FLOPS,
+            "too small a kernel to learn from"
+        );
+        // A large kernel at half the declared rate: halfway down.
+        learn_dense(1e10, 2e10 / DENSE_FLOPS);
+        assert_eq!(dense_rate(), 0.75 * DENSE_FLOPS);
         let slow = dense_eigen_seconds(1000, true, false);
-        assert!((slow - 4.0 * 9e9 / DENSE_FLOPS).abs() < 1e-9, "{slow}");
-        learn_dense(DENSE_FLOPS, 1.0);
-        assert_eq!(dense_rate(), DENSE_FLOPS / 4.0 + 0.25 * 0.75 * DENSE_FLOPS);
-        learn_dense(1.0, 1e9);
-        assert_eq!(dense_rate(), DENSE_FLOPS / 100.0, "floored");
+        assert!((slow - 9e9 / (0.75 * DENSE_FLOPS)).abs() < 1e-9, "{slow}");
+        // One at twice the declared rate: a quarter of the way up.
+        learn_dense(1e10, 0.5e10 / DENSE_FLOPS);
+        assert_eq!(dense_rate(), 0.75 * DENSE_FLOPS + 0.25 * 1.25 * DENSE_FLOPS);
+        for _ in 0..20 {
+            learn_dense(1e10, 1e3);
+        }
+        assert_eq!(dense_rate(), DENSE_FLOPS / 4.0, "floored");
         DENSE_RATE.store(0, Ordering::Relaxed);
     }
 

@@ -189,6 +189,41 @@ mod tests {
     }
 
     #[test]
+    fn three_dimensional_teams_keep_the_separation_across_layers() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let draw = || -> P3 { std::array::from_fn(|_| rng.random_range(0.0..=3.0)) };
+        let pts = place(300, [0.0; 3], [3.0; 3], 3, 0.3, draw).unwrap();
+        for i in 0..pts.len() {
+            for j in 0..i {
+                assert!(norm(sub(pts[i], pts[j])) >= 0.3, "{i} {j}");
+            }
+        }
+    }
+
+    #[test]
+    fn coverage_is_the_balls_volume_over_the_padded_box_in_each_dimension() {
+        let dense = |n, max: P3, dim, sep| match check_density(n, [0.0; 3], max, dim, sep) {
+            Err(Unplaceable::TooDense { coverage, limit }) => (coverage, limit),
+            other => panic!("{other:?}"),
+        };
+        // A segment of 10 with 10 points 0.9 apart: 9 / 10.9 of it, past
+        // Renyi's 0.7476 (a 3-D box flat in two axes is a segment).
+        let (c, l) = dense(10, [10.0, 0.0, 0.0], 3, 0.9);
+        assert!((c - 9.0 / 10.9).abs() < 1e-12 && l == 0.7476, "{c} {l}");
+        // A cube of side 2 with 100 balls of diameter 0.4: 100 (pi/6) 0.4^3
+        // over 2.4^3 = 0.2424, below 3-D saturation; 200 are above it.
+        assert!(check_density(100, [0.0; 3], [2.0; 3], 3, 0.4).is_ok());
+        let (c, l) = dense(200, [2.0; 3], 3, 0.4);
+        let want = 200.0 * std::f64::consts::PI / 6.0 * 0.064 / 2.4f64.powi(3);
+        assert!((c - want).abs() < 1e-12 && l == 0.3841, "{c} {l}");
+        // A box that is a point holds one agent, never two.
+        assert!(matches!(
+            check_density(2, [1.0; 3], [1.0; 3], 2, 0.1),
+            Err(Unplaceable::TooDense { .. })
+        ));
+    }
+
+    #[test]
     fn draws_are_bounded_when_the_box_cannot_hold_the_team() {
         // Sparse enough to pass the density check, but every draw lands on
         // one of two points.
