@@ -58,11 +58,12 @@ export function showProblem(box, err) {
   const status = err instanceof ProblemError && err.status ? `${err.status} ` : "";
   const items = (p.errors || []).map((e) =>
     h("li", { class: "field-error" }, h("code", { class: "pointer" }, e.pointer || "(body)"), ": ", e.detail));
-  box.replaceChildren(
+  // replaceChildren would write an absent part as the text "null".
+  box.replaceChildren(...[
     h("h3", {}, `${status}${p.title || "Error"}`),
     p.detail ? h("p", { class: "detail" }, p.detail) : null,
     items.length ? h("ul", {}, items) : null,
-  );
+  ].filter(Boolean));
   box.hidden = false;
 }
 
