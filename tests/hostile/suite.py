@@ -419,11 +419,13 @@ LONG_RUN = json.dumps({
 })
 
 
-def sigterm_check(binary, env=None):
-    """SIGTERM while a long simulation runs: seconds to exit, and the log."""
+def sigterm_check(binary, env=None, path="/v1/simulate", body=LONG_RUN, copies=1):
+    """SIGTERM 1 s into `copies` requests (a long simulation unless told
+    otherwise): seconds to exit (None: it did not), and the log."""
     proc, port = start(binary, env)
-    t = threading.Thread(target=post, args=(port, "/v1/simulate", LONG_RUN, 60), daemon=True)
-    t.start()
+    data = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+    for _ in range(copies):
+        threading.Thread(target=post, args=(port, path, data, 60), daemon=True).start()
     time.sleep(1.0)
     t0 = time.monotonic()
     proc.send_signal(signal.SIGTERM)
@@ -464,20 +466,8 @@ def edge_checks(port):
 
 def sigterm_during(binary, name, path, body, copies=2):
     """SIGTERM 1 s into a class, with a 1 s drain timeout: seconds to exit."""
-    proc, port = start(binary, {"CONNCTL_DRAIN_TIMEOUT_MS": "1000"})
-    data = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
-    for _ in range(copies):
-        threading.Thread(target=post, args=(port, path, data, 30), daemon=True).start()
-    time.sleep(1.0)
-    t0 = time.monotonic()
-    proc.send_signal(signal.SIGTERM)
-    try:
-        proc.wait(timeout=DRAIN_S + 5)
-        return time.monotonic() - t0
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
-        return None
+    took, _ = sigterm_check(binary, {"CONNCTL_DRAIN_TIMEOUT_MS": "1000"}, path, body, copies)
+    return took
 
 
 def fmt(v, spec):
