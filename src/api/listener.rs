@@ -141,4 +141,39 @@ mod tests {
         let second = tokio::time::timeout(std::time::Duration::from_secs(2), l.accept()).await;
         assert!(second.is_ok(), "not accepted after a connection closed");
     }
+
+    #[tokio::test]
+    async fn a_counted_connection_carries_a_request_and_its_answer_both_ways() {
+        let tcp = TcpListener::bind("127.0.0.1:0").await.unwrap();
+        let addr = tcp.local_addr().unwrap();
+        // An echo of the request body: bytes must pass through poll_read
+        // and back through the write half intact.
+        let app = axum::Router::new().route("/echo", axum::routing::post(|b: String| async { b }));
+        tokio::spawn(async move { axum::serve(Limited::new(tcp, 4), app).await });
+        let body = "x".repeat(100_000);
+        let sent = body.clone();
+        let answer = tokio::task::spawn_blocking(move || {
+            use std::io::{Read, Write};
+            let mut c = std::net::TcpStream::connect(addr).unwrap();
+            c.set_read_timeout(Some(std::time::Duration::from_secs(5)))
+                .unwrap();
+            let head = format!(
+                "POST /echo HTTP/1.1\r\nHost: a\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+                sent.len()
+            );
+            c.write_all(head.as_bytes()).unwrap();
+            c.write_all(sent.as_bytes()).unwrap();
+            let mut answer = String::new();
+            c.read_to_string(&mut answer).unwrap();
+            answer
+        })
+        .await
+        .unwrap();
+        assert!(
+            answer.starts_with("HTTP/1.1 200"),
+            "{}",
+            &answer[..answer.len().min(80)]
+        );
+        assert!(answer.ends_with(&body), "the body did not come back whole");
+    }
 }

@@ -16,8 +16,6 @@ pub mod crowding;
 pub mod matrices;
 pub mod ordering;
 
-use std::collections::HashSet;
-
 use crate::validate::Invalids;
 
 /// Size limits enforced at construction. The defaults bound memory and time
@@ -116,7 +114,8 @@ impl Graph {
         if !errs.is_empty() {
             return Err(errs);
         }
-        let mut seen: HashSet<[usize; 2]> = HashSet::with_capacity(edges.len());
+        let duplicates = duplicate_indices(n, &edges, directed);
+        let mut next_duplicate = duplicates.iter().peekable();
         for (k, &[i, j]) in edges.iter().enumerate() {
             if errs.is_full() {
                 break;
@@ -138,8 +137,7 @@ impl Graph {
                 errs.push(format!("/edges/{k}"), format!("self loop at node {i}"));
                 continue;
             }
-            let key = if directed || i < j { [i, j] } else { [j, i] };
-            if !seen.insert(key) {
+            if next_duplicate.next_if_eq(&&k).is_some() {
                 let what = if directed { "directed edge" } else { "edge" };
                 errs.push(
                     format!("/edges/{k}"),
@@ -226,6 +224,26 @@ impl Graph {
     pub fn max_degree(&self) -> f64 {
         matrices::degrees(self).into_iter().fold(0.0, f64::max)
     }
+}
+
+/// The positions (ascending) of the edges that repeat an earlier in-range,
+/// loop-free edge. By sorting, not hashing: a hash set of millions of pairs
+/// is several times their size and misses the cache on every insert.
+fn duplicate_indices(n: usize, edges: &[[usize; 2]], directed: bool) -> Vec<usize> {
+    let mut keyed: Vec<([usize; 2], usize)> = edges
+        .iter()
+        .enumerate()
+        .filter(|(_, &[i, j])| i < n && j < n && i != j)
+        .map(|(k, &[i, j])| (if directed || i < j { [i, j] } else { [j, i] }, k))
+        .collect();
+    keyed.sort_unstable();
+    let mut out: Vec<usize> = keyed
+        .windows(2)
+        .filter(|w| w[0].0 == w[1].0)
+        .map(|w| w[1].1)
+        .collect();
+    out.sort_unstable();
+    out
 }
 
 #[cfg(test)]

@@ -6,7 +6,10 @@ port and sends each class of request twice concurrently. For each class it
 records the statuses, the slowest answer, the server's peak RSS (VmHWM,
 reset before each class through /proc/PID/clear_refs), whether the server's
 CPU time stops growing once the answers are in (no work left running after
-a 504), and how long a small request sent right after takes.
+a 504), and how long a small request sent right after takes; /healthz is
+probed every 100 ms throughout. Then each class runs once more beside the
+next one in the list while a busy loop holds every core: every class in two
+different pairs, on a machine slower than the one its rates were written on.
 
 It fails when the server dies, answers a 5xx other than 503/504, answers
 later than the request timeout plus 1 s, stays busy after answering, peaks
@@ -344,16 +347,25 @@ class Prober:
         return self.slowest, self.failed
 
 
+def encoded(body):
+    return body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+
+
 def run_class(proc, port, name, path, body, copies=2):
-    data = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+    """`copies` of one class at once."""
+    return run_requests(proc, port, name, [(path, encoded(body))] * copies)
+
+
+def run_requests(proc, port, name, requests):
+    """The requests at once, each a (path, encoded body): the row and its failures."""
     with open(f"/proc/{proc.pid}/clear_refs", "w") as f:
         f.write("5")
-    results = [None] * copies
+    results = [None] * len(requests)
 
     def one(i):
-        results[i] = post(port, path, data, TIMEOUT_S + 30)
+        results[i] = post(port, requests[i][0], requests[i][1], TIMEOUT_S + 30)
 
-    threads = [threading.Thread(target=one, args=(i,)) for i in range(copies)]
+    threads = [threading.Thread(target=one, args=(i,)) for i in range(len(requests))]
     prober = Prober(port)
     for t in threads:
         t.start()
@@ -379,7 +391,7 @@ def run_class(proc, port, name, path, body, copies=2):
         "cpu_after_s": busy,
         "next_status": nxt[0],
         "next_s": nxt[1],
-        "request_mib": len(data) / (1 << 20),
+        "request_mib": sum(len(d) for _, d in requests) / (1 << 20),
         "healthz_s": healthz_s,
         "detail": detail,
     }
@@ -399,7 +411,7 @@ def run_class(proc, port, name, path, body, copies=2):
         failures.append(f"next small request: {nxt}")
     if healthz_failed is not None or healthz_s > HEALTHZ_S:
         failures.append(f"/healthz: slowest {healthz_s:.3f} s, failure {healthz_failed}")
-    for status, _, payload in results:
+    for (path, _), (status, _, payload) in zip(requests, results):
         if status == 200 and path == "/v1/optimize/edge-weights":
             doc = json.loads(payload)
             if not (doc.get("weights") and max(doc["weights"]) > 0 and (doc.get("lower_bound") or 0) > 0):
@@ -423,7 +435,7 @@ def sigterm_check(binary, env=None, path="/v1/simulate", body=LONG_RUN, copies=1
     """SIGTERM 1 s into `copies` requests (a long simulation unless told
     otherwise): seconds to exit (None: it did not), and the log."""
     proc, port = start(binary, env)
-    data = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+    data = encoded(body)
     for _ in range(copies):
         threading.Thread(target=post, args=(port, path, data, 60), daemon=True).start()
     time.sleep(1.0)
@@ -470,6 +482,53 @@ def sigterm_during(binary, name, path, body, copies=2):
     return took
 
 
+class Burners:
+    """A busy loop per core, for the phase where every core is busy: the
+    pre-checks must follow the machine's rate, not the one written down."""
+
+    def __enter__(self):
+        loop = "while True: pass"
+        self.procs = [subprocess.Popen([sys.executable, "-c", loop]) for _ in range(os.cpu_count() or 1)]
+        return self
+
+    def __exit__(self, *_):
+        for p in self.procs:
+            p.kill()
+            p.wait()
+
+
+def mixed_pairs(proc, port, listed, only):
+    """Each class with the next one (the last with the first), every core
+    busy with a burner: every class runs in two different pairs."""
+    rows = []
+    with Burners():
+        for k, (name, path, body, *_) in enumerate(listed):
+            if only is not None and k != only:
+                continue
+            other, opath, obody, *_ = listed[(k + 1) % len(listed)]
+            reqs = [(path, encoded(body)), (opath, encoded(obody))]
+            row = run_requests(proc, port, f"{name} + {other}", reqs)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+            if proc.poll() is not None:
+                break
+    return rows
+
+
+def table(rows):
+    lines = [
+        "| class | statuses | slowest (s) | peak RSS (MiB) | CPU after (s / 0.5 s) | next request | slowest /healthz (ms) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        nxt = f"{r['next_status']} in {fmt(r['next_s'], '.3f')} s"
+        lines.append(
+            f"| {r['class']} | {' '.join(map(str, r['status']))} | {r['time_s']:.2f} | "
+            f"{fmt(r['peak_mib'], '.0f')} | {fmt(r['cpu_after_s'], '.2f')} | {nxt} | {r['healthz_s'] * 1e3:.0f} |"
+        )
+    return lines
+
+
 def fmt(v, spec):
     return "-" if v is None else format(v, spec)
 
@@ -479,10 +538,11 @@ def main():
     md = sys.argv[sys.argv.index("--markdown") + 1] if "--markdown" in sys.argv else None
     only = int(sys.argv[sys.argv.index("--only") + 1]) if "--only" in sys.argv else None
     proc, port = start(binary)
-    rows = []
+    rows, pairs = [], []
+    listed = list(classes())
     try:
         edges = edge_checks(port) if only is None else []
-        for k, (name, path, body, *copies) in enumerate(classes()):
+        for k, (name, path, body, *copies) in enumerate(listed):
             if only is not None and k != only:
                 continue
             row = run_class(proc, port, name, path, body, *copies)
@@ -495,6 +555,8 @@ def main():
             print(json.dumps(row), flush=True)
             if proc.poll() is not None:
                 break
+        if proc.poll() is None:
+            pairs = mixed_pairs(proc, port, listed, only)
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -508,16 +570,10 @@ def main():
     # names what it abandoned.
     short = {"CONNCTL_DRAIN_TIMEOUT_MS": "1000", "RUST_LOG": "connctl=info"}
     cut, cut_log = sigterm_check(binary, short) if only is None else (0.0, "abandoned")
-    lines = [
-        "| class | statuses | slowest (s) | peak RSS (MiB) | CPU after (s / 0.5 s) | next request | slowest /healthz (ms) |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        nxt = f"{r['next_status']} in {fmt(r['next_s'], '.3f')} s"
-        lines.append(
-            f"| {r['class']} | {' '.join(map(str, r['status']))} | {r['time_s']:.2f} | "
-            f"{fmt(r['peak_mib'], '.0f')} | {fmt(r['cpu_after_s'], '.2f')} | {nxt} | {r['healthz_s'] * 1e3:.0f} |"
-        )
+    lines = table(rows)
+    lines += ["", f"Each class with the next one, a busy loop on each of the {os.cpu_count()} cores:", ""]
+    lines += table(pairs)
+    rows = rows + pairs
     peak = max((r["peak_mib"] or 0) for r in rows)
     lines.append("")
     lines.append(f"Peak RSS across the suite: {peak:.0f} MiB (limit 1024).")

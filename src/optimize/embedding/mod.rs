@@ -34,7 +34,7 @@ use sphere::{center_normalize, dot, laplacian_times, lengths, normalize, tangent
 use super::feasible::Feasible;
 use super::{edge_weights, supergradient, SolveStatus};
 use crate::deadline::Deadline;
-use crate::graph::{Graph, GraphLimits};
+use crate::graph::Graph;
 use crate::spectral::{self, SpectralError};
 
 /// Options of [`solve`], with defaults for n in the thousands.
@@ -73,10 +73,16 @@ pub fn solve(
     let (n, m, r) = (g.n(), g.m(), opts.rank.min(g.n() - 1).max(1));
     let edges = g.edges();
     let set = Feasible::of(p);
+    // The uniform weights (projected onto W) are feasible and certified
+    // first, before any descent work: a solve that runs out of time still
+    // answers them, with their lambda_2 as the lower bound, never zeros.
+    let mut certified = Certified::new(m);
+    certified.offer(g, &[&set.uniform(m)], deadline)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
     let mut y: Vec<f64> = (0..n * r).map(|_| rng.random::<f64>() - 0.5).collect();
     center_normalize(&mut y, n, r);
-    smooth_start(edges, &set, &mut y, n, r);
+    // The filter only shortens the descent: it gets a quarter of the time.
+    smooth_start(edges, &set, &mut y, n, r, &deadline.early(0.25));
     let mut at = Point::new(m, n * r);
     at.eval(edges, &set, &y, r, f64::INFINITY);
     let mut upper = at.upper(&set);
@@ -86,17 +92,11 @@ pub fn solve(
     let mut trial = Point::new(m, n * r);
     let mut ty = vec![0.0; n * r];
     let mut memory = Lbfgs::default();
-    // The uniform weights (projected onto W) are feasible and certified
-    // first: a solve that runs out of time still answers them, with their
-    // lambda_2 as the lower bound, never zeros.
-    let (mut lower, mut best_w) = (0.0f64, vec![0.0; m]);
-    let uniform = set.uniform(m);
-    certify(g, &[&uniform], &mut lower, &mut best_w, deadline)?;
     // Ergodic average of the primal iterates of the current smoothing stage:
     // single iterates w_mu(Y) are 1/mu-sensitive to Y, their average is not.
     let (mut avg, mut avg_count) = (vec![0.0; m], 0usize);
     let (mut iterations, mut stalls) = (0, 0);
-    let status = loop {
+    let status = 'descent: loop {
         if iterations >= opts.max_iter {
             break SolveStatus::MaxIterations;
         }
@@ -108,6 +108,11 @@ pub fn solve(
         let slope = dot(&at.grad, &d);
         let mut t = 1.0;
         let accepted = loop {
+            // Each trial is O(m r) and a line search may halve t thirty
+            // times: on millions of edges that alone outlasts a deadline.
+            if deadline.expired() {
+                break 'descent SolveStatus::MaxTime;
+            }
             ty.iter_mut()
                 .zip(y.iter().zip(&d))
                 .for_each(|(o, (a, b))| *o = a + t * b);
@@ -162,17 +167,11 @@ pub fn solve(
                 .iter()
                 .map(|k| at.weights_at(&set, k * mu))
                 .collect();
-            match certify(
-                g,
-                &[&at.w, &mean, &coarse[0], &coarse[1]],
-                &mut lower,
-                &mut best_w,
-                deadline,
-            ) {
+            match certified.offer(g, &[&at.w, &mean, &coarse[0], &coarse[1]], deadline) {
                 Err(SpectralError::TimedOut) => break SolveStatus::MaxTime,
                 r => r?,
             }
-            if upper - lower <= opts.rel_tol * upper {
+            if upper - certified.lower <= opts.rel_tol * upper {
                 break SolveStatus::Solved;
             }
             if stalls >= MAX_STALLS {
@@ -180,7 +179,7 @@ pub fn solve(
             }
             // Shrink the smoothing once its slack at the iterate no longer
             // dominates the gap; restart the average and the curvature pairs.
-            if stalled || 0.5 * mu * dot(&at.w, &at.w) > 0.1 * (upper - lower) {
+            if stalled || 0.5 * mu * dot(&at.w, &at.w) > 0.1 * (upper - certified.lower) {
                 mu *= 0.25;
                 at.eval(edges, &set, &y, r, mu);
                 memory.clear();
@@ -191,12 +190,12 @@ pub fn solve(
     };
     if status != SolveStatus::MaxTime && iterations < opts.check_every {
         // Stopped before any check: certify the last iterate too.
-        certify(g, &[&at.w], &mut lower, &mut best_w, deadline)?;
+        certified.offer(g, &[&at.w], deadline)?;
     }
     Ok(supergradient::Outcome {
         status,
-        weights: best_w,
-        lower_bound: lower,
+        weights: certified.best,
+        lower_bound: certified.lower,
         upper_bound: upper,
         iterations,
     })
@@ -209,7 +208,14 @@ const START_STEPS: usize = 50;
 /// the lowest Laplacian modes, and O(m r) filter steps Y <- (I - L/g) Y
 /// (g a Gershgorin bound on L of the uniform feasible weights) remove what
 /// would cost the descent thousands of its own steps.
-fn smooth_start(edges: &[[usize; 2]], set: &Feasible, y: &mut [f64], n: usize, r: usize) {
+fn smooth_start(
+    edges: &[[usize; 2]],
+    set: &Feasible,
+    y: &mut [f64],
+    n: usize,
+    r: usize,
+    deadline: &Deadline,
+) {
     let m = edges.len();
     let mut w = vec![0.0; m];
     let mut guess = f64::NAN;
@@ -225,6 +231,11 @@ fn smooth_start(edges: &[[usize; 2]], set: &Feasible, y: &mut [f64], n: usize, r
     }
     let mut ly = vec![0.0; y.len()];
     for _ in 0..START_STEPS {
+        // A step is O(m r): on a complete graph of 2000 nodes the 50 of
+        // them take seconds. A start filtered less is still a start.
+        if deadline.expired() {
+            break;
+        }
         laplacian_times(edges, &w, y, r, &mut ly);
         y.iter_mut().zip(&ly).for_each(|(a, b)| *a -= b / bound);
         normalize(y);
@@ -235,42 +246,67 @@ fn smooth_start(edges: &[[usize; 2]], set: &Feasible, y: &mut [f64], n: usize, r
 /// Consecutive stalls (each followed by a smaller mu) before giving up.
 const MAX_STALLS: usize = 4;
 
-/// Keeps the candidate weights of highest lambda_2 as the certified lower bound.
-fn certify(
-    g: &Graph,
-    candidates: &[&[f64]],
-    lower: &mut f64,
-    best: &mut [f64],
-    deadline: &Deadline,
-) -> Result<(), SpectralError> {
-    for &cand in candidates {
-        // A candidate the eigensolver cannot certify is no candidate; only
-        // running out of time ends the solve.
-        let l2 = match lambda2_of(g, cand, deadline) {
-            Ok(l2) => l2,
-            Err(SpectralError::TimedOut) => return Err(SpectralError::TimedOut),
-            Err(_) => continue,
-        };
-        if l2 > *lower {
-            *lower = l2;
-            best.copy_from_slice(cand);
+/// The candidate weights of highest lambda_2 so far: the certified lower bound.
+struct Certified {
+    lower: f64,
+    best: Vec<f64>,
+    /// The longest one candidate's lambda_2 has taken. Building its
+    /// Laplacian and factor cannot poll (on K2000 that is most of a second),
+    /// so a candidate starts only while this much time is left: the rate of
+    /// this machine under its present load, learned from the work itself.
+    slowest: f64,
+}
+
+impl Certified {
+    fn new(m: usize) -> Self {
+        Self {
+            lower: 0.0,
+            best: vec![0.0; m],
+            slowest: 0.0,
         }
     }
-    Ok(())
+
+    fn offer(
+        &mut self,
+        g: &Graph,
+        candidates: &[&[f64]],
+        deadline: &Deadline,
+    ) -> Result<(), SpectralError> {
+        for &cand in candidates {
+            if !deadline.allows(self.slowest) {
+                return Err(SpectralError::TimedOut);
+            }
+            let t0 = std::time::Instant::now();
+            // A candidate the eigensolver cannot certify is no candidate;
+            // only running out of time ends the solve.
+            let l2 = match lambda2_of(g, cand, deadline) {
+                Ok(l2) => l2,
+                Err(SpectralError::TimedOut) => return Err(SpectralError::TimedOut),
+                Err(_) => continue,
+            };
+            self.slowest = self.slowest.max(t0.elapsed().as_secs_f64());
+            if l2 > self.lower {
+                self.lower = l2;
+                self.best.copy_from_slice(cand);
+            }
+        }
+        Ok(())
+    }
 }
 
 /// lambda_2 of L(w): the edges of positive weight only, so no weight
 /// spans hundreds of orders of magnitude (zero weights removed, not floored).
+/// The edges are `g`'s, so distinct and in range: no second validation of
+/// millions of them per candidate.
 fn lambda2_of(g: &Graph, w: &[f64], deadline: &Deadline) -> Result<f64, SpectralError> {
     let (edges, weights): (Vec<[usize; 2]>, Vec<f64>) = g
         .edges()
         .iter()
         .zip(w)
-        .filter(|(_, &x)| x > 0.0)
+        .filter(|(_, &x)| x > 0.0 && x.is_finite())
         .map(|(&e, &x)| (e, x))
         .unzip();
-    let gw = Graph::new(g.n(), edges, Some(weights), false, &GraphLimits::UNLIMITED)
-        .map_err(|e| SpectralError::NoConvergence(e.to_string()))?;
+    let gw = Graph::from_parts_unchecked(g.n(), edges, weights, false);
     spectral::lambda2(&gw, deadline)
 }
 
