@@ -16,7 +16,7 @@ BROWSER_PACKAGES := chromium fonts-dejavu-core
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1 pytest==9.0.2 playwright==1.66.0
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client balancer deploy-check schemathesis hostile browser bench fuzz mutants clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client balancer deploy-check schemathesis hostile browser bench fuzz mutants mutants-diff clean
 
 setup: system-deps venv
 
@@ -120,6 +120,25 @@ mutants:
 	cargo mutants --shard $(MUTANTS_SHARD) --sharding round-robin --profile mutants --timeout 180 --features workloads \
 	  -f 'src/control/**/*.rs' -f src/optimize/safe_velocity.rs \
 	  -f src/scenario/metrics.rs -f 'src/ode/*.rs'
+
+# Mutants on every change: cargo-mutants over what changed since the last
+# commit whose mutants were all run (MUTANTS_BASE, kept in
+# docs/mutants-base), in the files where a bug hurts a robot or lets a
+# request through: the laws, the safety filters of every model, the
+# metrics and integrators, the admission costs and budget, and auth. A
+# change to those files leaves no missed mutant in its diff
+# (ARCHITECTURE.md, "Mutants on every change").
+MUTANTS_BASE ?= $(shell cat docs/mutants-base)
+MUTANTS_SCOPE = -f 'src/control/**/*.rs' -f src/optimize/safe_velocity.rs -f src/optimize/team.rs \
+  -f src/optimize/unicycle.rs -f src/optimize/double_integrator.rs -f src/optimize/decentralized.rs \
+  -f src/optimize/barrier_qp.rs -f src/optimize/tiny_qp.rs -f src/scenario/metrics.rs -f 'src/ode/*.rs' \
+  -f 'src/app/*.rs' -f src/cost.rs -f src/api/budget.rs -f src/api/auth.rs -f src/app/nulls.rs \
+  -f src/scenario/placement.rs -f src/control/laws/bounded.rs -f src/api/extract.rs -f src/api/listener.rs
+mutants-diff:
+	command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
+	mkdir -p target
+	git diff $(MUTANTS_BASE) -- src > target/mutants.diff
+	cargo mutants --in-diff target/mutants.diff --profile mutants --timeout 180 --features workloads $(MUTANTS_SCOPE)
 
 clean:
 	cargo clean

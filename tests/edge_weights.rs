@@ -112,6 +112,16 @@ fn supergradient_brackets_the_interior_point_optimum() {
             out.lower_bound,
             out.upper_bound
         );
+        // A bracket must also say something: [0, inf] brackets everything.
+        // The baseline's upper bound is a rank-one dual (one Fiedler
+        // vector) and its ascent slow: after 1500 steps on these graphs it
+        // is within 10x either way (measured 0.37x and 9.4x at n = 50).
+        assert!(
+            out.lower_bound >= 0.1 * exact && out.upper_bound <= 10.0 * exact,
+            "n={n}: [{}, {}] is no bracket of {exact}",
+            out.lower_bound,
+            out.upper_bound
+        );
         let sum: f64 = out.weights.iter().sum();
         assert!((sum - 1.0).abs() < 1e-9);
         if out.status == SolveStatus::Solved {
@@ -165,6 +175,38 @@ fn dual_embedding_brackets_the_closed_forms() {
         assert!(
             out.lower_bound <= opt * (1.0 + 1e-12) && opt <= out.upper_bound * (1.0 + 1e-12),
             "[{}, {}] misses {opt}",
+            out.lower_bound,
+            out.upper_bound
+        );
+    }
+}
+
+/// The supergradient baseline on the same closed forms: its certified
+/// weights reach the optimum of these symmetric graphs, and its upper bound
+/// (a rank-one dual, loose where lambda_2 is multiple at the optimum, as on
+/// K5 with multiplicity 4) stays within 3x of it.
+#[test]
+fn supergradient_brackets_the_closed_forms() {
+    use connctl::optimize::supergradient;
+    for (g, opt) in [
+        (builders::complete(5), 0.5),
+        (builders::cycle(6), 1.0 / 6.0),
+        (builders::star(6), 0.2),
+    ] {
+        let opts = supergradient::Options {
+            rel_tol: 1e-2,
+            max_iter: 2000,
+        };
+        let out = supergradient::solve(&unit_budget(g), &opts, &Deadline::never()).unwrap();
+        assert!(
+            out.lower_bound <= opt * (1.0 + 1e-12) && opt <= out.upper_bound * (1.0 + 1e-12),
+            "[{}, {}] misses {opt}",
+            out.lower_bound,
+            out.upper_bound
+        );
+        assert!(
+            out.lower_bound >= (1.0 - 1e-2) * opt && out.upper_bound <= 3.0 * opt,
+            "[{}, {}] says too little of {opt}",
             out.lower_bound,
             out.upper_bound
         );

@@ -64,6 +64,16 @@ async fn a_solve_past_its_budget_is_504_and_frees_its_worker() {
     let big = json!({"n": n, "edges": (1..n).map(|i| [i - 1, i]).collect::<Vec<_>>(), "method": "sparse"});
     // The 504 itself says the deadline stopped the solve (a finished solve is a 200).
     s.post("/v1/graph/spectrum", &big).await.assert_problem(504);
+    // The worker is released only when its blocking work returns: it must
+    // read free within a second of the 504, the solve stopped by its deadline.
+    let freed = Instant::now();
+    while s.gauge("solve_workers_busy").await > 0.0 {
+        assert!(
+            freed.elapsed() < Duration::from_secs(1),
+            "the worker is still busy 1 s after the 504"
+        );
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
     // The single worker is free again: a small request is served, not refused with 503.
     let small = json!({"n": 3, "edges": [[0, 1], [1, 2]]});
     let r = s.post("/v1/graph/spectrum", &small).await;
@@ -127,7 +137,16 @@ fn sigterm_drains_in_flight_requests_and_exits_cleanly() {
         let in_flight = tokio::spawn(async move {
             c.post(url).header("content-type", "application/json").body(body.to_string()).send().await.unwrap().status()
         });
-        tokio::time::sleep(Duration::from_millis(100)).await;
+        // In flight, not yet answered: SIGTERM must find it running.
+        let started = Instant::now();
+        loop {
+            let text = client.get(format!("{base}/metrics")).send().await.unwrap().text().await.unwrap();
+            if common::gauge_in(&text, "solve_workers_busy") >= 1.0 {
+                break;
+            }
+            assert!(started.elapsed() < Duration::from_secs(5), "the request never started");
+            tokio::time::sleep(Duration::from_millis(5)).await;
+        }
         // The shell's builtin kill: no procps needed on the test machine.
         let killed = Command::new("sh").args(["-c", &format!("kill -TERM {}", child.id())]).status().unwrap();
         assert!(killed.success());

@@ -615,23 +615,28 @@ fn lambda2_barrier_passes_the_nominal_when_inactive_and_is_tight_when_active() {
 
 #[test]
 fn sum_adds_its_terms() {
+    // The closed forms of both terms, written here, not the terms' own code:
+    // 0.5 (x_{i+1} - x_i) + 0.25 (g - x_i).
     let (x, g) = (x5(), [1.0, 2.0]);
     let scene = Scene {
         goal: Some(p3(g)),
         ..Scene::default()
     };
-    let a = controls(CyclicPursuit { gain: 0.5 }, scene.clone(), &x);
-    let b = controls(Goal::with_mode(0.25, GoalMode::All), scene.clone(), &x);
+    let n = x.len();
     let sum = Sum {
         terms: vec![
             CyclicPursuit { gain: 0.5 }.into(),
             Goal::with_mode(0.25, GoalMode::All).into(),
         ],
     };
-    let expect: Vec<P2> = a
-        .iter()
-        .zip(&b)
-        .map(|(p, q)| [p[0] + q[0], p[1] + q[1]])
+    let expect: Vec<P2> = (0..n)
+        .map(|i| {
+            let (p, q) = (x[i], x[(i + 1) % n]);
+            [
+                0.5 * (q[0] - p[0]) + 0.25 * (g[0] - p[0]),
+                0.5 * (q[1] - p[1]) + 0.25 * (g[1] - p[1]),
+            ]
+        })
         .collect();
     close(&controls(sum, scene, &x), &expect, TOL);
 }

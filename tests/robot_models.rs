@@ -6,8 +6,7 @@
 use connctl::app::{handle, ServiceError};
 use connctl::config::Config;
 use connctl::deadline::Deadline;
-use connctl::optimize::barrier_qp::{self as qp, Constraint, Program};
-use connctl::optimize::Settings;
+use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
@@ -213,22 +212,27 @@ fn robotarium_rows(poses: &[[f64; 3]], nominal: &[[f64; 2]]) -> Vec<[f64; 2]> {
             [c * u[0] - l * s * u[1], s * u[0] + l * c * u[1]]
         })
         .collect();
-    let mut prog: Program<usize> = Program::new(dxi);
     let n = poses.len();
+    // Rows a x <= b over the 2n projection-point velocities.
+    let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
+    let row = |cols: &[(usize, f64)], b: f64| {
+        let mut a = vec![0.0; 2 * n];
+        cols.iter().for_each(|&(c, v)| a[c] = v);
+        (a, b)
+    };
     for i in 0..n {
         for j in i + 1..n {
             let e = [pts[i][0] - pts[j][0], pts[i][1] - pts[j][1]];
             let h = e[0] * e[0] + e[1] * e[1] - radius * radius;
-            prog.barriers.push(Constraint {
-                label: 0,
-                a: vec![
+            rows.push(row(
+                &[
                     (2 * i, -2.0 * e[0]),
                     (2 * i + 1, -2.0 * e[1]),
                     (2 * j, 2.0 * e[0]),
                     (2 * j + 1, 2.0 * e[1]),
                 ],
-                b: gamma * h.powi(3),
-            });
+                gamma * h.powi(3),
+            ));
         }
         let k = 0.4 * gamma;
         for (col, sign, gap) in [
@@ -237,16 +241,10 @@ fn robotarium_rows(poses: &[[f64; 3]], nominal: &[[f64; 2]]) -> Vec<[f64; 2]> {
             (2 * i, 1.0, bx[1] - radius / 2.0 - pts[i][0]),
             (2 * i, -1.0, -bx[0] - radius / 2.0 + pts[i][0]),
         ] {
-            prog.barriers.push(Constraint {
-                label: 1,
-                a: vec![(col, sign)],
-                b: k * gap.powi(3),
-            });
+            rows.push(row(&[(col, sign)], k * gap.powi(3)));
         }
     }
-    let x = qp::solve(&prog, &Settings::default(), &Deadline::never())
-        .x
-        .unwrap();
+    let x = nearest_by_active_sets(&dxi, &rows);
     (0..n)
         .map(|i| {
             let (c, s) = (poses[i][2].cos(), poses[i][2].sin());
@@ -258,10 +256,72 @@ fn robotarium_rows(poses: &[[f64; 3]], nominal: &[[f64; 2]]) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// argmin ||x - x0||^2 subject to a_k x <= b_k, by a method the crate does
+/// not use: enumerate active sets S by size, solve the equality-constrained
+/// KKT system (A_S A_S^T) lambda = A_S x0 - b_S, x = x0 - A_S^T lambda, and
+/// take the first with lambda >= 0 that meets every row. For this strictly
+/// convex program the KKT conditions are sufficient, so that point is the
+/// unique minimiser (a set with linearly dependent rows is skipped; some
+/// independent subset of the optimal active set has the same solution).
+fn nearest_by_active_sets(x0: &[f64], rows: &[(Vec<f64>, f64)]) -> Vec<f64> {
+    let (m, d) = (rows.len(), x0.len());
+    let x0v = DVector::from_column_slice(x0);
+    let meets = |x: &DVector<f64>| {
+        rows.iter()
+            .all(|(a, b)| DVector::from_column_slice(a).dot(x) <= b + 1e-9 * (1.0 + b.abs()))
+    };
+    if meets(&x0v) {
+        return x0.to_vec();
+    }
+    let mut subset: Vec<usize> = Vec::new();
+    for size in 1..=m.min(d) {
+        // Lexicographic k-subsets of 0..m.
+        subset.clear();
+        subset.extend(0..size);
+        loop {
+            let a = DMatrix::from_fn(size, d, |r, c| rows[subset[r]].0[c]);
+            let rhs = DVector::from_fn(size, |r, _| {
+                DVector::from_column_slice(&rows[subset[r]].0).dot(&x0v) - rows[subset[r]].1
+            });
+            if let Some(chol) = (&a * a.transpose()).cholesky() {
+                let lambda = chol.solve(&rhs);
+                let x = &x0v - a.transpose() * &lambda;
+                if lambda.iter().all(|&l| l >= -1e-12) && meets(&x) {
+                    return x.iter().copied().collect();
+                }
+            }
+            // Next subset: bump the last index that can move.
+            let Some(k) = (0..size).rev().find(|&k| subset[k] < m - size + k) else {
+                break;
+            };
+            subset[k] += 1;
+            for t in k + 1..size {
+                subset[t] = subset[t - 1] + 1;
+            }
+        }
+    }
+    panic!("no active set satisfies the KKT conditions: the rows are infeasible");
+}
+
+#[test]
+fn the_active_set_reference_finds_a_closed_form_projection() {
+    // Onto {x1 + x2 <= 1, x1 <= 0.2} from (1, 1): the corner (0.2, 0.8) has
+    // multipliers (0.2, 0.6) >= 0; the half-plane alone gives (0.5, 0.5),
+    // which breaks x1 <= 0.2.
+    let rows = vec![(vec![1.0, 1.0], 1.0), (vec![1.0, 0.0], 0.2)];
+    let x = nearest_by_active_sets(&[1.0, 1.0], &rows);
+    assert!(
+        (x[0] - 0.2).abs() < 1e-12 && (x[1] - 0.8).abs() < 1e-12,
+        "{x:?}"
+    );
+    let free = nearest_by_active_sets(&[0.1, 0.1], &rows);
+    assert_eq!(free, vec![0.1, 0.1]);
+}
+
 #[test]
 fn the_unicycle_filter_agrees_with_the_robotarium_formulation() {
     let mut rng = ChaCha8Rng::seed_from_u64(2017);
-    let (mut binding, mut compared) = (0, 0);
+    let (mut binding, mut compared, mut worst) = (0, 0, 0.0f64);
     for _ in 0..300 {
         let n = 3;
         // Near the top-right corner, headed into it: walls and pairs bind.
@@ -299,17 +359,20 @@ fn the_unicycle_filter_agrees_with_the_robotarium_formulation() {
         }));
         binding += r["active_constraints"].as_array().unwrap().len();
         compared += 1;
+        // Compared where the QP lives, in projection-point velocities
+        // (v, l omega): the exact reference against an interior-point
+        // solve to its tolerance (measured worst 7e-7 on nominals ~0.1).
         for (u, w) in controls(&r).iter().zip(&want) {
-            assert!(
-                (u[0] - w[0]).abs() < 1e-6 && (u[1] - w[1]).abs() < 1e-5,
-                "{u:?} vs {w:?}"
-            );
+            let err = (u[0] - w[0]).hypot(0.03 * (u[1] - w[1]));
+            worst = worst.max(err);
+            assert!(err < 5e-6, "{u:?} vs {w:?}");
         }
     }
     assert!(
         compared >= 20 && binding >= 10,
         "{compared} states, {binding} binding rows: too few to compare"
     );
+    eprintln!("{compared} states, {binding} binding rows, worst difference {worst:.1e}");
 }
 
 fn di(positions: Value, velocities: Value, nominal: Value, extra: Value) -> Value {

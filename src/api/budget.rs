@@ -28,6 +28,7 @@ pub const GRACE: Duration = Duration::from_millis(250);
 #[derive(Debug)]
 pub struct SolveBudget {
     slots: Arc<Semaphore>,
+    workers: usize,
     memory: Arc<Semaphore>,
     memory_mib: u32,
     pending: AtomicUsize,
@@ -56,6 +57,7 @@ impl SolveBudget {
         let memory_mib = (memory_bytes >> 20).clamp(1, u32::MAX as u64) as u32;
         Self {
             slots: Arc::new(Semaphore::new(workers)),
+            workers,
             memory: Arc::new(Semaphore::new(memory_mib as usize)),
             memory_mib,
             pending: AtomicUsize::new(0),
@@ -66,6 +68,12 @@ impl SolveBudget {
     /// Requests currently admitted (running or waiting).
     pub fn pending(&self) -> usize {
         self.pending.load(Ordering::Acquire)
+    }
+
+    /// Workers running a solve now: a solve's worker is released only when
+    /// its blocking work returns, so this reads 0 only once nothing runs.
+    pub fn busy_workers(&self) -> usize {
+        self.workers.saturating_sub(self.slots.available_permits())
     }
 
     /// MiB of estimated memory not taken by admitted requests.
@@ -154,6 +162,11 @@ impl InFlight {
             m.insert(id, (path, Instant::now()));
         }
         Entered { registry: self, id }
+    }
+
+    /// How many requests are running.
+    pub fn count(&self) -> usize {
+        self.running.lock().map_or(0, |m| m.len())
     }
 
     /// The running requests as `path (running N ms)`, oldest first.

@@ -38,6 +38,8 @@ pub struct Metrics {
     latency: Family<RouteOnly, Histogram>,
     /// Requests admitted to the solve budget and not yet answered.
     pub pending: Gauge<i64, std::sync::atomic::AtomicI64>,
+    busy: Gauge<i64, std::sync::atomic::AtomicI64>,
+    running: Gauge<i64, std::sync::atomic::AtomicI64>,
 }
 
 impl Default for Metrics {
@@ -48,7 +50,7 @@ impl Default for Metrics {
             // 50 us .. ~26 s in factors of 2.
             Histogram::new(exponential_buckets(5e-5, 2.0, 20))
         });
-        let pending = Gauge::default();
+        let (pending, busy, running) = (Gauge::default(), Gauge::default(), Gauge::default());
         registry.register(
             "http_requests",
             "HTTP requests by route and status",
@@ -64,18 +66,34 @@ impl Default for Metrics {
             "Requests admitted to the solve budget",
             pending.clone(),
         );
+        registry.register(
+            "solve_workers_busy",
+            "Solve workers whose blocking work has not returned",
+            busy.clone(),
+        );
+        registry.register(
+            "requests_running",
+            "Requests between parsing and their answer",
+            running.clone(),
+        );
         Self {
             registry,
             requests,
             latency,
             pending,
+            busy,
+            running,
         }
     }
 }
 
 impl Metrics {
-    /// The metrics in the Prometheus text format.
-    pub fn render(&self) -> String {
+    /// The metrics in the Prometheus text format, the gauges read from
+    /// `state` now (an operator, or a test, sees a stuck worker at once).
+    pub fn render(&self, state: &AppState) -> String {
+        self.pending.set(state.budget.pending() as i64);
+        self.busy.set(state.budget.busy_workers() as i64);
+        self.running.set(state.in_flight.count() as i64);
         let mut out = String::new();
         prometheus_client::encoding::text::encode(&mut out, &self.registry)
             .expect("writing to a String cannot fail");

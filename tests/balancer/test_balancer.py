@@ -50,6 +50,18 @@ LAWS: dict[str, dict[str, Any]] = {
 }
 
 
+def assert_not_served_in_plain_http(port: int) -> None:
+    """Plain http to a TLS port gets no HTTP answer at all: an error status
+    (HTTPError, itself a URLError) is an answer, and fails as one."""
+    try:
+        urllib.request.urlopen(f"http://127.0.0.1:{port}/readyz", timeout=5)
+    except urllib.error.HTTPError as e:
+        raise AssertionError(f"plain http got HTTP {e.code} on the TLS port") from e
+    except (urllib.error.URLError, ConnectionError, OSError):
+        return
+    raise AssertionError("plain http answered on the TLS port")
+
+
 def requests_served(port: int) -> float:
     text = urllib.request.urlopen(f"http://127.0.0.1:{port}/metrics", timeout=5).read().decode()
     return sum(float(line.rsplit(" ", 1)[1]) for line in text.splitlines()
@@ -186,11 +198,6 @@ def test_tokens_hold_over_tls_at_the_balancer() -> None:
         assert post(f"Bearer {token}", url + f"?access_token={token}") == 401
         probe = urllib.request.urlopen(f"https://127.0.0.1:{r.port}/readyz", context=ctx, timeout=10)
         assert probe.status == 200
-        # Plain http to the TLS port is not served.
-        try:
-            urllib.request.urlopen(f"http://127.0.0.1:{r.port}/readyz", timeout=5)
-            raise AssertionError("plain http answered on the TLS port")
-        except (urllib.error.URLError, ConnectionError, OSError):
-            pass
+        assert_not_served_in_plain_http(r.port)
     finally:
         r.stop()

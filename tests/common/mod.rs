@@ -70,12 +70,28 @@ impl Server {
         Reply::read(res).await
     }
 
+    /// One unlabelled sample of `/metrics` (`connctl_` + `name`).
+    pub async fn gauge(&self, name: &str) -> f64 {
+        gauge_in(&self.get("/metrics").await.text, name)
+    }
+
     /// Starts graceful shutdown (as SIGTERM would).
     pub fn begin_shutdown(&mut self) {
         if let Some(tx) = self.stop.take() {
             let _ = tx.send(());
         }
     }
+}
+
+/// The value of the unlabelled sample `connctl_<name>` in a `/metrics` text.
+pub fn gauge_in(text: &str, name: &str) -> f64 {
+    let key = format!("connctl_{name} ");
+    text.lines()
+        .find_map(|l| l.strip_prefix(&key))
+        .unwrap_or_else(|| panic!("no {key}in /metrics"))
+        .trim()
+        .parse()
+        .unwrap()
 }
 
 #[derive(Debug)]

@@ -515,7 +515,7 @@ def mixed_pairs(proc, port, listed, only):
     return rows
 
 
-def table(rows):
+def table_lines(rows):
     lines = [
         "| class | statuses | slowest (s) | peak RSS (MiB) | CPU after (s / 0.5 s) | next request | slowest /healthz (ms) |",
         "|---|---|---|---|---|---|---|",
@@ -561,18 +561,16 @@ def main():
         if proc.poll() is None:
             proc.kill()
         proc.wait()
-    took, log = sigterm_check(binary) if only is None else (0.0, "")
-    if "--only" in sys.argv:
-        # --only is for iterating on one class: the SIGTERM checks above
-        # still ran for it; the long-run ones are skipped and said so.
-        print("--only: the long-simulation SIGTERM checks were skipped")
+    # The long-run SIGTERM checks run with --only too: a class iterated on
+    # alone must still leave a server that drains.
+    took, log = sigterm_check(binary)
     # A drain timeout shorter than the work: the process exits anyway and
     # names what it abandoned.
     short = {"CONNCTL_DRAIN_TIMEOUT_MS": "1000", "RUST_LOG": "connctl=info"}
-    cut, cut_log = sigterm_check(binary, short) if only is None else (0.0, "abandoned")
-    lines = table(rows)
+    cut, cut_log = sigterm_check(binary, short)
+    lines = table_lines(rows)
     lines += ["", f"Each class with the next one, a busy loop on each of the {os.cpu_count()} cores:", ""]
-    lines += table(pairs)
+    lines += table_lines(pairs)
     rows = rows + pairs
     peak = max((r["peak_mib"] or 0) for r in rows)
     lines.append("")

@@ -96,11 +96,24 @@ async fn shutdown_turns_readiness_off_and_finishes_in_flight_requests() {
             .unwrap()
             .status()
     });
-    tokio::time::sleep(Duration::from_millis(100)).await;
+    // Shutdown must find the request running, not yet parsed or already done.
+    let started = std::time::Instant::now();
+    while s.gauge("solve_workers_busy").await < 1.0 {
+        assert!(
+            started.elapsed() < Duration::from_secs(5),
+            "the request never started"
+        );
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
     s.begin_shutdown();
     tokio::time::sleep(Duration::from_millis(50)).await;
     let r = s.get("/readyz").await;
     r.assert_problem(503);
+    assert_eq!(
+        s.gauge("requests_running").await,
+        1.0,
+        "in flight during the drain"
+    );
     assert_eq!(in_flight.await.unwrap(), 200);
     tokio::time::timeout(Duration::from_secs(10), &mut s.handle)
         .await

@@ -155,4 +155,15 @@ async fn large_scale_bracket(method: &str) {
         r.json["upper_bound"].as_f64().unwrap(),
     );
     assert!(lo <= 0.5 + 1e-9 && 0.5 <= hi + 1e-9, "[{lo}, {hi}]");
+    // K5's optimum 0.5 (uniform weights 1/10, lambda_2 = 5/10): [0, inf]
+    // would bracket it too. Both methods certify the optimal weights; the
+    // dual embedding closes the gap to 1e-3, the supergradient's rank-one
+    // dual stays above (K5's lambda_2 is 4-fold), within 3x.
+    assert!(lo >= 0.5 * (1.0 - 1e-3), "{method}: [{lo}, {hi}]");
+    let width = if method == "dual_embedding" {
+        1e-3 * hi
+    } else {
+        1.0
+    };
+    assert!(hi - lo <= width, "{method}: [{lo}, {hi}]");
 }

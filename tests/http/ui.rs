@@ -71,14 +71,29 @@ async fn the_specs_name_lists_are_what_is_served() {
 #[tokio::test]
 async fn a_scenario_name_or_asset_name_is_never_opened_as_a_path() {
     let s = Server::start().await;
-    for bad in [
-        "/v1/scenarios/..%2F..%2F..%2Fetc%2Fpasswd",
-        "/v1/scenarios/%2Fetc%2Fpasswd",
-        "/v1/scenarios/stress_split.json",
-        "/v1/scenarios/..%2Fexamples%2Fscenarios%2Fstress_split",
-        "/ui/..%2F..%2FCargo.toml",
-        "/ui/%2Fetc%2Fpasswd",
-    ] {
+    // Every depth from the crate root (the tests' working directory) and
+    // from `ui/` and `examples/scenarios/` to a file that exists there, so
+    // a handler that joined the name to any of those directories would
+    // read Cargo.toml or /etc/passwd (shown failing once with a planted
+    // `fs::read_to_string(Path::new("ui").join(name))` fallback).
+    let mut bad: Vec<String> = vec![
+        "/v1/scenarios/%2Fetc%2Fpasswd".into(),
+        "/v1/scenarios/stress_split.json".into(),
+        "/ui/%2Fetc%2Fpasswd".into(),
+    ];
+    for up in 0..4 {
+        let dots = "..%2F".repeat(up);
+        for base in ["/ui/", "/v1/scenarios/"] {
+            bad.push(format!("{base}{dots}Cargo.toml"));
+            bad.push(format!(
+                "{base}{dots}..%2F..%2F..%2F..%2F..%2F..%2Fetc%2Fpasswd"
+            ));
+        }
+        bad.push(format!(
+            "/v1/scenarios/{dots}examples%2Fscenarios%2Fstress_split"
+        ));
+    }
+    for bad in &bad {
         let r = s.get(bad).await;
         let p = r.assert_problem(404);
         assert!(
