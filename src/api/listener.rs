@@ -131,6 +131,7 @@ mod tests {
         let tcp = TcpListener::bind("127.0.0.1:0").await.unwrap();
         let addr = tcp.local_addr().unwrap();
         let mut l = Limited::new(tcp, 1);
+        assert_eq!(l.free(), 1);
         let _a = TcpStream::connect(addr).await.unwrap();
         let (first, _) = l.accept().await;
         assert_eq!(l.free(), 0);
@@ -140,6 +141,13 @@ mod tests {
         drop(first);
         let second = tokio::time::timeout(std::time::Duration::from_secs(2), l.accept()).await;
         assert!(second.is_ok(), "not accepted after a connection closed");
+    }
+
+    #[tokio::test]
+    async fn the_bound_is_what_was_asked_and_at_least_one() {
+        let bind = || TcpListener::bind("127.0.0.1:0");
+        assert_eq!(Limited::new(bind().await.unwrap(), 3).free(), 3);
+        assert_eq!(Limited::new(bind().await.unwrap(), 0).free(), 1);
     }
 
     #[tokio::test]

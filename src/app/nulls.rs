@@ -218,11 +218,19 @@ mod tests {
 
     #[test]
     fn nulls_in_arrays_are_named_by_pointer() {
-        let e = strip(br#"{"p":[[0,1],null],"q\/r":[null],"s~t":[3,null]}"#).unwrap_err();
-        let s = format!("{e:?}");
-        for ptr in ["/p/1", "/q~1r/0", "/s~0t/1"] {
-            assert!(s.contains(ptr), "{ptr} in {s}");
-        }
+        let e = strip(br#"{"p":[[0,1],null],"q\/r":[null],"s~t":[3,4,null],"u":[[null]]}"#)
+            .unwrap_err();
+        let pointers: Vec<&str> = e.0.iter().map(|i| i.pointer.as_str()).collect();
+        assert_eq!(pointers, ["/p/1", "/q~1r/0", "/s~0t/2", "/u/0/0"]);
+    }
+
+    #[test]
+    fn a_bare_word_that_is_not_null_is_left_for_the_typed_parse_to_refuse() {
+        // `nan` and `nul` are no JSON: dropping their members would turn a
+        // syntax error into an accepted document.
+        let out = strip(br#"{"a":nan,"b":null,"c":nul}"#).unwrap().unwrap();
+        assert_eq!(out, br#"{"a":nan,"c":nul}"#);
+        assert!(serde_json::from_slice::<serde_json::Value>(&out).is_err());
     }
 
     #[test]

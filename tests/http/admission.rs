@@ -74,6 +74,41 @@ async fn the_kim_mesbahi_sdp_is_admitted_by_its_psd_block() {
     assert_eq!(r.status, 200, "{}", r.text);
 }
 
+/// Whatever a step's price reads (a two-agent `lambda2_max` prices its 1 x 1
+/// PSD block at next to nothing), a law that is not local never runs on the
+/// async thread: with the one worker busy and no room to wait, it is a 503.
+#[tokio::test]
+async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
+    let s = Server::with_config(Config {
+        solve_workers: 1,
+        max_pending: 1,
+        ..Config::default()
+    })
+    .await;
+    let n = 2000;
+    let long =
+        json!({"n": n, "edges": (1..n).map(|i| [i - 1, i]).collect::<Vec<_>>(), "method": "dense"});
+    let (client, url) = (s.client.clone(), s.url("/v1/graph/spectrum"));
+    let running = tokio::spawn(async move {
+        let r = client.post(url).header("content-type", "application/json");
+        r.body(long.to_string()).send().await.unwrap().status()
+    });
+    let started = std::time::Instant::now();
+    while s.gauge("solve_workers_busy").await < 1.0 {
+        assert!(
+            started.elapsed() < Duration::from_secs(5),
+            "the long request never started"
+        );
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    let two = json!({"positions": [[0.0, 0.0], [0.5, 0.0]], "law": {"kind": "lambda2_max", "range": 1.0}});
+    let r = s.post("/v1/control/step", &two).await;
+    r.assert_problem(503);
+    assert_eq!(running.await.unwrap(), 200);
+    let r = s.post("/v1/control/step", &two).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+}
+
 #[tokio::test]
 async fn version_reports_the_cost_limits() {
     let s = Server::start().await;

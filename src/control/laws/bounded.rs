@@ -89,22 +89,9 @@ impl<'de> Visitor<'de> for Counted {
         Ok(Value::String(v.to_owned()))
     }
 
-    fn visit_string<E: de::Error>(self, v: String) -> Result<Value, E> {
-        take()?;
-        Ok(Value::String(v))
-    }
-
     fn visit_unit<E: de::Error>(self) -> Result<Value, E> {
         take()?;
         Ok(Value::Null)
-    }
-
-    fn visit_none<E: de::Error>(self) -> Result<Value, E> {
-        self.visit_unit()
-    }
-
-    fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
-        read(d)
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
@@ -155,6 +142,37 @@ mod tests {
         let r = with_budget(|| read(&mut serde_json::Deserializer::from_str(&fits)));
         assert_eq!(r.unwrap().as_array().unwrap().len(), MAX_LAW_VALUES - 1);
         assert!(read(&mut serde_json::Deserializer::from_str(&doc)).is_ok());
+    }
+
+    #[test]
+    fn every_kind_of_value_reads_as_serde_json_reads_it_and_counts_once() {
+        let doc =
+            r#"{"a":true,"b":-3,"c":7,"d":1.5,"e":"s\u00e9","f":null,"g":[1,[]],"h":{"i":{}}}"#;
+        let ours = read(&mut serde_json::Deserializer::from_str(doc)).unwrap();
+        assert_eq!(ours, serde_json::from_str::<Value>(doc).unwrap());
+        for one in ["true", "-3", "7", "1.5", "\"s\"", "null", "[]", "{}"] {
+            let many = |k: usize| format!("[{}]", vec![one; k].join(","));
+            let parse = |d: String| {
+                with_budget(|| read(&mut serde_json::Deserializer::from_str(&d)).is_ok())
+            };
+            assert!(
+                parse(many(MAX_LAW_VALUES - 1)),
+                "{one}: the array and 4095 fit"
+            );
+            assert!(
+                !parse(many(MAX_LAW_VALUES)),
+                "{one}: the 4097th value is refused"
+            );
+        }
+        // A member's key counts too: 2047 members hold 1 + 2 * 2047 values.
+        let members = |k: usize| {
+            let m: Vec<String> = (0..k).map(|i| format!("\"k{i}\":1")).collect();
+            format!("{{{}}}", m.join(","))
+        };
+        let parse =
+            |d: String| with_budget(|| read(&mut serde_json::Deserializer::from_str(&d)).is_ok());
+        assert!(parse(members(2047)));
+        assert!(!parse(members(2048)));
     }
 
     #[test]
