@@ -33,6 +33,9 @@ import time
 GIB = 1 << 30
 TIMEOUT_S = 10.0  # the default request timeout
 HEALTHZ_S = 0.1  # the slowest /healthz answer allowed while a class runs
+# With a busy loop on every core the scheduler shares each core between the
+# loop and the server: the deadline still holds; /healthz gets this long.
+BUSY_HEALTHZ_S = 0.5
 DRAIN_S = 20.0  # the default drain time
 CLK = os.sysconf("SC_CLK_TCK")
 
@@ -356,7 +359,7 @@ def run_class(proc, port, name, path, body, copies=2):
     return run_requests(proc, port, name, [(path, encoded(body))] * copies)
 
 
-def run_requests(proc, port, name, requests):
+def run_requests(proc, port, name, requests, healthz_limit=HEALTHZ_S):
     """The requests at once, each a (path, encoded body): the row and its failures."""
     with open(f"/proc/{proc.pid}/clear_refs", "w") as f:
         f.write("5")
@@ -409,7 +412,7 @@ def run_requests(proc, port, name, requests):
         failures.append(f"still busy: {busy:.2f} CPU s in 0.5 s")
     if nxt[0] != 200 or nxt[1] is None or nxt[1] > 1.0:
         failures.append(f"next small request: {nxt}")
-    if healthz_failed is not None or healthz_s > HEALTHZ_S:
+    if healthz_failed is not None or healthz_s > healthz_limit:
         failures.append(f"/healthz: slowest {healthz_s:.3f} s, failure {healthz_failed}")
     for (path, _), (status, _, payload) in zip(requests, results):
         if status == 200 and path == "/v1/optimize/edge-weights":
@@ -507,7 +510,7 @@ def mixed_pairs(proc, port, listed, only):
                 continue
             other, opath, obody, *_ = listed[(k + 1) % len(listed)]
             reqs = [(path, encoded(body)), (opath, encoded(obody))]
-            row = run_requests(proc, port, f"{name} + {other}", reqs)
+            row = run_requests(proc, port, f"{name} + {other}", reqs, BUSY_HEALTHZ_S)
             rows.append(row)
             print(json.dumps(row), flush=True)
             if proc.poll() is not None:
