@@ -15,8 +15,8 @@ enum Frame {
     Object {
         /// Where in the output the current member starts (its comma included).
         member_start: usize,
-        /// Members kept so far: the first kept one takes no comma.
-        kept: usize,
+        /// Whether a member was kept yet: the first kept one takes no comma.
+        kept: bool,
         /// The current member's key, as its raw bytes between the quotes.
         key: (usize, usize),
         /// After the colon, before the value.
@@ -66,7 +66,7 @@ pub fn strip(bytes: &[u8]) -> Result<Option<Vec<u8>>, Invalids> {
                 stack.push(if b == b'{' {
                     Frame::Object {
                         member_start: out.len(),
-                        kept: 0,
+                        kept: false,
                         key: (0, 0),
                         want_value: false,
                     }
@@ -83,7 +83,7 @@ pub fn strip(bytes: &[u8]) -> Result<Option<Vec<u8>>, Invalids> {
                     member_start, kept, ..
                 }) => {
                     *member_start = out.len();
-                    if *kept > 0 {
+                    if *kept {
                         out.push(b',');
                     }
                 }
@@ -143,7 +143,7 @@ fn value_starts(stack: &mut [Frame]) {
     {
         if *want_value {
             *want_value = false;
-            *kept += 1;
+            *kept = true;
         }
     }
 }
@@ -231,6 +231,13 @@ mod tests {
         let out = strip(br#"{"a":nan,"b":null,"c":nul}"#).unwrap().unwrap();
         assert_eq!(out, br#"{"a":nan,"c":nul}"#);
         assert!(serde_json::from_slice::<serde_json::Value>(&out).is_err());
+    }
+
+    #[test]
+    fn an_unterminated_string_is_passed_on_for_the_typed_parse_to_place() {
+        assert_eq!(strip(br#"{"a":null,"b":"open"#).unwrap(), None);
+        assert_eq!(strip(br#"{"a":null,"b":"open\"#).unwrap(), None);
+        assert_eq!(strip(br#"{"a":null,"b":""#).unwrap(), None);
     }
 
     #[test]
