@@ -150,6 +150,7 @@ mod tests {
         assert_eq!(host_name("127.0.0.1"), "127.0.0.1");
         assert_eq!(host_name("[::1]:9000"), "::1");
         assert_eq!(host_name("evil.example.:80"), "evil.example");
+        assert_eq!(host_name("localhost:evil"), "localhost:evil");
     }
 
     #[test]

@@ -99,3 +99,31 @@ fn serving_beyond_loopback_needs_tokens_or_insecure() {
         "loopback is fine"
     );
 }
+
+/// A loopback server answers only its own names (DNS rebinding): a foreign
+/// `Host`, or a port part that is no port, is a 421.
+#[tokio::test]
+async fn a_loopback_server_answers_only_its_own_host_names() {
+    let s = Server::start().await;
+    let status = |host: &'static str| {
+        let req = s.client.get(s.url("/healthz")).header("host", host);
+        async move { req.send().await.unwrap().status().as_u16() }
+    };
+    for ok in [
+        "localhost",
+        "LocalHost:8080",
+        "127.0.0.1:9",
+        "[::1]:80",
+        "localhost.",
+    ] {
+        assert_eq!(status(ok).await, 200, "{ok}");
+    }
+    for foreign in [
+        "rebound.example",
+        "localhost:evil",
+        "localhost.evil.example",
+        "127.0.0.2",
+    ] {
+        assert_eq!(status(foreign).await, 421, "{foreign}");
+    }
+}
