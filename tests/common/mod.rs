@@ -75,6 +75,29 @@ impl Server {
         gauge_in(&self.get("/metrics").await.text, name)
     }
 
+    /// Starts a dense spectrum of a 2000-node path (about a second of one
+    /// worker's time) and returns once a worker runs it; the handle gives
+    /// its status.
+    pub async fn hold_a_worker(&self) -> tokio::task::JoinHandle<u16> {
+        let n = 2000;
+        let body = serde_json::json!({"n": n, "edges": (1..n).map(|i| [i - 1, i]).collect::<Vec<_>>(), "method": "dense"});
+        let req = self
+            .client
+            .post(self.url("/v1/graph/spectrum"))
+            .header("content-type", "application/json")
+            .body(body.to_string());
+        let running = tokio::spawn(async move { req.send().await.unwrap().status().as_u16() });
+        let started = std::time::Instant::now();
+        while self.gauge("solve_workers_busy").await < 1.0 {
+            assert!(
+                started.elapsed().as_secs() < 5,
+                "the long request never started"
+            );
+            tokio::time::sleep(std::time::Duration::from_millis(5)).await;
+        }
+        running
+    }
+
     /// Starts graceful shutdown (as SIGTERM would).
     pub fn begin_shutdown(&mut self) {
         if let Some(tx) = self.stop.take() {

@@ -85,22 +85,7 @@ async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
         ..Config::default()
     })
     .await;
-    let n = 2000;
-    let long =
-        json!({"n": n, "edges": (1..n).map(|i| [i - 1, i]).collect::<Vec<_>>(), "method": "dense"});
-    let (client, url) = (s.client.clone(), s.url("/v1/graph/spectrum"));
-    let running = tokio::spawn(async move {
-        let r = client.post(url).header("content-type", "application/json");
-        r.body(long.to_string()).send().await.unwrap().status()
-    });
-    let started = std::time::Instant::now();
-    while s.gauge("solve_workers_busy").await < 1.0 {
-        assert!(
-            started.elapsed() < Duration::from_secs(5),
-            "the long request never started"
-        );
-        tokio::time::sleep(Duration::from_millis(5)).await;
-    }
+    let running = s.hold_a_worker().await;
     let two = json!({"positions": [[0.0, 0.0], [0.5, 0.0]], "law": {"kind": "lambda2_max", "range": 1.0}});
     let r = s.post("/v1/control/step", &two).await;
     r.assert_problem(503);

@@ -4,7 +4,6 @@ use std::time::Duration;
 
 use crate::common::{assert_valid, Server};
 use connctl::config::Config;
-use serde_json::json;
 
 #[tokio::test]
 async fn health_version_and_contract() {
@@ -81,30 +80,8 @@ async fn shutdown_turns_readiness_off_and_finishes_in_flight_requests() {
         ..Config::default()
     })
     .await;
-    // A dense 2000-node spectrum takes long enough to be in flight during shutdown.
-    let n = 2000;
-    let body =
-        json!({"n": n, "edges": (1..n).map(|i| [i - 1, i]).collect::<Vec<_>>(), "method": "dense"});
-    let (client, url) = (s.client.clone(), s.url("/v1/graph/spectrum"));
-    let in_flight = tokio::spawn(async move {
-        client
-            .post(url)
-            .header("content-type", "application/json")
-            .body(body.to_string())
-            .send()
-            .await
-            .unwrap()
-            .status()
-    });
     // Shutdown must find the request running, not yet parsed or already done.
-    let started = std::time::Instant::now();
-    while s.gauge("solve_workers_busy").await < 1.0 {
-        assert!(
-            started.elapsed() < Duration::from_secs(5),
-            "the request never started"
-        );
-        tokio::time::sleep(Duration::from_millis(5)).await;
-    }
+    let in_flight = s.hold_a_worker().await;
     s.begin_shutdown();
     tokio::time::sleep(Duration::from_millis(50)).await;
     let r = s.get("/readyz").await;
