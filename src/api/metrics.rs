@@ -37,7 +37,7 @@ pub struct Metrics {
     requests: Family<RouteLabels, prometheus_client::metrics::counter::Counter>,
     latency: Family<RouteOnly, Histogram>,
     /// Requests admitted to the solve budget and not yet answered.
-    pub pending: Gauge<i64, std::sync::atomic::AtomicI64>,
+    pending: Gauge<i64, std::sync::atomic::AtomicI64>,
     busy: Gauge<i64, std::sync::atomic::AtomicI64>,
     running: Gauge<i64, std::sync::atomic::AtomicI64>,
 }
@@ -151,7 +151,6 @@ pub async fn track(State(state): State<AppState>, req: Request, next: Next) -> R
     m.latency
         .get_or_create(&RouteOnly { route })
         .observe(took.as_secs_f64());
-    m.pending.set(state.budget.pending() as i64);
     res
 }
 
