@@ -328,30 +328,51 @@ def get(port, path, timeout):
 
 
 class Prober:
-    """GET /healthz every 100 ms while a class runs; the slowest answer."""
+    """GET /healthz every 100 ms while a class runs; the slowest answer.
+
+    The probes run in a process of their own: in a thread here they would
+    wait for the GIL while the senders encode and decode bodies of tens of
+    MiB, and time the client, not the server."""
 
     def __init__(self, port):
-        self.port, self.slowest, self.failed = port, 0.0, None
-        self.stop = threading.Event()
-        self.thread = threading.Thread(target=self.run, daemon=True)
-        self.thread.start()
-
-    def run(self):
-        while not self.stop.is_set():
-            status, took = get(self.port, "/healthz", 5.0)
-            self.slowest = max(self.slowest, took)
-            if status != 200 and self.failed is None:
-                self.failed = status
-            self.stop.wait(0.1)
+        self.proc = subprocess.Popen(
+            [sys.executable, __file__, "--probe", str(port)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        # The first probe has answered before any request is sent.
+        assert self.proc.stdout.readline().strip() == "probing"
 
     def done(self):
-        self.stop.set()
-        self.thread.join()
-        return self.slowest, self.failed
+        out, _ = self.proc.communicate("", timeout=30)
+        slowest, failed = json.loads(out)
+        return slowest, failed
+
+
+def probe(port):
+    """The prober process: probes until stdin closes, then prints the
+    slowest answer and the first failure as JSON."""
+    stop = threading.Event()
+    threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
+    slowest, failed, first = 0.0, None, True
+    while True:
+        status, took = get(port, "/healthz", 5.0)
+        slowest = max(slowest, took)
+        if status != 200 and failed is None:
+            failed = status
+        if first:
+            print("probing", flush=True)
+            first = False
+        if stop.wait(0.1):
+            break
+    print(json.dumps([slowest, failed]), flush=True)
 
 
 def encoded(body):
-    return body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+    """The body as bytes, encoded once before any request is sent."""
+    text = body if isinstance(body, str) else json.dumps(body, separators=(",", ":"))
+    return text.encode()
 
 
 def run_class(proc, port, name, path, body, copies=2):
@@ -543,6 +564,9 @@ def fmt(v, spec):
 
 
 def main():
+    if sys.argv[1] == "--probe":
+        probe(int(sys.argv[2]))
+        return
     binary = sys.argv[1]
     md = sys.argv[sys.argv.index("--markdown") + 1] if "--markdown" in sys.argv else None
     only = int(sys.argv[sys.argv.index("--only") + 1]) if "--only" in sys.argv else None
