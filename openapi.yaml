@@ -1714,9 +1714,9 @@ components:
         periods: {type: integer, minimum: 0}
       additionalProperties: false
     Ending:
-      description: How a run ended.
+      description: 'How a run ended. `crowded`: the team gathered until its next period would cost more than the run was admitted for (its first period''s price with headroom, within the request limit); `detail` says why.'
       type: string
-      enum: [completed, stopped, solver_failed, failed, out_of_time, diverged, step_limit]
+      enum: [completed, stopped, solver_failed, failed, out_of_time, diverged, step_limit, crowded]
     RunFailure:
       description: The solve that ended a run (null when none did).
       type: ['object', 'null']

@@ -211,8 +211,15 @@ fn simulate_runs(c: &mut Criterion) {
         .unwrap();
         group.bench_function(kind, |b| {
             b.iter(|| {
-                let out = connctl::scenario::run(&sc, Some(&law), 10, &Deadline::never(), |_| {})
-                    .unwrap();
+                let out = connctl::scenario::run(
+                    &sc,
+                    Some(&law),
+                    10,
+                    &Deadline::never(),
+                    &connctl::sim::admit_every_period,
+                    |_| {},
+                )
+                .unwrap();
                 black_box(out.steps)
             })
         });

@@ -14,7 +14,7 @@ use connctl::deadline::Deadline;
 use connctl::graph::builders::ProximityWeight;
 use connctl::graph::{Graph, GraphLimits};
 use connctl::optimize::safe_velocity::Barrier;
-use connctl::sim::{simulate, Ending, Integrator, Record, SimOptions};
+use connctl::sim::{admit_every_period, simulate, Ending, Integrator, Record, SimOptions};
 use rand::{Rng, SeedableRng};
 
 mod common;
@@ -71,6 +71,7 @@ fn run_with(
         LawState::default(),
         &opts,
         &Deadline::never(),
+        &admit_every_period,
         |r| {
             xs.push(r.x.to_vec());
             check(r);
@@ -657,11 +658,19 @@ fn lambda2_ascent_keeps_the_team_connected_against_the_nominal() {
     };
     let mut lowest = f64::INFINITY;
     let mut xs = Vec::new();
-    let out = simulate(&ctrl, &x0, state, &opts, &Deadline::never(), |r| {
-        lowest = lowest.min(truth(r.x));
-        xs.push(r.x.to_vec());
-        true
-    });
+    let out = simulate(
+        &ctrl,
+        &x0,
+        state,
+        &opts,
+        &Deadline::never(),
+        &admit_every_period,
+        |r| {
+            lowest = lowest.min(truth(r.x));
+            xs.push(r.x.to_vec());
+            true
+        },
+    );
     assert_eq!(out.ending, Ending::Completed);
     assert!(lowest > 0.01, "lambda_2 fell to {lowest}");
     // Connected throughout while the same nominal alone disconnects the

@@ -24,7 +24,15 @@ fn run_law(doc: Value, law: Option<Value>) -> Outcome {
         connctl::app::scenario_wire::law_for(&config, &sc, "/law", spec, &mut errs)
             .unwrap_or_else(|| panic!("{errs:?}"))
     });
-    let out = scenario::run(&sc, law.as_ref(), 1, &Deadline::never(), |_| {}).unwrap();
+    let out = scenario::run(
+        &sc,
+        law.as_ref(),
+        1,
+        &Deadline::never(),
+        &connctl::sim::admit_every_period,
+        |_| {},
+    )
+    .unwrap();
     assert_eq!(out.ending, Ending::Completed, "{:?}", out.ending);
     out
 }

@@ -32,7 +32,15 @@ pub fn go(sc: &Scenario, law: Option<&str>) -> Outcome {
         )
         .expect("a known law")
     });
-    run(sc, law.as_ref(), 1, &Deadline::never(), |_| {}).expect("runs")
+    run(
+        sc,
+        law.as_ref(),
+        1,
+        &Deadline::never(),
+        &connctl::sim::admit_every_period,
+        |_| {},
+    )
+    .expect("runs")
 }
 
 /// The output directory: the first argument, or target/figures.

@@ -477,12 +477,9 @@ pub fn admit_step(
     scene: &CostScene,
     graph_edges: f64,
 ) -> Result<Cost, ServiceError> {
-    let cost = law
-        .cost(x, scene, config)
-        .and(Cost::memory(GRAPH_EDGE_BYTES * graph_edges));
     super::admit(
         config,
-        cost,
+        step_price(config, x, law, scene, graph_edges),
         at,
         format!(
             "one step of {} over {} agents and a task graph of {} edges",
@@ -492,6 +489,18 @@ pub fn admit_step(
         ),
         "give fewer agents, a smaller communication radius, or a u_max that lets distant pairs be pruned",
     )
+}
+
+/// One step of `law` at `x` with a task graph of `graph_edges` edges.
+pub fn step_price(
+    config: &Config,
+    x: &[P3],
+    law: &Law,
+    scene: &CostScene,
+    graph_edges: f64,
+) -> Cost {
+    law.cost(x, scene, config)
+        .and(Cost::memory(GRAPH_EDGE_BYTES * graph_edges))
 }
 
 /// Validates the agents, the law, the request-level filter and the scene

@@ -24,6 +24,7 @@ pub mod nulls;
 pub mod optimize;
 pub mod rigidity;
 pub mod row;
+pub mod run_price;
 pub mod safe_velocity;
 pub mod scenario_wire;
 pub mod simulate;

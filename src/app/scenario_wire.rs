@@ -411,6 +411,7 @@ pub fn ending_name(e: &Ending) -> &'static str {
         Ending::OutOfTime => "out_of_time",
         Ending::Diverged => "diverged",
         Ending::StepLimit => "step_limit",
+        Ending::Crowded(_) => "crowded",
     }
 }
 

@@ -7,18 +7,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::control::admit_step;
 use super::row::Row;
+use super::run_price::{self, ESTIMATE_PRICE};
 use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
 use super::ServiceError;
 use crate::config::Config;
-use crate::control::laws::CostScene;
 use crate::control::laws::LawSpec;
 use crate::control::model::Model;
 use crate::control::{GraphRule, Law, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
-use crate::graph::crowding::Crowding;
 use crate::plot::{self, Panel};
 use crate::scenario::{self, Outcome, Scenario};
 use crate::sim::Ending;
@@ -119,20 +117,10 @@ fn every(sc: &Scenario, sample_every: Option<usize>) -> Result<usize, ServiceErr
     }
 }
 
-/// What building a scenario to price it holds: the team (at most the agent
-/// limit) and the placement grid.
-const ESTIMATE_PRICE: Cost = Cost {
-    bytes: 8.0 * 1024.0 * 1024.0,
-    step_seconds: 0.0,
-};
-
-/// Bytes per agent pair the metrics keep: the near graph's edge and weight,
-/// the link and close-pair hash sets, the smooth-weight graph.
-const METRIC_PAIR_BYTES: f64 = 160.0;
-
 /// What runs of `laws` over the scenario cost, one after the other, each
-/// keeping its sampled trajectory until the response is written. An invalid
-/// scenario costs nothing here: the run reports what is wrong with it.
+/// keeping its sampled trajectory until the response is written
+/// ([`run_price::runs`]). An invalid scenario costs nothing here: the run
+/// reports what is wrong with it.
 fn runs_cost(
     config: &Config,
     scenario: &ScenarioWire,
@@ -142,67 +130,15 @@ fn runs_cost(
     let Ok(sc) = scenario.clone().build(config) else {
         return Ok(Cost::default());
     };
+    Ok(run_price::runs(config, &sc, laws, samples(&sc, sample_every))?.0)
+}
+
+/// Samples kept per run.
+fn samples(sc: &Scenario, sample_every: Option<usize>) -> f64 {
     let every = sample_every
         .unwrap_or_else(|| sc.steps.div_ceil(DEFAULT_SAMPLES))
         .max(1);
-    let samples = (sc.steps / every + 2) as f64;
-    let n = sc.x0.len() as f64;
-    // Positions and controls per sample, plus lambda_2 and the distance.
-    let trajectory = crate::cost::json_numbers(samples * (4.0 * n + 3.0));
-    let scene = CostScene {
-        dim: sc.scene.dim,
-        range: match sc.scene.graph {
-            GraphRule::Radius(r) => Some(r),
-            _ => None,
-        },
-        u_max: sc.scene.u_max,
-        obstacles: sc.scene.obstacles.len(),
-    };
-    let edges = match &sc.scene.graph {
-        GraphRule::Edges(g) => g.m() as f64,
-        GraphRule::Radius(r) => Crowding::of(&sc.x0, *r).pairs,
-        GraphRule::Complete => Crowding::all(sc.x0.len()).pairs,
-    };
-    // The metrics hold every pair within max(range, safety distance) each
-    // period: the graph, the link and close-pair sets, the smooth graph.
-    let near = Crowding::of(&sc.x0, sc.safety_distance.max(sc.range)).pairs;
-    let metrics = super::admit(
-        config,
-        Cost::memory(METRIC_PAIR_BYTES * near),
-        "/scenario/safety_distance",
-        format!(
-            "the metrics track {} agent pairs within {} m of each other",
-            crate::cost::human_count(near),
-            sc.safety_distance.max(sc.range)
-        ),
-        "give a safety distance (and communication range) of the order of the agents' spacing",
-    )?;
-    let mut total = Cost::default();
-    let mut kept = metrics;
-    for law in laws
-        .iter()
-        .copied()
-        .chain(laws.is_empty().then_some(&sc.law))
-    {
-        // A model's own filter solves the same rows at the points as the
-        // wrapped single-integrator filter: it is admitted as that.
-        let law = law.clone().filtered(sc.filter.as_ref());
-        // Each run's trajectory stays until the response is written.
-        kept = kept.and(trajectory);
-        let step = admit_step(config, "/scenario/initial", &sc.x0, &law, &scene, edges)?;
-        total = total.then(step.and(kept));
-    }
-    super::admit(
-        config,
-        total,
-        "/sample_every",
-        format!(
-            "{} samples of {} agents per run",
-            crate::cost::human_count(samples),
-            sc.x0.len()
-        ),
-        "sample less often (a larger sample_every), or simulate fewer agents or a shorter horizon",
-    )
+    (sc.steps / every + 2) as f64
 }
 
 /// The law's display name: its kind, numbered when repeated.
@@ -224,6 +160,7 @@ fn summary(name: String, out: &Outcome, sc: &Scenario) -> RunSummary {
     let (failure, detail) = match &out.ending {
         Ending::SolverFailed(law, status) => (Some(FailureWire { law, status }), None),
         Ending::Failed(e) => (None, Some(e.to_string())),
+        Ending::Crowded(why) => (None, Some(why.clone())),
         _ => (None, None),
     };
     RunSummary {
@@ -287,6 +224,14 @@ pub fn simulate_with_progress(
         .scenario
         .build(config)
         .map_err(|e| prefixed(e, "/scenario"))?;
+    // The laws as admitted: each period is held to their allowance.
+    let priced = req.law.as_ref().map(|l| &l.law);
+    let (_, admitted) = run_price::runs(
+        config,
+        &sc,
+        priced.as_slice(),
+        samples(&sc, req.sample_every),
+    )?;
     let law = match req.law {
         Some(spec) => {
             let mut errs = Invalids::default();
@@ -298,7 +243,8 @@ pub fn simulate_with_progress(
     };
     let every = every(&sc, req.sample_every)?;
     let total = sc.steps;
-    let out = scenario::run(&sc, law.as_ref(), every, &budget(deadline), |k| {
+    let admits = |x: &[P3]| admitted[0].admits(config, x);
+    let out = scenario::run(&sc, law.as_ref(), every, &budget(deadline), &admits, |k| {
         progress(k, total)
     })?;
     let name = law.as_ref().unwrap_or(&sc.law).kind().to_string();
@@ -464,6 +410,8 @@ pub fn compare_runs(
         .build(config)
         .map_err(|e| prefixed(e, "/scenario"))?;
     let mut errs = Invalids::default();
+    let priced: Vec<&Law> = req.laws.iter().take(MAX_LAWS).map(|l| &l.law).collect();
+    let admitted = run_price::runs(config, &sc, &priced, samples(&sc, req.sample_every));
     if req.laws.is_empty() || req.laws.len() > MAX_LAWS {
         errs.push(
             "/laws",
@@ -477,11 +425,13 @@ pub fn compare_runs(
         .filter_map(|(k, spec)| law_for(config, &sc, &format!("/laws/{k}"), spec, &mut errs))
         .collect();
     errs.into_result()?;
+    let (_, admitted) = admitted?;
     let every = every(&sc, req.sample_every)?;
     let d = budget(deadline);
     let mut outs = Vec::with_capacity(laws.len());
-    for (k, law) in laws.iter().enumerate() {
-        outs.push(scenario::run(&sc, Some(law), every, &d, |step| {
+    for (k, (law, admitted)) in laws.iter().zip(&admitted).enumerate() {
+        let admits = |x: &[P3]| admitted.admits(config, x);
+        outs.push(scenario::run(&sc, Some(law), every, &d, &admits, |step| {
             progress(k, step, sc.steps)
         })?);
     }

@@ -236,8 +236,15 @@ fn one(
     let law = law_for(config, &sc, "/laws", spec.clone(), &mut errs)
         .ok_or_else(|| anyhow::anyhow!("{errs}"))?;
     // Only the metrics are kept: sample the trajectory as little as possible.
-    let out = scenario::run(&sc, Some(&law), sc.steps.max(1), &Deadline::never(), |_| {})
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let out = scenario::run(
+        &sc,
+        Some(&law),
+        sc.steps.max(1),
+        &Deadline::never(),
+        &crate::sim::admit_every_period,
+        |_| {},
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
     // The same fields a server's answer has, so both paths give one row.
     let answer = serde_json::json!({
         "name": sc.name,

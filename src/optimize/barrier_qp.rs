@@ -12,7 +12,7 @@
 //! maps the answer back to its own inputs; this file owns the solve, the
 //! relaxation and the reporting of active and relaxed rows.
 
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::{DefaultSolver, SupportedConeT};
 
 use super::csc::Triplets;
 use super::{RunInfo, Settings, SolveStatus};
@@ -112,6 +112,9 @@ type Run = (RunInfo, Vec<f64>, Vec<f64>);
 
 /// One clarabel solve; with `relaxed`, a slack per barrier row.
 fn run<L>(p: &Program<L>, relaxed: bool, settings: &Settings) -> Run {
+    // The limit was read off the deadline just now: building the program
+    // and clarabel's setup count against it.
+    let began = std::time::Instant::now();
     let cols = p.target.len();
     let k = p.barriers.len();
     let nvar = cols + if relaxed { k } else { 0 };
@@ -172,11 +175,13 @@ fn run<L>(p: &Program<L>, relaxed: bool, settings: &Settings) -> Run {
     }
     // P is diagonal, so it is its own upper triangle, as clarabel wants.
     let (pm, am) = (pm.into_csc(), a.into_csc());
-    let mut solver = match DefaultSolver::new(&pm, &q, &am, &b, &cones, settings.clarabel()) {
+    let clarabel = settings.clarabel();
+    let end = super::pacing::end_of(began, clarabel.time_limit);
+    let mut solver = match DefaultSolver::new(&pm, &q, &am, &b, &cones, clarabel) {
         Ok(s) => s,
         Err(_) => return (RunInfo::not_started(), Vec::new(), Vec::new()),
     };
-    solver.solve();
+    super::pacing::solve(&mut solver, end);
     let s = &solver.solution;
     (RunInfo::from_solution(s), s.x.clone(), s.s.clone())
 }

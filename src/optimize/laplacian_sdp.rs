@@ -8,7 +8,7 @@
 //! clarabel's chordal decomposition exploits, and it has interior points
 //! (unlike `L(w) - t (I - 11^T/n) PSD`, on which interior-point solvers stall).
 
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::{DefaultSolver, SupportedConeT};
 
 use super::csc::Triplets;
 use super::{RunInfo, Settings};
@@ -139,13 +139,15 @@ pub(crate) fn maximize_t_by(
     }
     let pm = p.into_csc();
     let am = a.into_csc();
+    let began = std::time::Instant::now();
     if let Some(r) = deadline.remaining() {
         s.time_limit = s.time_limit.min(r.as_secs_f64().max(1e-6));
     }
+    let end = super::pacing::end_of(began, s.time_limit);
     let Ok(mut solver) = DefaultSolver::new(&pm, &q, &am, b, cones, s) else {
         return (RunInfo::not_started(), Vec::new());
     };
-    solver.solve();
+    super::pacing::solve(&mut solver, end);
     let sol = &solver.solution;
     // The program minimises -t: report the objectives of the maximisation.
     let mut info = RunInfo::from_solution(sol);

@@ -24,6 +24,7 @@ pub mod embedding;
 mod feasible;
 pub mod lambda2_subspace;
 pub mod laplacian_sdp;
+mod pacing;
 pub mod qp_cost;
 pub mod safe_velocity;
 pub mod supergradient;
@@ -167,7 +168,8 @@ impl SolveStatus {
             | SolverStatus::DualInfeasible
             | SolverStatus::AlmostDualInfeasible => Self::Infeasible,
             SolverStatus::MaxIterations => Self::MaxIterations,
-            SolverStatus::MaxTime => Self::MaxTime,
+            // Only the pacer terminates by callback: a time limit.
+            SolverStatus::MaxTime | SolverStatus::CallbackTerminated => Self::MaxTime,
             _ => Self::NumericalError,
         }
     }

@@ -221,12 +221,14 @@ pub struct Outcome {
 }
 
 /// Runs `law` (or the scenario's own) on the scenario, recording every
-/// `sample_every`-th period and the last; `progress(k)` after each period.
+/// `sample_every`-th period and the last; `progress(k)` after each period;
+/// each period first passes `admits`.
 pub fn run(
     sc: &Scenario,
     law: Option<&Law>,
     sample_every: usize,
     deadline: &Deadline,
+    admits: crate::sim::Admits,
     mut progress: impl FnMut(usize),
 ) -> Result<Outcome, Invalids> {
     let unfiltered = law.unwrap_or(&sc.law).clone();
@@ -269,7 +271,15 @@ pub fn run(
         true
     };
     let run = match sc.drive(&ctrl) {
-        None => simulate(&ctrl, &sc.x0, LawState::default(), &opts, deadline, observe),
+        None => simulate(
+            &ctrl,
+            &sc.x0,
+            LawState::default(),
+            &opts,
+            deadline,
+            admits,
+            observe,
+        ),
         Some(drive) => simulate_model(
             &ctrl,
             &drive,
@@ -277,6 +287,7 @@ pub fn run(
             LawState::default(),
             &opts,
             deadline,
+            admits,
             observe,
         ),
     };

@@ -147,6 +147,17 @@ pub struct Drive {
     pub range: Option<f64>,
 }
 
+/// Whether a period whose law runs at these points fits what the run was
+/// admitted for: `Err` carries why not. A team that gathers (a rendezvous,
+/// one goal for all) crowds its pair rows, graphs and metrics far past
+/// what its start was priced at; the run stops before such a period.
+pub type Admits<'a> = &'a dyn Fn(&[P3]) -> Result<(), String>;
+
+/// Every period fits: runs on the caller's own machine, with no budget.
+pub fn admit_every_period(_: &[P3]) -> Result<(), String> {
+    Ok(())
+}
+
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Ending {
@@ -164,6 +175,9 @@ pub enum Ending {
     Diverged,
     /// The adaptive integrator hit its step limit within one period.
     StepLimit,
+    /// The next period would cost more than the run was admitted for
+    /// (why, from [`Admits`]).
+    Crowded(String),
 }
 
 impl From<DopriExhausted> for Ending {
@@ -224,6 +238,7 @@ pub fn simulate(
     state: LawState,
     opts: &SimOptions,
     deadline: &Deadline,
+    admits: Admits,
     mut record: impl FnMut(&Record) -> bool,
 ) -> Run {
     let n = x0.len();
@@ -248,6 +263,9 @@ pub fn simulate(
         steps,
     };
     for step in 0..opts.steps {
+        if let Err(why) = admits(&x) {
+            return finish(x, state, Ending::Crowded(why), step);
+        }
         let events = ctrl.update(&x, &mut state);
         let eval = match ctrl.evaluate(&x, &state, deadline) {
             Ok(e) => e,
@@ -340,6 +358,10 @@ fn step_ending(e: StepError) -> Ending {
 /// each period, the law's step at the model's points, the mapping to the
 /// model's inputs, the model's filter, and the exact motion under the held
 /// inputs. `Run::x` is the final state (poses for unicycles).
+// The team, its drive, its state, the run and its two bounds (time and
+// price) are each their own concern; bundling them would hide which a
+// caller sets.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_model(
     ctrl: &Controller,
     drive: &Drive,
@@ -347,6 +369,7 @@ pub fn simulate_model(
     state: LawState,
     opts: &SimOptions,
     deadline: &Deadline,
+    admits: Admits,
     mut record: impl FnMut(&Record) -> bool,
 ) -> Run {
     let model = &drive.model;
@@ -361,6 +384,9 @@ pub fn simulate_model(
     };
     for step in 0..opts.steps {
         let points = model.points(&body);
+        if let Err(why) = admits(&points) {
+            return finish(body.x, state, Ending::Crowded(why), step);
+        }
         let st = match ctrl.step(&points, state.clone(), opts.dt, deadline) {
             Ok(s) => s,
             Err(e) => return finish(body.x, state, step_ending(e), step),

@@ -239,6 +239,19 @@ def classes():
             "dt": 0.05,
         }
     }
+    # Admitted at the pairs of its start; gathered, 12.5M pairs a period
+    # (before the per-period price: 1.0 GB peak for one request, a 504 and
+    # two more CPU-s after it).
+    yield "simulate: 5000 agents gathering to one goal", "/v1/simulate", {
+        "scenario": {
+            "initial": {"kind": "random", "n": 5000, "min": [0, 0], "max": [40, 40]},
+            "law": "goal",
+            "goal": [20, 20],
+            "graph": {"communication_radius": 1.0},
+            "horizon": 30.0,
+            "dt": 1.0,
+        }
+    }
     yield "connectivity_potential: 2000 agents, range 20 (complete graph)", "/v1/control/step", {
         "positions": uniform(rng, 2000, 20.0),
         "law": {"kind": "connectivity_potential", "range": 20.0},
@@ -380,9 +393,9 @@ def run_class(proc, port, name, path, body, copies=2):
     return run_requests(proc, port, name, [(path, encoded(body))] * copies)
 
 
-def run_requests(proc, port, name, requests, healthz_limit=HEALTHZ_S, settle=True):
+def run_requests(proc, port, name, requests, healthz_limit=HEALTHZ_S):
     """The requests at once, each a (path, encoded body): the row and its
-    failures; `settle` holds the server to no CPU 1 s after the answers."""
+    failures."""
     with open(f"/proc/{proc.pid}/clear_refs", "w") as f:
         f.write("5")
     results = [None] * len(requests)
@@ -430,7 +443,7 @@ def run_requests(proc, port, name, requests, healthz_limit=HEALTHZ_S, settle=Tru
             failures.append(f"answered after {t:.1f} s")
     if peak is not None and peak > GIB:
         failures.append(f"peak RSS {peak / (1 << 20):.0f} MiB")
-    if settle and busy is not None and busy > 0.25:
+    if busy is not None and busy > 0.25:
         failures.append(f"still busy: {busy:.2f} CPU s in 0.5 s")
     if nxt[0] != 200 or nxt[1] is None or nxt[1] > 1.0:
         failures.append(f"next small request: {nxt}")
@@ -532,12 +545,8 @@ def mixed_pairs(proc, port, listed, only):
                 continue
             other, opath, obody, *_ = listed[(k + 1) % len(listed)]
             reqs = [(path, encoded(body)), (opath, encoded(obody))]
-            # Every core busy: the answer by its deadline + 1 s and the next
-            # request are held; the CPU after the answer is reported, not
-            # held (an interior-point iteration begun before the deadline
-            # runs on at half a core: 0.33 s of CPU 1 s after a 504 of the
-            # 560-agent QP in the CI run of ee11fca).
-            row = run_requests(proc, port, f"{name} + {other}", reqs, BUSY_HEALTHZ_S, settle=False)
+            # Every core busy: every check holds, /healthz within 0.5 s.
+            row = run_requests(proc, port, f"{name} + {other}", reqs, BUSY_HEALTHZ_S)
             rows.append(row)
             print(json.dumps(row), flush=True)
             if proc.poll() is not None:

@@ -1,0 +1,228 @@
+//! What runs of laws over a scenario cost, and the price every period is
+//! held to while they run.
+//!
+//! A run is admitted by the price of its first period, with headroom: a
+//! team that gathers (a rendezvous, one goal for all) crowds its pair rows,
+//! task graph and metrics far past what its start was priced at. Each
+//! period is priced again at the positions it starts from, by the same
+//! functions, in O(n + pairs), the order of the period itself; the run
+//! ends (`crowded`, with why) before a period over its allowance.
+
+use super::control::step_price;
+use super::ServiceError;
+use crate::config::Config;
+use crate::control::laws::CostScene;
+use crate::control::{GraphRule, Law, P3};
+use crate::cost::{human_bytes, human_count, Cost};
+use crate::graph::crowding::Crowding;
+use crate::scenario::Scenario;
+
+/// What building a scenario to price it holds: the team (at most the agent
+/// limit) and the placement grid.
+pub const ESTIMATE_PRICE: Cost = Cost {
+    bytes: 8.0 * 1024.0 * 1024.0,
+    step_seconds: 0.0,
+};
+
+/// Bytes per agent pair the metrics keep: the near graph's edge and weight,
+/// the link and close-pair hash sets, the smooth-weight graph.
+const METRIC_PAIR_BYTES: f64 = 160.0;
+
+/// How many times its first period's price a period may cost, within the
+/// request's limits: room for a team to close ranks (a lattice at spacing
+/// d gathered to d / 2 has about four times the pairs within a radius).
+pub const GATHERING_HEADROOM: f64 = 4.0;
+
+/// The least allowance, as a fraction of each request limit: a small team
+/// may gather completely (a rendezvous of 190 agents holds every pair in
+/// 8 MiB, a 64th of the default 512 MiB). It is reserved from the memory
+/// budget while the run waits and runs, so it stays small.
+pub const GATHERING_FLOOR: f64 = 1.0 / 64.0;
+
+/// One law's periods over a scenario: their price at any positions.
+struct PeriodPrice {
+    law: Law,
+    graph: GraphRule,
+    scene: CostScene,
+    /// The metrics hold every pair within this distance each period.
+    near: f64,
+}
+
+impl PeriodPrice {
+    fn new(sc: &Scenario, law: &Law) -> Self {
+        Self {
+            // A model's own filter solves the same rows at the points as the
+            // wrapped single-integrator filter: it is priced as that.
+            law: law.clone().filtered(sc.filter.as_ref()),
+            graph: sc.scene.graph.clone(),
+            scene: CostScene {
+                dim: sc.scene.dim,
+                range: match sc.scene.graph {
+                    GraphRule::Radius(r) => Some(r),
+                    _ => None,
+                },
+                u_max: sc.scene.u_max,
+                obstacles: sc.scene.obstacles.len(),
+            },
+            near: sc.safety_distance.max(sc.range),
+        }
+    }
+
+    fn edges(&self, x: &[P3]) -> f64 {
+        match &self.graph {
+            GraphRule::Edges(g) => g.m() as f64,
+            GraphRule::Radius(r) => Crowding::of(x, *r).pairs,
+            GraphRule::Complete => Crowding::all(x.len()).pairs,
+        }
+    }
+
+    fn metrics(&self, x: &[P3]) -> Cost {
+        Cost::memory(METRIC_PAIR_BYTES * Crowding::of(x, self.near).pairs)
+    }
+
+    fn at(&self, config: &Config, x: &[P3]) -> Cost {
+        step_price(config, x, &self.law, &self.scene, self.edges(x)).and(self.metrics(x))
+    }
+}
+
+/// A law's run as admitted: what its periods cost and the most one may.
+pub struct Admitted {
+    price: PeriodPrice,
+    allowance: Cost,
+}
+
+impl Admitted {
+    /// Whether a period starting at `x` fits the run's allowance.
+    pub fn admits(&self, config: &Config, x: &[P3]) -> Result<(), String> {
+        let c = self.price.at(config, x);
+        if c.bytes <= self.allowance.bytes && c.step_seconds <= self.allowance.step_seconds {
+            return Ok(());
+        }
+        Err(format!(
+            "the team gathered: a period at its positions needs about {} of memory \
+             ({} agent pairs within {} m for the metrics), past the {} this run was \
+             admitted for; give a smaller safety distance or communication radius, \
+             fewer agents, or goals that keep the team apart",
+            human_bytes(c.bytes),
+            human_count(Crowding::of(x, self.price.near).pairs),
+            self.price.near,
+            human_bytes(self.allowance.bytes),
+        ))
+    }
+}
+
+/// The most a period may cost: `first` with the gathering headroom (at
+/// least the floor), within what the limits leave beside `kept`, and never
+/// less than `first`.
+fn allowance(config: &Config, first: Cost, kept: Cost) -> Cost {
+    let limits = config.cost_limits();
+    let within = |x: f64, limit: f64, room: f64| {
+        x.max(
+            (GATHERING_HEADROOM * x)
+                .max(GATHERING_FLOOR * limit)
+                .min(room),
+        )
+    };
+    Cost {
+        bytes: within(
+            first.bytes,
+            limits.request_bytes,
+            limits.request_bytes - kept.bytes,
+        ),
+        step_seconds: within(first.step_seconds, limits.step_seconds, limits.step_seconds),
+    }
+}
+
+/// Prices runs of `laws` (the scenario's own when empty) over `sc`, one
+/// after the other, each keeping its trajectory (`samples` per run) until
+/// the response is written: the total the request holds, and each run's
+/// allowance, in order.
+pub fn runs(
+    config: &Config,
+    sc: &Scenario,
+    laws: &[&Law],
+    samples: f64,
+) -> Result<(Cost, Vec<Admitted>), ServiceError> {
+    let n = sc.x0.len() as f64;
+    // Positions and controls per sample, plus lambda_2 and the distance.
+    let trajectory = crate::cost::json_numbers(samples * (4.0 * n + 3.0));
+    let mut total = Cost::default();
+    let mut kept = Cost::default();
+    let mut admitted = Vec::new();
+    for law in laws
+        .iter()
+        .copied()
+        .chain(laws.is_empty().then_some(&sc.law))
+    {
+        let price = PeriodPrice::new(sc, law);
+        // Each run's trajectory stays until the response is written.
+        kept = kept.and(trajectory);
+        let x = &sc.x0;
+        super::control::admit_step(
+            config,
+            "/scenario/initial",
+            x,
+            &price.law,
+            &price.scene,
+            price.edges(x),
+        )?;
+        let near = Crowding::of(x, price.near).pairs;
+        super::admit(
+            config,
+            price.metrics(x),
+            "/scenario/safety_distance",
+            format!(
+                "the metrics track {} agent pairs within {} m of each other",
+                human_count(near),
+                price.near
+            ),
+            "give a safety distance (and communication range) of the order of the agents' spacing",
+        )?;
+        let first = price.at(config, x);
+        let allowance = allowance(config, first, kept);
+        total = total.then(allowance.and(kept));
+        admitted.push(Admitted { price, allowance });
+    }
+    super::admit(
+        config,
+        total,
+        "/sample_every",
+        format!(
+            "{} samples of {} agents per run",
+            human_count(samples),
+            sc.x0.len()
+        ),
+        "sample less often (a larger sample_every), or simulate fewer agents or a shorter horizon",
+    )?;
+    Ok((total, admitted))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_allowance_is_the_headroom_within_the_limits_never_below_the_first_period() {
+        let config = Config::default();
+        let limit = config.cost_limits().request_bytes;
+        let mib = |m: f64| Cost::memory(m * 1024.0 * 1024.0);
+        let tiny = allowance(&config, mib(0.01), mib(1.0));
+        assert_eq!(tiny.bytes, GATHERING_FLOOR * limit);
+        let small = allowance(&config, Cost::memory(limit / 10.0), mib(1.0));
+        assert_eq!(small.bytes, GATHERING_HEADROOM * limit / 10.0);
+        // Near the limit the room left beside what is kept caps it.
+        let big = allowance(
+            &config,
+            Cost::memory(0.5 * limit),
+            Cost::memory(0.25 * limit),
+        );
+        assert_eq!(big.bytes, 0.75 * limit);
+        // Past it, the first period's price stands (admission refuses it).
+        let over = allowance(
+            &config,
+            Cost::memory(0.8 * limit),
+            Cost::memory(0.5 * limit),
+        );
+        assert_eq!(over.bytes, 0.8 * limit);
+    }
+}
