@@ -241,9 +241,11 @@ pub fn lambda2(g: &Graph, deadline: &Deadline) -> Result<f64, SpectralError> {
         return Ok(0.0);
     }
     let dense = |g: &Graph| -> Result<f64, SpectralError> {
-        let vals = crate::graph::matrices::laplacian(g)
-            .self_adjoint_eigenvalues(faer::Side::Lower)
-            .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+        let flops = crate::cost::dense_eigen_flops(g.n(), false, false);
+        let vals = crate::cost::observed_dense(flops, || {
+            crate::graph::matrices::laplacian(g).self_adjoint_eigenvalues(faer::Side::Lower)
+        })
+        .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
         Ok(vals[1].max(0.0))
     };
     if g.n() < LAMBDA2_DENSE_BELOW {
@@ -253,6 +255,13 @@ pub fn lambda2(g: &Graph, deadline: &Deadline) -> Result<f64, SpectralError> {
         Ok(f) => Ok(f.lambda2),
         Err(SpectralError::TimedOut) => Err(SpectralError::TimedOut),
         Err(e) if g.n() > 2000 => Err(e),
+        // The fallback cannot poll, and on up to 2000 nodes it is seconds
+        // of work on a loaded machine (a complete graph's lambda_2 has
+        // multiplicity n - 1, which Lanczos may not resolve): it starts only
+        // when it fits in the time left at the rate this machine has shown.
+        Err(_) if !deadline.allows(crate::cost::dense_eigen_seconds(g.n(), false, false)) => {
+            Err(SpectralError::TimedOut)
+        }
         Err(_) => dense(g),
     }
 }
