@@ -30,8 +30,10 @@ $(VENV)/.installed: Makefile
 
 venv: $(VENV)/.installed
 
+# The same features as the tests: `make test` then builds nothing twice (the
+# feature adds the benchmark instances, which the server never calls).
 build: system-deps
-	cargo build --release --locked
+	cargo build --release --locked --features workloads
 
 run: build
 	./target/release/connctl serve --bind $(BIND)

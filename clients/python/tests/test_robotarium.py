@@ -159,3 +159,23 @@ def test_layouts_and_the_single_robot_case(client: Client) -> None:
     one = np.array([[0.3], [0.1]])
     assert np.array_equal(cert(one, np.zeros((2, 1))), one)
     assert robotarium.create_unicycle_barrier_certificate is robotarium.create_uni_barrier_certificate
+
+
+def test_obstacles_are_two_by_m_or_refused_and_keep_a_lone_robot_off(client: Client) -> None:
+    cert = robotarium.create_uni_barrier_certificate_with_boundary(client=client)
+    # One robot at the origin heading +x at full speed, an obstacle point
+    # 0.25 m ahead: inside the reach of one period, so the certificate brakes.
+    x = np.array([[0.0], [0.0], [0.0]])
+    dxu = np.array([[0.2], [0.0]])
+    ahead = np.array([[0.25], [0.0]])
+    braked = cert(dxu, x, ahead)
+    assert 0.0 <= braked[0, 0] < 0.02, braked
+    # Two robots side by side and three obstacle points as 3 x 2 (rows, not
+    # columns): refused, as the Robotarium refuses it, never read row-major.
+    x2 = np.array([[0.0, 0.0], [0.0, 0.5], [0.0, 0.0]])
+    three = np.array([[0.25, 0.0], [1.0, 0.8], [-1.0, 0.8]])
+    with pytest.raises(ValueError, match="2 x M"):
+        cert(np.array([[0.2, 0.2], [0.0, 0.0]]), x2, three)
+    # The same points as 2 x 3 brake the robot they are ahead of.
+    out = cert(np.array([[0.2, 0.2], [0.0, 0.0]]), x2, three.T)
+    assert out[0, 0] < 0.02 and out[0, 1] > 0.1, out

@@ -93,6 +93,23 @@ def _check(name: str, a: Array, rows: int, what: str) -> None:
         raise ValueError(f"{name}: {what} must be {rows} x N (one column per robot), got {a.shape}")
 
 
+def _obstacle_points(name: str, obstacles: Optional[Array]) -> Optional[Array]:
+    """The obstacle points as 2 x M, or None for none. Any other layout is
+    refused as the Robotarium refuses it (its ``np.hstack`` with the 2 x N
+    states raises): read row-major, an M x 2 array would put every obstacle
+    somewhere else."""
+    if obstacles is None:
+        return None
+    obs = np.asarray(obstacles, dtype=np.float64)
+    if obs.size == 0:
+        return None
+    if obs.ndim != 2 or obs.shape[0] != 2:
+        raise ValueError(f"{name}: obstacles must be 2 x M (one column per obstacle point), got {obs.shape}")
+    if not np.all(np.isfinite(obs)):
+        raise ValueError(f"{name}: obstacles must be finite")
+    return obs
+
+
 def _workspace(bp: Any) -> dict[str, list[float]]:
     b = np.asarray(bp, dtype=np.float64).ravel()
     if b.shape != (4,):
@@ -223,9 +240,10 @@ def create_uni_barrier_certificate_with_boundary(
         _check(fn, dxu, 2, "dxu")
         _check(fn, x, 3, "poses")
         n = dxu.shape[1]
-        if n < 2:
+        obs = _obstacle_points(fn, obstacles)
+        # A lone robot still keeps off the obstacles.
+        if n < 2 and obs is None:
             return dxu
-        obs = None if obstacles is None else np.asarray(obstacles, dtype=np.float64).reshape(2, -1)
         out = _filter_si(cert, fn, _lift(dxu, x, l), _points(x, l), safety_radius=safety_radius + 2 * l,
                          barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit, boundary=box,
                          obstacles=obs, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
