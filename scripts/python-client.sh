@@ -11,7 +11,13 @@ PINS=(numpy==2.4.6 orjson==3.13.0 pytest==9.0.2 mypy==2.4.1 scipy==1.17.1 ir-sim
 
 rm -rf "$VENV"
 python3 -m venv "$VENV"
+rm -rf "$ROOT/clients/python/build"
 "$VENV/bin/pip" install --quiet --disable-pip-version-check "$ROOT/clients/python" "${PINS[@]}"
+# Installing leaves the source tree as it was.
+if [ -e "$ROOT/clients/python/build" ]; then
+  echo "pip install wrote clients/python/build into the source tree" >&2
+  exit 1
+fi
 
 cd "$ROOT/clients/python"
 "$VENV/bin/mypy" --strict src tests

@@ -179,3 +179,44 @@ def test_obstacles_are_two_by_m_or_refused_and_keep_a_lone_robot_off(client: Cli
     # The same points as 2 x 3 brake the robot they are ahead of.
     out = cert(np.array([[0.2, 0.2], [0.0, 0.0]]), x2, three.T)
     assert out[0, 0] < 0.02 and out[0, 1] > 0.1, out
+
+
+def test_parameters_are_checked_when_the_certificate_is_created() -> None:
+    for bad in [dict(projection_distance=0.0), dict(projection_distance=-0.05), dict(barrier_gain=0.0),
+                dict(velocity_magnitude_limit=0.0), dict(safety_radius=-0.1)]:
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            robotarium.create_uni_barrier_certificate(**bad)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="magnitude_limit"):
+        robotarium.create_si_barrier_certificate(magnitude_limit=float("nan"))
+
+
+def test_a_nan_in_the_state_is_refused_before_it_is_sent(client: Client) -> None:
+    cert = robotarium.create_si_barrier_certificate(client=client)
+    x = np.array([[0.0, float("nan")], [0.0, 0.0]])
+    with pytest.raises(ValueError, match="finite"):
+        cert(np.zeros((2, 2)), x)
+    with pytest.raises(ValueError, match="2 x N or 3 x N"):
+        cert(np.zeros((2, 2)), np.zeros((2, 3)))
+
+
+def test_an_unreachable_server_is_named_with_how_to_set_it() -> None:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    # Nothing listens on the port now.
+    url = f"http://127.0.0.1:{port}"
+    from connctl import ConnctlError, Unreachable
+
+    cert = robotarium.create_si_barrier_certificate(client=Client(url, retries=1))
+    with pytest.raises(Unreachable, match="CONNCTL_URL") as e:
+        cert(np.zeros((2, 2)), np.array([[0.0, 1.0], [0.0, 0.0]]))
+    assert url in str(e.value) and isinstance(e.value, ConnctlError)
+
+
+def test_a_star_import_brings_only_the_certificates() -> None:
+    names: dict[str, Any] = {}
+    exec("from connctl.robotarium import *", names)
+    assert "os" not in names and "Client" not in names and "np" not in names
+    assert "create_uni_barrier_certificate_with_boundary" in names

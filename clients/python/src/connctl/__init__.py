@@ -10,7 +10,7 @@ Robotarium simulator.
 """
 
 from .client import Client, Stepper, layout
-from .errors import ConnctlError, ConnctlTimeout, FieldError, OverloadedError, ProblemError, SolveError
+from .errors import ConnctlError, ConnctlTimeout, FieldError, OverloadedError, ProblemError, SolveError, Unreachable
 from .results import (
     AddEdges,
     Comparison,
@@ -26,5 +26,5 @@ from .results import (
 __all__ = [
     "AddEdges", "Client", "Comparison", "ConnctlError", "ConnctlTimeout", "EdgeWeights", "FieldError",
     "Laplacian", "OverloadedError", "ProblemError", "Rigidity", "SafeVelocity", "Simulation", "SolveError",
-    "Spectrum", "Step", "Stepper", "layout",
+    "Spectrum", "Step", "Stepper", "Unreachable", "layout",
 ]

@@ -26,7 +26,7 @@ from urllib.parse import urlsplit
 import numpy as np
 import orjson
 
-from .errors import ConnctlTimeout, ProblemError
+from .errors import ConnctlTimeout, ProblemError, Unreachable
 
 _OPTIONS = orjson.OPT_SERIALIZE_NUMPY
 
@@ -57,6 +57,7 @@ class Transport:
         parts = urlsplit(base_url)
         if parts.scheme != "http" or not parts.hostname:
             raise ValueError(f"base_url must be http://host[:port], got {base_url!r}")
+        self.base_url = base_url
         self.host = parts.hostname
         self.port = parts.port or 80
         self.prefix = parts.path.rstrip("/")
@@ -172,10 +173,14 @@ class Transport:
             last = attempt == self.retries
             try:
                 status, headers, data = self._once(method, path, payload)
-            except ConnectionError:
+            except ConnectionError as e:
                 wait = min(0.05 * 2**attempt, self.max_retry_wait - waited)
                 if last or wait <= 0:
-                    raise
+                    raise Unreachable(
+                        f"{method} {path}: cannot reach connctl at {self.base_url} ({e}); start it "
+                        "(`make run`), or point the client at it: Client(url), or CONNCTL_URL for the "
+                        "Robotarium certificates"
+                    ) from e
                 time.sleep(wait)
                 waited += wait
                 self.retried += 1

@@ -3,7 +3,8 @@
 A problem+json answer (RFC 9457) becomes a :class:`ProblemError` carrying the
 status, the detail and every field pointer; a 503 that outlives the retries
 is an :class:`OverloadedError`; a request that outlives its timeout is a
-:class:`ConnctlTimeout`. A solve that ends badly is *not* an error: it is data
+:class:`ConnctlTimeout`; a server that cannot be reached is
+:class:`Unreachable`. A solve that ends badly is *not* an error: it is data
 on the result (``result.status``), unless the caller asked for
 ``strict=True``, which raises :class:`SolveError`.
 """
@@ -64,6 +65,11 @@ class OverloadedError(ProblemError):
 
 class ConnctlTimeout(ConnctlError, TimeoutError):
     """The request did not finish within the client's timeout."""
+
+
+class Unreachable(ConnctlError, ConnectionError):
+    """No connection to the server after every bounded retry; the message
+    names the URL and how to set it."""
 
 
 class SolveError(ConnctlError):

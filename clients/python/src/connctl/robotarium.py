@@ -39,7 +39,12 @@ Where connctl differs, and why:
   obstacle point as an agent that the QP may move, so the robot does only
   part of the avoidance; connctl keeps the obstacle fixed at the same margin
   (an obstacle of radius D'/2) and the robot does all of it.
-- Fewer than two robots: returned unfiltered, as the Robotarium does.
+- Fewer than two robots: returned unfiltered, as the Robotarium does,
+  unless there are obstacle points to keep off.
+- Checks: parameters must be positive numbers when the certificate is
+  created, arrays must have the Robotarium's layouts (obstacle points
+  2 x M) and finite entries when it is called; each failure is a
+  ``ValueError`` naming the function and the argument.
 
 connctl's additions are keyword-only and off by default: ``relaxed``,
 ``min_lambda2`` and ``range`` (the lambda_2 connectivity barrier),
@@ -48,6 +53,19 @@ connctl's additions are keyword-only and off by default: ``relaxed``,
 """
 
 from __future__ import annotations
+
+__all__ = [
+    "Certificate",
+    "WALL_GAIN_FACTOR",
+    "create_si_barrier_certificate",
+    "create_si_barrier_certificate_with_boundary",
+    "create_single_integrator_barrier_certificate",
+    "create_single_integrator_barrier_certificate_with_boundary",
+    "create_uni_barrier_certificate",
+    "create_uni_barrier_certificate_with_boundary",
+    "create_unicycle_barrier_certificate",
+    "create_unicycle_barrier_certificate_with_boundary",
+]
 
 import os
 import warnings
@@ -91,6 +109,16 @@ class Certificate:
 def _check(name: str, a: Array, rows: int, what: str) -> None:
     if a.ndim != 2 or a.shape[0] != rows:
         raise ValueError(f"{name}: {what} must be {rows} x N (one column per robot), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: {what} must be finite, got a NaN or an infinity")
+
+
+def _positive(name: str, **params: float) -> None:
+    """Refuses, when the certificate is created, a parameter that is not a
+    positive number (a zero projection distance divides omega by zero)."""
+    for key, value in params.items():
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ValueError(f"{name}: {key} must be a positive number, got {value!r}")
 
 
 def _obstacle_points(name: str, obstacles: Optional[Array]) -> Optional[Array]:
@@ -147,9 +175,15 @@ def _si_certificate(
     magnitude_limit: float, relaxed: bool, min_lambda2: Optional[float], range_: Optional[float],
     client: Optional[Client],
 ) -> Certificate:
+    _positive(fn, safety_radius=safety_radius, barrier_gain=barrier_gain, magnitude_limit=magnitude_limit)
+
     def solve(cert: Certificate, dxi: Array, x: Array) -> Array:
         _check(fn, dxi, 2, "dxi")
         n = dxi.shape[1]
+        # Positions are 2 x N, or poses whose first two rows are used.
+        if x.ndim != 2 or x.shape[0] not in (2, 3) or x.shape[1] != n:
+            raise ValueError(f"{fn}: x must be 2 x N or 3 x N with N = {n}, got {x.shape}")
+        _check(fn, x[:2, :], 2, "x")
         if n < 2:
             return dxi
         out = _filter_si(cert, fn, dxi, x[:2, :], safety_radius=safety_radius, barrier_gain=barrier_gain,
@@ -210,6 +244,8 @@ def create_uni_barrier_certificate(
     """Collision avoidance for 2 x N unicycle inputs [v; omega] at 3 x N poses."""
     fn = "create_uni_barrier_certificate"
     l = projection_distance
+    _positive(fn, safety_radius=safety_radius, barrier_gain=barrier_gain, projection_distance=l,
+              velocity_magnitude_limit=velocity_magnitude_limit)
 
     def solve(cert: Certificate, dxu: Array, x: Array) -> Array:
         _check(fn, dxu, 2, "dxu")
@@ -234,6 +270,8 @@ def create_uni_barrier_certificate_with_boundary(
     static obstacle points (``f(dxu, x, obstacles)``, 2 x M) for unicycles."""
     fn = "create_uni_barrier_certificate_with_boundary"
     l = projection_distance
+    _positive(fn, safety_radius=safety_radius, barrier_gain=barrier_gain, projection_distance=l,
+              velocity_magnitude_limit=velocity_magnitude_limit)
     box = _workspace(boundary_points if boundary_points is not None else [-1.6, 1.6, -1.0, 1.0])
 
     def solve(cert: Certificate, dxu: Array, x: Array, obstacles: Optional[Array] = None) -> Array:
