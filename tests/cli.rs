@@ -125,6 +125,7 @@ fn a_sweep_is_the_same_table_however_it_is_split() {
     let merge = |inputs: &[String], out: &str| {
         let o = Command::new(env!("CARGO_BIN_EXE_connctl"))
             .arg("sweep-merge")
+            .arg("--out")
             .arg(out)
             .args(inputs)
             .output()
@@ -233,5 +234,27 @@ fn a_sweep_is_the_same_table_however_it_is_split() {
         .output()
         .unwrap();
     assert!(!o.status.success());
+    // Without --out an existing first path is a shard, never overwritten.
+    let before = std::fs::read(path("s0.csv")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_connctl"))
+        .args(["sweep-merge", &path("s0.csv"), &path("s1.csv")])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+    assert_eq!(std::fs::read(path("s0.csv")).unwrap(), before);
+    // The older spelling still joins into a new file, and says the new one.
+    let o = Command::new(env!("CARGO_BIN_EXE_connctl"))
+        .args([
+            "sweep-merge",
+            &path("old.csv"),
+            &path("k1.csv"),
+            &path("k0.csv"),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("use --out"));
+    assert_eq!(whole, std::fs::read_to_string(path("old.csv")).unwrap());
     std::fs::remove_dir_all(&dir).ok();
 }

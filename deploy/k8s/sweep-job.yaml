@@ -1,6 +1,6 @@
 # A sweep as an Indexed Job: pod k runs shard k of 10
 # (`connctl sweep --shards 10` reads JOB_COMPLETION_INDEX); then
-# `connctl sweep-merge all.csv /out/shard-*.csv`.
+# `connctl sweep-merge --out all.csv /out/shard-*.csv`.
 apiVersion: batch/v1
 kind: Job
 metadata:

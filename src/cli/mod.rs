@@ -115,10 +115,13 @@ pub enum Command {
         #[arg(long)]
         metric: Option<String>,
     },
-    /// Join sweep shards' tables into one, in job order.
+    /// Join sweep shards' tables into one, in job order: `--out ALL.csv
+    /// SHARD.csv...` (the older `ALL.csv SHARD.csv...` still works while
+    /// ALL.csv does not exist yet).
     SweepMerge {
         /// The joined table.
-        out: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// The shards' tables.
         #[arg(required = true)]
         inputs: Vec<PathBuf>,
@@ -199,13 +202,39 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             &servers,
             &out,
         ),
-        Command::SweepMerge { out, inputs } => sweep::merge(&out, &inputs),
+        Command::SweepMerge { out, inputs } => {
+            let (out, inputs) = merge_output(out, inputs)?;
+            sweep::merge(&out, &inputs)
+        }
         Command::SweepSummary {
             table,
             plot,
             metric,
         } => sweep::summary(&table, plot.as_deref(), metric.as_deref()),
     }
+}
+
+/// The output of `sweep-merge` and its inputs: `--out`, or the older first
+/// positional path. That one is taken only when it does not exist yet, so
+/// `sweep-merge a.csv b.csv` without `--out` never overwrites shard a.
+fn merge_output(
+    out: Option<PathBuf>,
+    mut inputs: Vec<PathBuf>,
+) -> anyhow::Result<(PathBuf, Vec<PathBuf>)> {
+    if let Some(out) = out {
+        return Ok((out, inputs));
+    }
+    if inputs.len() < 2 || inputs[0].exists() {
+        anyhow::bail!(
+            "give the joined table with --out: connctl sweep-merge --out ALL.csv SHARD.csv..."
+        );
+    }
+    let out = inputs.remove(0);
+    eprintln!(
+        "note: the output as the first argument is the older spelling; use --out {}",
+        out.display()
+    );
+    Ok((out, inputs))
 }
 
 /// Prints what the endpoint of use case `U` answers for the document in FILE.
