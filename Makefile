@@ -16,7 +16,7 @@ BROWSER_PACKAGES := chromium fonts-dejavu-core
 PY_TOOLS := openapi-spec-validator==0.9.0 requests==2.32.3 numpy==2.2.6 schemathesis==4.32.5 openapi-python-client==0.29.1 pytest==9.0.2 playwright==1.66.0
 BIND ?= 127.0.0.1:8080
 
-.PHONY: run test setup system-deps venv build lint unit contract client generated-client python-client balancer deploy-check schemathesis hostile browser bench fuzz mutants mutants-diff clean
+.PHONY: run test setup system-deps venv build lint unit contract client generated-client typescript python-client balancer deploy-check schemathesis hostile browser bench fuzz mutants mutants-diff clean
 
 setup: system-deps venv
 
@@ -57,6 +57,12 @@ client: build venv
 generated-client: build venv
 	bash api/generated-client/run.sh
 
+# The spec as TypeScript users meet it: openapi-typescript's types, every
+# example request type-checked by tsc --strict and sent with openapi-fetch
+# to a server on loopback (api/typescript/run.sh).
+typescript: build
+	bash api/typescript/run.sh
+
 # The Python package (clients/python) from a clean venv: mypy --strict, its
 # tests against a server on loopback, the IR-SIM example, a latency run.
 python-client: build
@@ -94,7 +100,7 @@ browser: build venv
 	@bash scripts/system-deps.sh $(BROWSER_PACKAGES)
 	$(VENV)/bin/pytest -q -p no:cacheprovider tests/browser
 
-test: setup lint unit contract client generated-client python-client balancer deploy-check schemathesis hostile browser
+test: setup lint unit contract client generated-client typescript python-client balancer deploy-check schemathesis hostile browser
 
 # Criterion benchmarks, then the peer comparison and load runs into BENCHMARKS.md
 # (installs the peers in benches/peers/.venv and `hey` from Debian).

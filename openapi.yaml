@@ -1290,7 +1290,25 @@ components:
         - {$ref: '#/components/schemas/ConnectivityPotentialLaw'}
         - {$ref: '#/components/schemas/HybridLinksLaw'}
         - {$ref: '#/components/schemas/SumLaw'}
-      discriminator: {propertyName: kind}
+      discriminator:
+        propertyName: kind
+        # Every kind by name: without the mapping, OpenAPI 3.1 generators
+        # take the schema names (`GoalLaw`) as the tag values.
+        mapping:
+          consensus: '#/components/schemas/ConsensusLaw'
+          cyclic_pursuit: '#/components/schemas/ConsensusLaw'
+          formation_displacement: '#/components/schemas/ConsensusLaw'
+          formation_distance: '#/components/schemas/ConsensusLaw'
+          goal: '#/components/schemas/GoalLaw'
+          obstacle_repulsion: '#/components/schemas/ObstacleRepulsionLaw'
+          tangent_cone: '#/components/schemas/TangentConeLaw'
+          lambda2_barrier: '#/components/schemas/Lambda2BarrierLaw'
+          lambda2_max: '#/components/schemas/Lambda2MaxLaw'
+          lambda2_ascent: '#/components/schemas/Lambda2AscentLaw'
+          edge_tension: '#/components/schemas/EdgeTensionLaw'
+          connectivity_potential: '#/components/schemas/ConnectivityPotentialLaw'
+          hybrid_links: '#/components/schemas/HybridLinksLaw'
+          sum: '#/components/schemas/SumLaw'
     ConsensusLaw:
       type: object
       description: |
@@ -1441,6 +1459,14 @@ components:
       properties:
         kind: {const: sum}
         terms: {type: array, minItems: 1, items: {$ref: '#/components/schemas/LawSpec'}}
+      additionalProperties: false
+    SumLawDefaults:
+      type: object
+      description: '`sum` at its defaults in `GET /v1/laws`: its terms have none, so they show empty (fill them in to send it).'
+      required: [kind, terms]
+      properties:
+        kind: {const: sum}
+        terms: {type: array, maxItems: 0, items: {$ref: '#/components/schemas/LawSpec'}}
       additionalProperties: false
     GraphRule:
       type: object
@@ -1855,9 +1881,11 @@ components:
             properties:
               kind: {type: string}
               defaults:
-                type: object
-                required: [kind]
-                properties: {kind: {type: string}}
+                # A law as a request spells it, so it can be sent back as is;
+                # sum's terms have no default and show empty.
+                anyOf:
+                  - {$ref: '#/components/schemas/Law'}
+                  - {$ref: '#/components/schemas/SumLawDefaults'}
                 description: >-
                   The law with every parameter at its default, as a request spells it. A law
                   with a parameter that has no default (sum's `terms`) shows it empty: fill it
@@ -1875,7 +1903,7 @@ components:
         max_weight: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
         method:
           type: [string, 'null']
-          enum: [interior_point, dual_embedding, supergradient, auto]
+          enum: [interior_point, dual_embedding, supergradient, auto, null]
           default: auto
           description: '`auto`: interior point up to 300 nodes, the dual embedding (certified bracket, stops at 1e-3 relative gap) above. `supergradient`: projected supergradient ascent with the same bracket, a baseline.'
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
