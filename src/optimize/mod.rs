@@ -213,3 +213,31 @@ impl RunInfo {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clarabel::algebra::CscMatrix;
+    use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+
+    /// How clarabel ended min x^2/2 - x s.t. x <= 10 (x = 1) with `settings`.
+    fn ended(settings: &Settings) -> SolveStatus {
+        let p = CscMatrix::new(1, 1, vec![0, 1], vec![0], vec![1.0]);
+        let a = CscMatrix::new(1, 1, vec![0, 1], vec![0], vec![1.0]);
+        let cones = [SupportedConeT::NonnegativeConeT(1)];
+        let mut s =
+            DefaultSolver::new(&p, &[-1.0], &a, &[10.0], &cones, settings.clarabel()).unwrap();
+        s.solve();
+        SolveStatus::from_clarabel(s.solution.status)
+    }
+
+    #[test]
+    fn an_iteration_limit_reads_as_one_not_as_a_numerical_error() {
+        assert_eq!(ended(&Settings::default()), SolveStatus::Solved);
+        let one = Settings {
+            max_iter: 1,
+            ..Settings::default()
+        };
+        assert_eq!(ended(&one), SolveStatus::MaxIterations);
+    }
+}
