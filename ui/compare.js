@@ -40,16 +40,25 @@ async function loadScenario(key) {
   scenarioKey = key;
 }
 
+// A law left at its listed defaults goes as its bare name, which the server
+// reads as POST /v1/compare documents it: that law with the scenario's task
+// (its goal, formation or nominal law). The defaults of GET /v1/laws carry
+// no task, so sending them would compare other laws than the API does.
 function selectedLaws() {
   return [...document.querySelectorAll("#law-list input[type=checkbox]:checked")].map((box) => {
     const text = $(`${box.id}-params`).value;
+    let law;
     try {
-      return JSON.parse(text);
+      law = JSON.parse(text);
     } catch (e) {
       throw localProblem("Law parameters are not JSON", `${box.value}: ${e.message}`);
     }
+    const listed = lawDefaults.get(box.value);
+    return listed && JSON.stringify(law) === JSON.stringify(listed) ? box.value : law;
   });
 }
+
+const kindOf = (law) => (typeof law === "string" ? law : law.kind);
 
 function setLaws(laws) {
   for (const box of document.querySelectorAll("#law-list input[type=checkbox]")) {
@@ -71,10 +80,10 @@ function setLaws(laws) {
 
 function syncUrl(laws, scenario) {
   const q = new URLSearchParams({ view: "compare" });
-  const edited = laws.some((l) => JSON.stringify(l) !== JSON.stringify(lawDefaults.get(l.kind)));
+  const edited = laws.some((l) => typeof l !== "string");
   if (scenarioKey) q.set("scenario", scenarioKey);
   else q.set("scenario_json", JSON.stringify(scenario));
-  q.set("laws", laws.map((l) => l.kind).join(","));
+  q.set("laws", laws.map(kindOf).join(","));
   if (edited) q.set("law_params", JSON.stringify(laws));
   history.replaceState(null, "", `/ui?${q}`);
 }

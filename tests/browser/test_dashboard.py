@@ -4,6 +4,7 @@ against the page's own arithmetic."""
 
 import json
 import math
+import urllib.error
 import urllib.parse
 
 import numpy as np
@@ -32,32 +33,57 @@ def laplacian(n, edges, weights=None):
     return L
 
 
-def test_compare_deep_link_shows_what_the_api_returns(page, api):
-    open_compare(page, "scenario=stress_split&laws=" + ",".join(LAWS))
-    assert page.locator("#compare-error").is_hidden()
-    scenario = api.get("/v1/scenarios/stress_split")
-    defaults = {l["kind"]: l["defaults"] for l in api.get("/v1/laws")["laws"]}
-    want = api.post("/v1/compare", {"scenario": scenario, "laws": [defaults[k] for k in LAWS],
-                                     "trajectories": True})
-
-    # The table: one row per law, each cell the API's value.
+def assert_table_is(page, want):
+    """The page's metrics table holds the API's table, cell by cell."""
     rows = page.locator("#metrics-table tbody tr")
-    assert rows.count() == len(LAWS)
+    assert rows.count() == len(want["table"])
     for r, expected in enumerate(want["table"]):
         row = rows.nth(r)
         assert row.get_attribute("data-law") == expected["law"]
         assert row.locator("td.ending").inner_text() == expected["ending"]
         for key, value in expected["metrics"].items():
             cell = row.locator(f'td[data-key="{key}"]')
-            if cell.count() == 0:
-                continue  # solver_time_us_max: not a column
+            if cell.count() == 0 or key.startswith("solver_time"):
+                continue  # not a column, or differs between two runs
             text = cell.inner_text().replace("★", "").strip()
             if value is None:
                 assert text == "—", (key, text)
             else:
-                # Solver times differ between two runs; every other metric is deterministic.
-                if not key.startswith("solver_time"):
-                    assert math.isclose(float(text), value, rel_tol=5e-4, abs_tol=1e-12), (key, text, value)
+                assert math.isclose(float(text), value, rel_tol=5e-4, abs_tol=1e-12), (expected["law"], key, text, value)
+
+
+def test_the_page_compares_the_laws_the_api_compares_on_every_shipped_scenario(page, api):
+    # A ticked law left at its defaults is the bare name of POST /v1/compare:
+    # the law with the scenario's task. On stress_split the API's lambda_2
+    # minima are 0.0266 and 0.0275; the page once showed 0.2258 for both, the
+    # laws without their formation.
+    laws = ["connectivity_potential", "hybrid_links"]
+    for sc in api.get("/v1/scenarios")["scenarios"]:
+        key = sc["key"]
+        scenario = api.get(f"/v1/scenarios/{key}")
+        open_compare(page, f"scenario={key}&laws=" + ",".join(laws))
+        try:
+            want = api.post("/v1/compare", {"scenario": scenario, "laws": laws})
+        except urllib.error.HTTPError as e:
+            problem = json.load(e)
+            box = page.locator("#compare-error")
+            assert box.is_visible(), key
+            shown = page.locator("#compare-error code.pointer").all_inner_texts()
+            assert shown == [f["pointer"] for f in problem.get("errors", [])], (key, shown, problem)
+            continue
+        assert page.locator("#compare-error").is_hidden(), key
+        assert_table_is(page, want)
+
+
+def test_compare_deep_link_shows_what_the_api_returns(page, api):
+    open_compare(page, "scenario=stress_split&laws=" + ",".join(LAWS))
+    assert page.locator("#compare-error").is_hidden()
+    scenario = api.get("/v1/scenarios/stress_split")
+    want = api.post("/v1/compare", {"scenario": scenario, "laws": LAWS, "trajectories": True})
+
+    # The table: one row per law, each cell the API's value.
+    assert_table_is(page, want)
+    rows = page.locator("#metrics-table tbody tr")
     # The stars: exactly the best value of each column, where there is a contest.
     for key in HIGHER | LOWER:
         if key.startswith("solver_time"):
