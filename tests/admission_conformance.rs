@@ -79,6 +79,7 @@ struct Measured {
     priced: f64,
     /// Peak heap above the parsed request.
     used: f64,
+
     /// Whether the server would run it inline.
     inline: Option<f64>,
     /// The priced longest uninterruptible step (seconds at the declared rate).
@@ -99,13 +100,26 @@ fn measure<U: UseCase>(config: &Config, body: &Value) -> Option<Measured> {
     let start_live = LIVE.load(Ordering::Relaxed);
     PEAK.store(start_live, Ordering::Relaxed);
     let estimate = U::estimate_price(config, &req);
-    let cost = U::cost(config, &req).ok()?;
+    let cost = U::cost(config, &req);
+    let reserved = |c: &connctl::cost::Cost| f64::from(c.mebibytes()) * MIB;
+    // An estimate that is work of its own runs in the budget holding only
+    // its own price, refused or not.
+    if let Some(e) = &estimate {
+        let used = PEAK.load(Ordering::Relaxed).saturating_sub(start_live) as f64;
+        assert!(
+            used <= reserved(e),
+            "{}: its estimate used {:.3} MiB, priced {:.3} MiB",
+            U::PATH,
+            used / MIB,
+            reserved(e) / MIB
+        );
+    }
+    let cost = cost.ok()?;
     let inline = if cost.is_trivial() {
         U::inline_work(config, &req).filter(|&w| w <= connctl::cost::INLINE_WORK)
     } else {
         None
     };
-    let reserved = |c: &connctl::cost::Cost| f64::from(c.mebibytes()) * MIB;
     let priced = if inline.is_some() {
         connctl::cost::INLINE_BYTES
     } else {
@@ -410,6 +424,19 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
         grow(&[1, 4, 16], &|k| {
             let mut s = scenario(200, 1.0);
             s["safety_distance"] = json!(k as f64);
+            json!({"scenario": s})
+        }),
+    ));
+    // Building the scenario to price it copies it: the estimate's own price
+    // must hold a scenario whose obstacles fill the body.
+    f.push((
+        "/v1/simulate",
+        "obstacles".into(),
+        grow(&[1000, 10_000, 100_000], &|m| {
+            let mut s = scenario(20, 0.2);
+            s["obstacles"] = json!((0..m)
+                .map(|k| json!({"center": [1000.0 + (k % 1000) as f64, (k / 1000) as f64], "radius": 0.1}))
+                .collect::<Vec<_>>());
             json!({"scenario": s})
         }),
     ));

@@ -1,4 +1,6 @@
-//! A team that gathers is held to what its run was admitted for: its first
+//! A run is priced by its periods: the task graph and the metrics' pairs
+//! of its start are admitted (or refused, naming the field), and a team
+//! that gathers is held to what its run was admitted for: its first
 //! period's price with headroom. Pairs within the radius are counted here
 //! pair by pair, independently of the service's crowding estimate.
 
@@ -83,4 +85,57 @@ fn a_small_team_gathers_completely_within_the_floor() {
     let out = gather(&Config::default(), 10);
     assert_eq!(out["ending"], "completed", "{}", out["detail"]);
     assert_eq!(pairs(&out, last(&out)), 100 * 99 / 2);
+}
+
+/// A 3000-agent lattice at 0.2 m spacing, simulated for one period.
+fn dense_team(extra: serde_json::Value) -> Result<Value, connctl::app::ServiceError> {
+    let side = 55;
+    let positions: Vec<[f64; 2]> = (0..side * side)
+        .map(|k| [0.2 * (k % side) as f64, 0.2 * (k / side) as f64])
+        .collect();
+    let mut scenario = json!({
+        "initial": {"kind": "explicit", "positions": positions},
+        "law": "consensus",
+        "dt": 0.1, "horizon": 0.1,
+    });
+    for (k, v) in extra.as_object().unwrap() {
+        scenario[k] = v.clone();
+    }
+    let body = json!({"scenario": scenario});
+    let deadline = Deadline::after(std::time::Duration::from_secs(60));
+    handle(
+        "/v1/simulate",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .unwrap()
+}
+
+fn refused_at(r: Result<Value, connctl::app::ServiceError>) -> Vec<String> {
+    match r {
+        Err(connctl::app::ServiceError::Invalid(e)) => {
+            e.0.iter().map(|i| i.pointer.clone()).collect()
+        }
+        other => panic!("expected a 422, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_task_graph_and_the_metrics_pairs_of_the_start_are_priced_each() {
+    // 3025 agents within 11 m of each other: 4.6M pairs. As the task graph
+    // (a 12 m radius) that is over 1 GiB a period; as the metrics' pairs
+    // (a 12 m safety distance, a 0.3 m radius) over 700 MiB.
+    assert!(dense_team(json!({"graph": {"communication_radius": 0.3}})).is_ok());
+    assert_eq!(
+        refused_at(dense_team(json!({"graph": {"communication_radius": 12.0}}))),
+        ["/scenario/initial"]
+    );
+    assert_eq!(
+        refused_at(dense_team(json!({
+            "graph": {"communication_radius": 0.3},
+            "safety_distance": 12.0
+        }))),
+        ["/scenario/safety_distance"]
+    );
 }

@@ -9,6 +9,7 @@
 //! ends (`crowded`, with why) before a period over its allowance.
 
 use super::control::step_price;
+use super::scenario_wire::ScenarioWire;
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::laws::CostScene;
@@ -17,12 +18,21 @@ use crate::cost::{human_bytes, human_count, Cost};
 use crate::graph::crowding::Crowding;
 use crate::scenario::Scenario;
 
-/// What building a scenario to price it holds: the team (at most the agent
-/// limit) and the placement grid.
-pub const ESTIMATE_PRICE: Cost = Cost {
-    bytes: 8.0 * 1024.0 * 1024.0,
-    step_seconds: 0.0,
-};
+/// What building a scenario to price it holds beside its lists: the team
+/// (at most the agent limit) and the placement grid.
+const ESTIMATE_BASE_BYTES: f64 = 8.0 * 1024.0 * 1024.0;
+
+/// Bytes per listed item while a scenario is built to be priced: the copy
+/// of the wire lists and the scene built from them, each item a small
+/// vector or two with its allocation (measured by the conformance suite:
+/// 100k obstacles held 12.2 MiB against the 8 MiB the base alone priced).
+const ESTIMATE_ITEM_BYTES: f64 = 256.0;
+
+/// What building `scenario` to price it holds.
+pub fn estimate_price(scenario: &ScenarioWire) -> Cost {
+    let (rows, obstacles, edges) = scenario.listed();
+    Cost::memory(ESTIMATE_BASE_BYTES + ESTIMATE_ITEM_BYTES * (rows + obstacles + edges) as f64)
+}
 
 /// Bytes per agent pair the metrics keep: the near graph's edge and weight,
 /// the link and close-pair hash sets, the smooth-weight graph.

@@ -267,6 +267,31 @@ fn initial(errs: &mut Invalids, w: InitialWire, max_agents: usize) -> Start {
 }
 
 impl ScenarioWire {
+    /// The lists the scenario holds, counted in items: rows (positions,
+    /// poses, velocities, formation, per-agent goals), obstacles and given
+    /// edges. What building it costs scales with these.
+    pub fn listed(&self) -> (usize, usize, usize) {
+        let len = |v: &Option<Vec<Row>>| v.as_ref().map_or(0, Vec::len);
+        let mut rows = len(&self.formation);
+        if let InitialWire::Explicit {
+            positions,
+            poses,
+            velocities,
+        } = &self.initial
+        {
+            rows += len(positions) + len(poses) + len(velocities);
+        }
+        if let Some(super::control::GoalWire::Each(g)) = &self.goal {
+            rows += g.len();
+        }
+        let edges = self
+            .graph
+            .as_ref()
+            .and_then(|g| g.edges.as_ref())
+            .map_or(0, Vec::len);
+        (rows, self.obstacles.len(), edges)
+    }
+
     /// Validates the scenario (pointers relative to the scenario object).
     pub fn build(self, config: &Config) -> Result<Scenario, Invalids> {
         let mut errs = Invalids::default();

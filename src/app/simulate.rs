@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::row::Row;
-use super::run_price::{self, ESTIMATE_PRICE};
+use super::run_price;
 use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
 use super::ServiceError;
 use crate::config::Config;
@@ -529,8 +529,8 @@ impl super::UseCase for Simulate {
     /// Pricing builds the scenario (a random start places its agents:
     /// bounded, but milliseconds at thousands of agents), so it runs inside
     /// the budget.
-    fn estimate_price(_: &Config, _: &SimulateRequest) -> Option<Cost> {
-        Some(ESTIMATE_PRICE)
+    fn estimate_price(_: &Config, req: &SimulateRequest) -> Option<Cost> {
+        Some(run_price::estimate_price(&req.scenario))
     }
 
     fn cost(config: &Config, req: &SimulateRequest) -> Result<Cost, ServiceError> {
@@ -558,8 +558,8 @@ impl super::UseCase for Compare {
     /// Pricing builds the scenario (a random start places its agents:
     /// bounded, but milliseconds at thousands of agents), so it runs inside
     /// the budget.
-    fn estimate_price(_: &Config, _: &CompareRequest) -> Option<Cost> {
-        Some(ESTIMATE_PRICE)
+    fn estimate_price(_: &Config, req: &CompareRequest) -> Option<Cost> {
+        Some(run_price::estimate_price(&req.scenario))
     }
 
     fn cost(config: &Config, req: &CompareRequest) -> Result<Cost, ServiceError> {

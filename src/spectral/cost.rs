@@ -63,10 +63,18 @@ pub fn sparse_factor(nonzeros: usize) -> Cost {
 /// check of [`sparse::bounded_factor_nonzeros`]), plus the RCM order.
 const SYMBOLIC_EDGE_BYTES: f64 = 160.0;
 
-/// The symbolic analysis of a graph of `n` nodes and `m` edges, priced
-/// before it runs: it is work of its own, admitted by the solve budget.
+/// Bytes per edge of the graph the symbolic analysis reads, built from the
+/// request while the estimate runs: the edge list taken from the request,
+/// the validated graph's edges and weights, and the sort that finds
+/// duplicates (measured: an edge-weights estimate of the conformance suite held
+/// 14.0 MiB where the analysis alone was priced at 13).
+const GRAPH_EDGE_BYTES: f64 = 64.0;
+
+/// The symbolic analysis of a graph of `n` nodes and `m` edges, and the
+/// graph it reads, priced before it runs: it is work of its own, admitted
+/// by the solve budget.
 pub fn symbolic(n: usize, m: usize) -> Cost {
-    Cost::memory(SYMBOLIC_EDGE_BYTES * m as f64 + 128.0 * n as f64)
+    Cost::memory((SYMBOLIC_EDGE_BYTES + GRAPH_EDGE_BYTES) * m as f64 + 128.0 * n as f64)
 }
 
 /// The sparse factor shift-invert Lanczos would compute for `g`, priced
