@@ -50,21 +50,21 @@ pub const GATHERING_HEADROOM: f64 = 4.0;
 pub const GATHERING_FLOOR: f64 = 1.0 / 64.0;
 
 /// One law's periods over a scenario: their price at any positions.
-struct PeriodPrice {
+struct PeriodPrice<'a> {
     law: Law,
-    graph: GraphRule,
+    graph: &'a GraphRule,
     scene: CostScene,
     /// The metrics hold every pair within this distance each period.
     near: f64,
 }
 
-impl PeriodPrice {
-    fn new(sc: &Scenario, law: &Law) -> Self {
+impl<'a> PeriodPrice<'a> {
+    fn new(sc: &'a Scenario, law: &Law) -> Self {
         Self {
             // A model's own filter solves the same rows at the points as the
             // wrapped single-integrator filter: it is priced as that.
             law: law.clone().filtered(sc.filter.as_ref()),
-            graph: sc.scene.graph.clone(),
+            graph: &sc.scene.graph,
             scene: CostScene {
                 dim: sc.scene.dim,
                 range: match sc.scene.graph {
@@ -79,29 +79,35 @@ impl PeriodPrice {
     }
 
     fn edges(&self, x: &[P3]) -> f64 {
-        match &self.graph {
+        match self.graph {
             GraphRule::Edges(g) => g.m() as f64,
             GraphRule::Radius(r) => Crowding::of(x, *r).pairs,
             GraphRule::Complete => Crowding::all(x.len()).pairs,
         }
     }
 
-    fn metrics(&self, x: &[P3]) -> Cost {
-        Cost::memory(METRIC_PAIR_BYTES * Crowding::of(x, self.near).pairs)
+    /// The metrics' pairs at `x`.
+    fn near_pairs(&self, x: &[P3]) -> f64 {
+        Crowding::of(x, self.near).pairs
+    }
+
+    fn metrics(near_pairs: f64) -> Cost {
+        Cost::memory(METRIC_PAIR_BYTES * near_pairs)
     }
 
     fn at(&self, config: &Config, x: &[P3]) -> Cost {
-        step_price(config, x, &self.law, &self.scene, self.edges(x)).and(self.metrics(x))
+        step_price(config, x, &self.law, &self.scene, self.edges(x))
+            .and(Self::metrics(self.near_pairs(x)))
     }
 }
 
 /// A law's run as admitted: what its periods cost and the most one may.
-pub struct Admitted {
-    price: PeriodPrice,
+pub struct Admitted<'a> {
+    price: PeriodPrice<'a>,
     allowance: Cost,
 }
 
-impl Admitted {
+impl Admitted<'_> {
     /// Whether a period starting at `x` fits the run's allowance.
     pub fn admits(&self, config: &Config, x: &[P3]) -> Result<(), String> {
         let c = self.price.at(config, x);
@@ -114,7 +120,7 @@ impl Admitted {
              admitted for; give a smaller safety distance or communication radius, \
              fewer agents, or goals that keep the team apart",
             human_bytes(c.bytes),
-            human_count(Crowding::of(x, self.price.near).pairs),
+            human_count(self.price.near_pairs(x)),
             self.price.near,
             human_bytes(self.allowance.bytes),
         ))
@@ -147,12 +153,12 @@ fn allowance(config: &Config, first: Cost, kept: Cost) -> Cost {
 /// after the other, each keeping its trajectory (`samples` per run) until
 /// the response is written: the total the request holds, and each run's
 /// allowance, in order.
-pub fn runs(
+pub fn runs<'a>(
     config: &Config,
-    sc: &Scenario,
+    sc: &'a Scenario,
     laws: &[&Law],
     samples: f64,
-) -> Result<(Cost, Vec<Admitted>), ServiceError> {
+) -> Result<(Cost, Vec<Admitted<'a>>), ServiceError> {
     let n = sc.x0.len() as f64;
     // Positions and controls per sample, plus lambda_2 and the distance.
     let trajectory = crate::cost::json_numbers(samples * (4.0 * n + 3.0));
@@ -168,7 +174,7 @@ pub fn runs(
         // Each run's trajectory stays until the response is written.
         kept = kept.and(trajectory);
         let x = &sc.x0;
-        super::control::admit_step(
+        let step = super::control::admit_step(
             config,
             "/scenario/initial",
             x,
@@ -176,10 +182,10 @@ pub fn runs(
             &price.scene,
             price.edges(x),
         )?;
-        let near = Crowding::of(x, price.near).pairs;
-        super::admit(
+        let near = price.near_pairs(x);
+        let metrics = super::admit(
             config,
-            price.metrics(x),
+            PeriodPrice::metrics(near),
             "/scenario/safety_distance",
             format!(
                 "the metrics track {} agent pairs within {} m of each other",
@@ -188,8 +194,8 @@ pub fn runs(
             ),
             "give a safety distance (and communication range) of the order of the agents' spacing",
         )?;
-        let first = price.at(config, x);
-        let allowance = allowance(config, first, kept);
+        // The first period's price, as `PeriodPrice::at` reads it.
+        let allowance = allowance(config, step.and(metrics), kept);
         total = total.then(allowance.and(kept));
         admitted.push(Admitted { price, allowance });
     }

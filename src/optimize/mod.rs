@@ -215,18 +215,23 @@ impl RunInfo {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use clarabel::algebra::CscMatrix;
     use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
 
-    /// How clarabel ended min x^2/2 - x s.t. x <= 10 (x = 1) with `settings`.
-    fn ended(settings: &Settings) -> SolveStatus {
+    /// min x^2/2 - x subject to x <= 10: solved at x = 1 in a few
+    /// iterations when nothing stops it.
+    pub(crate) fn small_qp(settings: &Settings) -> DefaultSolver<f64> {
         let p = CscMatrix::new(1, 1, vec![0, 1], vec![0], vec![1.0]);
         let a = CscMatrix::new(1, 1, vec![0, 1], vec![0], vec![1.0]);
         let cones = [SupportedConeT::NonnegativeConeT(1)];
-        let mut s =
-            DefaultSolver::new(&p, &[-1.0], &a, &[10.0], &cones, settings.clarabel()).unwrap();
+        DefaultSolver::new(&p, &[-1.0], &a, &[10.0], &cones, settings.clarabel()).unwrap()
+    }
+
+    /// How clarabel ended the small QP with `settings`.
+    fn ended(settings: &Settings) -> SolveStatus {
+        let mut s = small_qp(settings);
         s.solve();
         SolveStatus::from_clarabel(s.solution.status)
     }

@@ -96,37 +96,24 @@ mod tests {
         assert!(p.stop_at(t0 + ms(501)));
     }
 
-    /// min x^2/2 - x subject to x <= 10: solved at x = 1 in a few
-    /// iterations when nothing stops it.
-    fn small_qp() -> DefaultSolver<f64> {
-        use clarabel::algebra::CscMatrix;
-        use clarabel::solver::{DefaultSettingsBuilder, SupportedConeT};
-        let p = CscMatrix::new(1, 1, vec![0, 1], vec![0], vec![1.0]);
-        let a = CscMatrix::new(1, 1, vec![0, 1], vec![0], vec![1.0]);
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .build()
-            .unwrap();
-        let cones = [SupportedConeT::NonnegativeConeT(1)];
-        DefaultSolver::new(&p, &[-1.0], &a, &[10.0], &cones, settings).unwrap()
-    }
-
     #[test]
     fn a_solve_past_its_end_stops_before_its_first_iteration_as_max_time() {
-        let mut free = small_qp();
+        use crate::optimize::tests::small_qp;
+        use crate::optimize::{Settings, SolveStatus};
+        let mut free = small_qp(&Settings::default());
         solve(&mut free, None);
         assert_eq!(
-            super::super::SolveStatus::from_clarabel(free.solution.status),
-            super::super::SolveStatus::Solved
+            SolveStatus::from_clarabel(free.solution.status),
+            SolveStatus::Solved
         );
         assert!((free.solution.x[0] - 1.0).abs() < 1e-6);
 
-        let mut late = small_qp();
+        let mut late = small_qp(&Settings::default());
         solve(&mut late, Some(Instant::now()));
         assert_eq!(late.solution.iterations, 0);
         assert_eq!(
-            super::super::SolveStatus::from_clarabel(late.solution.status),
-            super::super::SolveStatus::MaxTime
+            SolveStatus::from_clarabel(late.solution.status),
+            SolveStatus::MaxTime
         );
     }
 
