@@ -13,8 +13,6 @@
 //! gain suits the problem set's 4-6 agents; larger teams need a gain sized
 //! to their typical det (or the lambda_2 variant).
 
-use faer::{Mat, Side};
-
 use super::{axpy, disk_graph, norm2, sub, ControlError, PotentialVariant, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
@@ -42,25 +40,30 @@ pub fn value_and_gradient_by(
 ) -> Result<(f64, Vec<P3>), ControlError> {
     let n = x.len();
     let g = disk_graph(x, range, ProximityWeight::Smooth);
-    if deadline.expired() || !deadline.allows(crate::cost::dense_eigen_seconds(n, true, false)) {
+    // The lambda_2 variant needs the Fiedler vector only (the price of the
+    // eigenvalues); the determinant's gradient needs every eigenvector.
+    let vectors = variant == PotentialVariant::Determinant;
+    if deadline.expired() || !deadline.allows(crate::cost::dense_eigen_seconds(n, vectors, false)) {
         return Err(ControlError::OutOfTime);
     }
     let l = laplacian(&g);
-    let evd = crate::cost::observed_dense(crate::cost::dense_eigen_flops(n, true, false), || {
-        l.self_adjoint_eigen(Side::Lower)
-    })
-    .map_err(|e| ControlError::Numerical(format!("eigensolver failed: {e:?}")))?;
-    let vals: Vec<f64> = evd.S().column_vector().iter().copied().collect();
+    let (vals, all, second) =
+        crate::cost::observed_dense(crate::cost::dense_eigen_flops(n, vectors, false), || {
+            crate::spectral::dense::symmetric(&l, vectors)
+        })
+        .map_err(|e| ControlError::Numerical(format!("eigensolver failed: {e}")))?;
     let tol = zero_tolerance(&g);
     if n < 2 || vals[1] <= tol {
         return Err(ControlError::Numerical(
             "the communication graph is disconnected: the potential is infinite".into(),
         ));
     }
-    let v: &Mat<f64> = &evd.U().to_owned();
     match variant {
         PotentialVariant::Lambda2 => {
-            let fiedler: Vec<f64> = (0..n).map(|i| v[(i, 1)]).collect();
+            // faer, should LAPACK fail, answers every eigenvector.
+            let fiedler = second
+                .or_else(|| all.map(|u| u[n..2 * n].to_vec()))
+                .ok_or_else(|| missing("the Fiedler vector"))?;
             let pts: Vec<Vec<f64>> = x.iter().map(|p| p.to_vec()).collect();
             let gl = lambda2_position_gradient(&g, &pts, range, ProximityWeight::Smooth, &fiedler);
             let l2 = vals[1];
@@ -75,13 +78,15 @@ pub fn value_and_gradient_by(
             let logdet: f64 = vals[1..].iter().map(|l| l.ln()).sum();
             let phi = (-logdet).exp();
             // Effective resistance of each link from L^+ = sum_{k>=1} v_k v_k^T / lambda_k.
+            let v = all.ok_or_else(|| missing("the eigenvectors"))?;
+            // Column-major: v[k n + i] is entry i of eigenvector k.
             let mut grad = vec![[0.0; 3]; n];
             for (k, &[i, j]) in g.edges().iter().enumerate() {
                 if k % 256 == 0 && deadline.expired() {
                     return Err(ControlError::OutOfTime);
                 }
                 let rij: f64 = (1..n)
-                    .map(|k| (v[(i, k)] - v[(j, k)]).powi(2) / vals[k])
+                    .map(|k| (v[k * n + i] - v[k * n + j]).powi(2) / vals[k])
                     .sum();
                 let xij = sub(x[i], x[j]);
                 let da = ProximityWeight::Smooth.dweight_dd2(norm2(xij), range);
@@ -93,6 +98,10 @@ pub fn value_and_gradient_by(
             Ok((phi, grad))
         }
     }
+}
+
+fn missing(what: &str) -> ControlError {
+    ControlError::Numerical(format!("the eigensolver returned no {what}"))
 }
 
 /// u += -k grad phi; returns phi.

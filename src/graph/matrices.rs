@@ -6,7 +6,7 @@
 //! A[i][j] = w for the edge `[i, j]` (i pursues j), so L 1 = 0 always and
 //! 1^T L = 0 exactly when the digraph is balanced.
 
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::Mat;
 
 use super::Graph;
@@ -119,22 +119,70 @@ pub fn inverse_sqrt_degrees(g: &Graph) -> Vec<f64> {
 }
 
 /// Sparse Laplacian in compressed-column form, plus `shift` on the diagonal.
-/// Duplicate triplets are summed by faer, which builds the diagonal for us.
+///
+/// Built straight into its columns (a count, a scatter and a sort of each
+/// column's rows) rather than from triplets: faer's triplet constructor sorts
+/// all 4m + n of them globally, and on a complete graph of 2000 nodes that
+/// took a second that cannot poll a deadline (this takes tens of ms).
 pub fn laplacian_sparse(g: &Graph, shift: f64) -> SparseColMat<usize, f64> {
-    let mut t = Vec::with_capacity(4 * g.m() + g.n());
-    for i in 0..g.n() {
-        t.push(Triplet::new(i, i, shift));
-    }
-    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
-        t.push(Triplet::new(i, i, w));
-        t.push(Triplet::new(i, j, -w));
-        if !g.is_directed() {
-            t.push(Triplet::new(j, j, w));
-            t.push(Triplet::new(j, i, -w));
+    let n = g.n();
+    let undirected = !g.is_directed();
+    // Column c holds its diagonal and row i of every entry L[i][c] = -w.
+    let mut count = vec![1usize; n];
+    for &[i, j] in g.edges() {
+        count[j] += 1;
+        if undirected {
+            count[i] += 1;
         }
     }
-    SparseColMat::try_new_from_triplets(g.n(), g.n(), &t)
-        .expect("indices are validated by Graph, so the triplets are in range")
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    col_ptr.push(0usize);
+    for c in &count {
+        col_ptr.push(col_ptr[col_ptr.len() - 1] + c);
+    }
+    let mut entries = vec![(0usize, 0.0f64); col_ptr[n]];
+    let mut next = col_ptr[..n].to_vec();
+    let mut put = |row: usize, col: usize, v: f64| {
+        entries[next[col]] = (row, v);
+        next[col] += 1;
+    };
+    let mut diag = vec![shift; n];
+    for (&[i, j], &w) in g.edges().iter().zip(g.weights()) {
+        diag[i] += w;
+        put(i, j, -w);
+        if undirected {
+            diag[j] += w;
+            put(j, i, -w);
+        }
+    }
+    for (c, &d) in diag.iter().enumerate() {
+        put(c, c, d);
+    }
+    // Sorted rows, repeats summed (a graph's edges are distinct, so there
+    // are none; a repeat would otherwise be an invalid column).
+    let (mut rows, mut vals) = (
+        Vec::with_capacity(entries.len()),
+        Vec::with_capacity(entries.len()),
+    );
+    let mut ptr = Vec::with_capacity(n + 1);
+    ptr.push(0usize);
+    for c in 0..n {
+        let col = &mut entries[col_ptr[c]..col_ptr[c + 1]];
+        col.sort_unstable_by_key(|e| e.0);
+        let start = rows.len();
+        for &(r, v) in col.iter() {
+            if rows.len() > start && rows[rows.len() - 1] == r {
+                let last = vals.len() - 1;
+                vals[last] += v;
+            } else {
+                rows.push(r);
+                vals.push(v);
+            }
+        }
+        ptr.push(rows.len());
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(n, n, ptr, None, rows);
+    SparseColMat::new(symbolic, vals)
 }
 
 /// y = L x without forming L; O(n + m).
@@ -228,6 +276,37 @@ mod tests {
         for i in 0..5 {
             let yi: f64 = (0..5).map(|j| dense[(i, j)] * x[j]).sum();
             assert!((yi - y[i]).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn sparse_laplacian_is_the_dense_one_plus_its_shift_weighted_and_directed() {
+        // Edges listed high node first and out of order, weights distinct,
+        // so a misplaced or unsorted entry changes the matrix.
+        let edges = vec![[3, 0], [1, 2], [4, 1], [0, 2], [2, 4], [4, 3]];
+        let weights = vec![0.5, 2.0, 1.5, 3.0, 0.25, 4.0];
+        for directed in [false, true] {
+            let g = Graph::new(
+                5,
+                edges.clone(),
+                Some(weights.clone()),
+                directed,
+                &GraphLimits::default(),
+            )
+            .unwrap();
+            let sparse = laplacian_sparse(&g, 0.75);
+            let s = sparse.to_dense();
+            let d = laplacian(&g);
+            for i in 0..5 {
+                for j in 0..5 {
+                    let want = d[(i, j)] + if i == j { 0.75 } else { 0.0 };
+                    assert_eq!(s[(i, j)], want, "({i}, {j}), directed {directed}");
+                }
+            }
+            // Every stored entry is a distinct sorted row: the nonzeros of L
+            // and the n diagonal entries, nothing else.
+            let expected = 5 + if directed { 6 } else { 12 };
+            assert_eq!(sparse.compute_nnz(), expected);
         }
     }
 }

@@ -53,8 +53,12 @@ pub fn fiedler(n: usize, edges: f64, dense_max_nodes: usize) -> Cost {
 /// factor of the same size ((2 nnz)^1.5 / 3), on the dense rate (faer's
 /// supernodal kernels are BLAS-3).
 pub fn sparse_factor(nonzeros: usize) -> Cost {
-    let z = nonzeros as f64;
-    Cost::dense(16.0 * z, (2.0 * z).powf(1.5) / 3.0)
+    Cost::dense(16.0 * nonzeros as f64, sparse_factor_flops(nonzeros))
+}
+
+/// The flops of [`sparse_factor`]: at most a dense factor's of the same size.
+pub fn sparse_factor_flops(nonzeros: usize) -> f64 {
+    (2.0 * nonzeros as f64).powf(1.5) / 3.0
 }
 
 /// Bytes per edge of the symbolic analysis that reads a sparse factor's

@@ -233,7 +233,15 @@ type Symmetric = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
 
 /// Every eigenvalue, ascending, with either all eigenvectors or only the
 /// second one (what the Fiedler pair needs). faer answers when LAPACK fails.
-fn symmetric(m: &Mat<f64>, want_vectors: bool) -> Result<Symmetric, SpectralError> {
+///
+/// Every dense symmetric eigensolve of the service goes here: LAPACK runs
+/// single-threaded by default and the server runs one solve per core, so a
+/// kernel's time does not depend on how many others run beside it, and the
+/// rate a pre-check learned from one holds for the next ([`crate::cost::dense_rate`]).
+/// faer's solver takes every core through rayon: two of them at once each ran
+/// at half the rate the first had taught (7.1 s where 4.8 s were predicted,
+/// at n = 2000).
+pub(crate) fn symmetric(m: &Mat<f64>, want_vectors: bool) -> Result<Symmetric, SpectralError> {
     let faer_full = || -> Result<Symmetric, SpectralError> {
         let evd = m
             .self_adjoint_eigen(Side::Lower)

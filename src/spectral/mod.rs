@@ -28,6 +28,7 @@
 
 pub mod cost;
 pub mod dense;
+pub mod factor;
 pub mod gradient;
 pub mod lapack;
 pub mod sparse;
@@ -242,10 +243,9 @@ pub fn lambda2(g: &Graph, deadline: &Deadline) -> Result<f64, SpectralError> {
     }
     let dense = |g: &Graph| -> Result<f64, SpectralError> {
         let flops = crate::cost::dense_eigen_flops(g.n(), false, false);
-        let vals = crate::cost::observed_dense(flops, || {
-            crate::graph::matrices::laplacian(g).self_adjoint_eigenvalues(faer::Side::Lower)
-        })
-        .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+        let (vals, _, _) = crate::cost::observed_dense(flops, || {
+            dense::symmetric(&crate::graph::matrices::laplacian(g), false)
+        })?;
         Ok(vals[1].max(0.0))
     };
     if g.n() < LAMBDA2_DENSE_BELOW {

@@ -10,8 +10,7 @@
 //! the Rayleigh quotient of L itself, accepted only when
 //! ||L v - lambda_2 v|| <= 1e-10 ||L||_inf.
 
-use faer::linalg::solvers::Solve;
-use faer::{MatMut, Side};
+use faer::Side;
 use rand::{Rng, SeedableRng};
 
 use super::{
@@ -123,11 +122,9 @@ pub fn lanczos_fiedler(g: &Graph, deadline: &Deadline) -> Result<Fiedler, Spectr
     let norm = 2.0 * dmax;
     let sigma = 1e-8 * dmax;
     let a = matrices::laplacian_sparse(g, sigma);
-    let llt = a
-        .sp_cholesky(Side::Lower)
-        .map_err(|e| SpectralError::NoConvergence(format!("sparse Cholesky failed: {e:?}")))?;
-    let solve = |x: &mut [f64]| {
-        llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+    let mut llt = super::factor::Factor::new(a.as_ref(), deadline)?;
+    let mut solve = |x: &mut [f64]| {
+        llt.solve_in_place(x);
         deflate(x);
     };
     let res_tol = RESIDUAL_TOL * norm;
