@@ -137,9 +137,12 @@ paths:
         uniformly random positions (`method: generic_rank_mod_p`, n x dim at most
         15000). An unlucky draw can only lower the rank, with probability at
         most rank/p < 1e-14 by Schwartz-Zippel; the higher rank of two draws
-        is reported. No rigid components from 3-D on: no counting
-        characterisation exists there, and bodies overlapping in hinges make
-        them more than a partition of the edges.
+        is reported. From 3-D on, where no counting characterisation exists,
+        the rigid components are the maximal sets whose every pair distance
+        the framework implies (its rigidity row lies in the row space at the
+        same generic point); two of them may share up to dim - 1 nodes (bodies
+        on a hinge). They are `null` when n^2 dim (dim n - rank) / 2 exceeds
+        10^8 (the work limit of that test).
 
         With `positions` (n x dim): the numeric rank there (singular values
         above max(m, dn) eps sigma_max), infinitesimal rigidity, and the

@@ -10,6 +10,7 @@ mod auth;
 mod control;
 mod errors;
 mod graph;
+mod law_combinations;
 mod ops;
 mod optimize;
 mod rigidity;
