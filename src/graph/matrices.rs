@@ -158,30 +158,13 @@ pub fn laplacian_sparse(g: &Graph, shift: f64) -> SparseColMat<usize, f64> {
     for (c, &d) in diag.iter().enumerate() {
         put(c, c, d);
     }
-    // Sorted rows, repeats summed (a graph's edges are distinct, so there
-    // are none; a repeat would otherwise be an invalid column).
-    let (mut rows, mut vals) = (
-        Vec::with_capacity(entries.len()),
-        Vec::with_capacity(entries.len()),
-    );
-    let mut ptr = Vec::with_capacity(n + 1);
-    ptr.push(0usize);
+    // Sorted rows: a graph's edges are distinct, so each row appears once
+    // in a column (new_checked verifies it).
     for c in 0..n {
-        let col = &mut entries[col_ptr[c]..col_ptr[c + 1]];
-        col.sort_unstable_by_key(|e| e.0);
-        let start = rows.len();
-        for &(r, v) in col.iter() {
-            if rows.len() > start && rows[rows.len() - 1] == r {
-                let last = vals.len() - 1;
-                vals[last] += v;
-            } else {
-                rows.push(r);
-                vals.push(v);
-            }
-        }
-        ptr.push(rows.len());
+        entries[col_ptr[c]..col_ptr[c + 1]].sort_unstable_by_key(|e| e.0);
     }
-    let symbolic = SymbolicSparseColMat::new_checked(n, n, ptr, None, rows);
+    let (rows, vals): (Vec<usize>, Vec<f64>) = entries.into_iter().unzip();
+    let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows);
     SparseColMat::new(symbolic, vals)
 }
 
