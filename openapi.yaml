@@ -336,7 +336,12 @@ paths:
         arc of constant (v, omega); a parabola of constant a); obstacles move
         along their velocities. `trajectory.positions` is samples x n x d
         (unicycles: their centres; every `sample_every`-th period plus the
-        last; default about 200 samples).
+        last; default about 200 samples); `trajectory.headings` holds a
+        unicycle team's headings and `trajectory.velocities` a double
+        integrator team's velocities at the same samples.
+        With `Accept: text/event-stream` the answer streams `progress`
+        events, then a `result` (this SimulateResponse) or `problem` event,
+        as `POST /v1/compare` describes.
         The metrics watch the disk graph of the scenario's communication
         radius (1 m without one): link breaks and disconnection on unit
         weights, lambda_2 on the smooth weights. A run stops at 90 % of the
@@ -391,6 +396,15 @@ paths:
         documents: trajectories side by side, lambda_2(t) of every law on one
         axis, and the minimum pairwise distance over time. The time budget
         is shared by the runs; later runs may come back truncated.
+
+        **Progress.** With `Accept: text/event-stream` the answer is a stream
+        of server-sent events: `progress` events while the runs go (at most
+        one every 100 ms; data `{"run", "runs", "period", "periods"}`, the
+        run counted from 0, every run `periods` long), then one `result`
+        event whose data is this CompareResponse, or one `problem` event
+        whose data is an RFC 9457 document (a failure after the first
+        period, such as a 504). A request refused before its first period
+        (400, 413, 415, 422, 503) gets its usual status and problem document.
       requestBody:
         required: true
         content:
@@ -1795,10 +1809,12 @@ components:
     Trajectory:
       type: object
       description: A run sampled every `sample_every` periods (plus its last state).
-      required: [t, positions, controls, lambda2, min_distance]
+      required: [t, positions, headings, velocities, controls, lambda2, min_distance]
       properties:
         t: {type: array, items: {type: number}}
         positions: {type: array, items: {type: array, items: {$ref: '#/components/schemas/VecOut'}}, description: 'samples x n x d (unicycles: their centres).'}
+        headings: {type: ['array', 'null'], items: {type: array, items: {type: number}}, description: 'Unicycles: samples x n headings theta (rad), unwrapped as integrated; null for other models.'}
+        velocities: {type: ['array', 'null'], items: {type: array, items: {$ref: '#/components/schemas/VecOut'}}, description: 'Double integrators: samples x n x d velocities (m/s); null for other models.'}
         controls: {type: array, items: {type: array, items: {$ref: '#/components/schemas/VecOut'}}, description: 'samples x n of the inputs applied: velocities, or the model''s own ([v, omega], accelerations); the last sample: empty.'}
         lambda2: {type: array, items: {type: ['number', 'null']}}
         min_distance: {type: array, items: {type: number, minimum: 0}}

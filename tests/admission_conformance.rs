@@ -418,6 +418,23 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
             &|p| json!({"scenario": scenario(20, 0.05 * p as f64), "sample_every": 1}),
         ),
     ));
+    // A unicycle's heading and a double integrator's velocity are kept
+    // with every sample besides its position.
+    for model in [
+        json!({"kind": "unicycle"}),
+        json!({"kind": "double_integrator", "a_max": 1.0}),
+    ] {
+        let name = format!("{}, periods", model["kind"].as_str().unwrap_or_default());
+        f.push((
+            "/v1/simulate",
+            name,
+            grow(&[10, 100, 1000, 10000], &|p| {
+                let mut s = scenario(20, 0.05 * p as f64);
+                s["model"] = model.clone();
+                json!({"scenario": s, "sample_every": 1})
+            }),
+        ));
+    }
     f.push((
         "/v1/simulate",
         "safety distance against the area".into(),

@@ -25,19 +25,58 @@ export function setToken(t) {
   } catch { /* storage disabled: calls go without a token */ }
 }
 
-/** GET or POST JSON to this origin; throws ProblemError on any non-2xx. */
-export async function call(path, body) {
+async function send(path, body, accept) {
   const headers = body === undefined ? {} : { "Content-Type": "application/json" };
+  if (accept) headers.Accept = accept;
   if (token()) headers.Authorization = `Bearer ${token()}`;
   const init = body === undefined
     ? { method: "GET", headers }
     : { method: "POST", headers, body: JSON.stringify(body) };
-  let res;
   try {
-    res = await fetch(path, init);
+    return await fetch(path, init);
   } catch (e) {
     throw new ProblemError(0, { title: "Network error", detail: `could not reach the service: ${e.message}` });
   }
+}
+
+/** GET or POST JSON to this origin; throws ProblemError on any non-2xx. */
+export async function call(path, body) {
+  return answer(await send(path, body));
+}
+
+/** POSTs asking for server-sent events: calls onProgress with each
+ * `progress` event's data while the work runs and returns the `result`
+ * event's answer; a `problem` event, or a refusal before the stream,
+ * throws ProblemError. */
+export async function callWithProgress(path, body, onProgress) {
+  const res = await send(path, body, "text/event-stream");
+  if (!(res.headers.get("Content-Type") || "").startsWith("text/event-stream")) return answer(res);
+  const reader = res.body.getReader();
+  const decoder = new TextDecoder();
+  let buffer = "";
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    buffer += decoder.decode(value, { stream: true });
+    let end;
+    while ((end = buffer.indexOf("\n\n")) >= 0) {
+      const block = buffer.slice(0, end);
+      buffer = buffer.slice(end + 2);
+      let name = "message", data = "";
+      for (const line of block.split("\n")) {
+        if (line.startsWith("event: ")) name = line.slice(7);
+        else if (line.startsWith("data: ")) data += line.slice(6);
+      }
+      const doc = JSON.parse(data);
+      if (name === "progress") onProgress(doc);
+      else if (name === "result") return doc;
+      else if (name === "problem") throw new ProblemError(doc.status || 500, doc);
+    }
+  }
+  throw new ProblemError(0, { title: "Network error", detail: "the service closed the stream before its answer" });
+}
+
+async function answer(res) {
   const text = await res.text();
   let doc;
   try {
@@ -73,16 +112,20 @@ export function clearProblem(box) {
   box.hidden = true;
 }
 
-/** Shows a busy indicator with elapsed seconds until the returned stop() is called. */
+/** Shows a busy indicator with elapsed seconds until the returned stop() is
+ * called; stop.note(text) adds what the work last reported. */
 export function busy(el, what) {
   const t0 = performance.now();
+  let note = "";
   el.classList.add("busy");
-  const tick = () => { el.textContent = `${what}… ${((performance.now() - t0) / 1000).toFixed(1)} s`; };
+  const tick = () => { el.textContent = `${what}… ${((performance.now() - t0) / 1000).toFixed(1)} s${note ? ` · ${note}` : ""}`; };
   tick();
   const id = setInterval(tick, 100);
-  return (msg) => {
+  const stop = (msg) => {
     clearInterval(id);
     el.classList.remove("busy");
     el.textContent = msg === undefined ? `done in ${((performance.now() - t0) / 1000).toFixed(2)} s` : msg;
   };
+  stop.note = (text) => { note = text; tick(); };
+  return stop;
 }

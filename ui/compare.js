@@ -2,7 +2,7 @@
 // the λ2 and distance charts, and the metrics table, all on one time cursor.
 
 import { h } from "./dom.js";
-import { call, showProblem, clearProblem, busy, ProblemError } from "./api.js";
+import { call, callWithProgress, showProblem, clearProblem, busy, ProblemError } from "./api.js";
 import { lineChart } from "./chart.js";
 import { playback } from "./playback.js";
 import { metricsTable } from "./table.js";
@@ -59,6 +59,7 @@ function selectedLaws() {
 }
 
 const kindOf = (law) => (typeof law === "string" ? law : law.kind);
+const names = (laws) => laws.map(kindOf);
 
 function setLaws(laws) {
   for (const box of document.querySelectorAll("#law-list input[type=checkbox]")) {
@@ -134,7 +135,18 @@ async function run() {
     const laws = selectedLaws();
     if (!laws.length) throw localProblem("No law picked", "pick at least one law to compare", "/laws");
     syncUrl(laws, scenario);
-    const res = await call("/v1/compare", { scenario, laws, trajectories: true });
+    const bar = $("compare-bar");
+    bar.value = 0;
+    bar.hidden = false;
+    const res = await callWithProgress("/v1/compare", { scenario, laws, trajectories: true }, (p) => {
+      // Every run has the same periods: the fraction of all periods done.
+      bar.value = (p.run * p.periods + p.period) / Math.max(1, p.runs * p.periods);
+      bar.dataset.run = String(p.run);
+      bar.dataset.period = String(p.period);
+      bar.title = `law ${p.run + 1} of ${p.runs} (${names(laws)[p.run] || ""}), period ${p.period} of ${p.periods}`;
+      stop.note(bar.title);
+    });
+    bar.value = 1;
     showResults(res);
     stop(`${laws.length} law${laws.length > 1 ? "s" : ""} done`);
   } catch (e) {
@@ -142,6 +154,7 @@ async function run() {
     showProblem(err, e);
   } finally {
     $("run-compare").disabled = false;
+    $("compare-bar").hidden = true;
   }
 }
 

@@ -1,12 +1,18 @@
 // Side-by-side playback of every law's trajectory: robots, their tracks, the
 // communication links of the watched graph (colour and width by weight),
 // obstacles (moving along their velocities) and the goal, all at one shared
-// sample index. A team in space is drawn from above; its links and their
+// sample index. Each model shows the state positions leave out: a
+// unicycle's heading (a line from its centre), a double integrator's
+// velocity (an arrow to where it would be in one second), a team in space
+// from above beside a strip of every robot's altitude; its links and their
 // weights are those of the 3-D distances.
 
 import { s, h, bounds, worldFrame, weightColor, smoothWeight, seriesStyle } from "./dom.js";
 
 const WIDTH = 420;
+const STRIP = 90;
+// One second of a double integrator's velocity, drawn as an arrow.
+const ARROW_SECONDS = 1;
 
 function worldBox(trajectories, scene) {
   const pts = trajectories.flatMap((t) => t.positions.flat());
@@ -63,7 +69,13 @@ function panel(name, k, traj, scene, f) {
   const robots = s("g", { class: "robots" });
   const { color } = seriesStyle(k);
   const radius = Math.max(3, (scene.safety_distance / 2) * f.k);
-  const paths = [], dots = [], labels = [];
+  const paths = [], dots = [], labels = [], pointers = [];
+  // The marker's id is per panel: ids are document-wide.
+  const head = `arrow-${k}`;
+  if (traj.velocities) {
+    svg.append(s("defs", {}, s("marker", { id: head, viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 6, markerHeight: 6, orient: "auto-start-reverse" },
+      s("path", { d: "M0,0L10,5L0,10z", fill: "#24292f" }))));
+  }
   for (let i = 0; i < n; i++) {
     const p = s("path", { class: "track", "data-robot": i, fill: "none", stroke: color, "stroke-opacity": 0.45, "stroke-width": 1.5 });
     const c = s("circle", { class: "robot", "data-robot": i, r: radius, fill: color, stroke: "#fff", "stroke-width": 1 });
@@ -71,10 +83,15 @@ function panel(name, k, traj, scene, f) {
     paths.push(p); dots.push(c); labels.push(t);
     tracks.append(p);
     robots.append(c, t);
+    if (traj.headings) pointers.push(s("line", { class: "heading", "data-robot": i, stroke: "#24292f", "stroke-width": 2, "stroke-linecap": "round" }));
+    else if (traj.velocities) pointers.push(s("line", { class: "velocity", "data-robot": i, stroke: "#24292f", "stroke-width": 1.5, "marker-end": `url(#${head})` }));
   }
+  robots.append(...pointers);
   svg.append(tracks, linkLayer, robots);
   const status = h("p", { class: "panel-status" });
-  const box = h("div", { class: "panel", "data-law": name }, h("h4", {}, name), svg, status);
+  const strip = scene.dim === 3 ? altitudeStrip(traj, color, f.height, n) : null;
+  const views = strip ? h("div", { class: "panel-views" }, svg, strip.svg) : svg;
+  const box = h("div", { class: "panel", "data-law": name }, h("h4", {}, name), views, status);
   const xs = traj.positions.map((row) => row.map(([a, b]) => [f.x(a), f.y(b)]));
   return {
     box,
@@ -91,7 +108,16 @@ function panel(name, k, traj, scene, f) {
         dots[i].setAttribute("cy", py.toFixed(2));
         labels[i].setAttribute("x", px.toFixed(2));
         labels[i].setAttribute("y", (py + 3).toFixed(2));
+        if (traj.headings) {
+          // Past the disc, so the heading reads on a robot of any size.
+          const th = traj.headings[i0][i], len = radius + 8;
+          setLine(pointers[i], px, py, px + len * Math.cos(th), py - len * Math.sin(th));
+        } else if (traj.velocities) {
+          const [x, y] = row[i], [vx, vy] = traj.velocities[i0][i];
+          setLine(pointers[i], px, py, f.x(x + vx * ARROW_SECONDS), f.y(y + vy * ARROW_SECONDS));
+        }
       }
+      if (strip) strip.show(i0);
       const ls = links(row, scene.range);
       linkLayer.replaceChildren(...ls.map(([a, b, w]) => s("line", {
         class: "link", "data-weight": w.toFixed(4), "data-pair": `${a}-${b}`,
@@ -105,6 +131,39 @@ function panel(name, k, traj, scene, f) {
       }
       const l2 = traj.lambda2[i0];
       status.textContent = `${ls.length} links · λ2 = ${l2 === null ? "—" : l2.toFixed(4)} · dmin = ${traj.min_distance[i0].toFixed(3)} m`;
+    },
+  };
+}
+
+function setLine(el, x1, y1, x2, y2) {
+  el.setAttribute("x1", x1.toFixed(2)); el.setAttribute("y1", y1.toFixed(2));
+  el.setAttribute("x2", x2.toFixed(2)); el.setAttribute("y2", y2.toFixed(2));
+}
+
+/** Every robot's altitude z at the sample, one column per robot, on the
+ * z range of the whole run (ticks at its ends). */
+function altitudeStrip(traj, color, height, n) {
+  const zs = traj.positions.flatMap((row) => row.map((p) => p[2]));
+  let [z0, z1] = [Math.min(...zs), Math.max(...zs)];
+  if (!(z1 - z0 > 1e-9)) [z0, z1] = [z0 - 0.5, z1 + 0.5];
+  const [top, bottom] = [14, height - 14];
+  const y = (z) => bottom - ((z - z0) / (z1 - z0)) * (bottom - top);
+  const x = (i) => 34 + ((i + 0.5) * (STRIP - 40)) / Math.max(n, 1);
+  const svg = s("svg", { viewBox: `0 0 ${STRIP} ${height}`, role: "img", class: "altitude", "aria-label": "altitude of every robot" },
+    s("line", { x1: 30, y1: top, x2: 30, y2: bottom, stroke: "#57606a" }),
+    s("text", { class: "z-max", x: 27, y: top + 3, "text-anchor": "end", "font-size": 9, text: `${z1.toFixed(2)}` }),
+    s("text", { class: "z-min", x: 27, y: bottom + 3, "text-anchor": "end", "font-size": 9, text: `${z0.toFixed(2)}` }),
+    s("text", { x: 2, y: height / 2, "font-size": 9, text: "z (m)" }));
+  const dots = [];
+  for (let i = 0; i < n; i++) {
+    const c = s("circle", { class: "altitude-robot", "data-robot": i, cx: x(i).toFixed(2), r: 3.5, fill: color });
+    dots.push(c);
+    svg.append(c);
+  }
+  return {
+    svg,
+    show(i0) {
+      traj.positions[i0].forEach((p, i) => dots[i].setAttribute("cy", y(p[2]).toFixed(2)));
     },
   };
 }

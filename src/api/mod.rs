@@ -6,6 +6,7 @@
 //! - [`extract`]: the JSON body extractor (415/413/408 here; 400/422 from
 //!   [`crate::app::decode`]);
 //! - [`budget`]: the global solve budget (503 + Retry-After) and time budget (504);
+//! - [`events`]: progress as server-sent events for the use cases that run periods;
 //! - [`ops`]: health, readiness, version, metrics, the OpenAPI document;
 //! - [`metrics`]: Prometheus instrumentation;
 //! - [`catalog`]: the shipped scenarios and the laws, by name;
@@ -19,6 +20,7 @@ pub mod body;
 pub mod budget;
 pub mod catalog;
 pub mod error;
+pub mod events;
 pub mod extract;
 pub mod listener;
 pub mod metrics;
@@ -92,8 +94,9 @@ impl AppState {
 /// its memory.
 pub async fn endpoint<U: UseCase>(
     State(state): State<AppState>,
+    headers: axum::http::HeaderMap,
     extract::JsonBody(req, _body, arrived): extract::JsonBody<U::Request>,
-) -> Result<impl axum::response::IntoResponse, ApiError> {
+) -> Result<axum::response::Response, ApiError> {
     let config = state.config.clone();
     // Estimating is O(n) or O(edges), inline; one that is work of its own
     // (a symbolic factorisation) is admitted by the budget at its price.
@@ -113,6 +116,10 @@ pub async fn endpoint<U: UseCase>(
     };
     let cost = cost?;
     let _running = state.in_flight.enter(U::PATH);
+    if U::REPORTS_PROGRESS && events::wanted(&headers) {
+        let left = left();
+        return events::respond::<U>(&state, config, req, cost, left).await;
+    }
     let encode =
         |res: U::Response| serde_json::to_vec(&res).map_err(|e| ApiError::Internal(e.to_string()));
     let inline = cost.is_trivial()
@@ -127,13 +134,13 @@ pub async fn endpoint<U: UseCase>(
             .await?;
         axum::body::Body::new(body::HeldBody::new(bytes, held))
     };
-    Ok((
+    Ok(axum::response::IntoResponse::into_response((
         [(
             axum::http::header::CONTENT_TYPE,
             axum::http::HeaderValue::from_static("application/json"),
         )],
         body,
-    ))
+    )))
 }
 
 struct Routes(Router<AppState>);

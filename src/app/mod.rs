@@ -71,6 +71,20 @@ impl ServiceError {
     }
 }
 
+/// How far a use case that runs periods has got: period `period` of
+/// `periods` in run `run` of `runs` (a comparison runs one per law).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Progress {
+    /// The run now going, from 0.
+    pub run: usize,
+    /// Runs in all.
+    pub runs: usize,
+    /// Periods of this run done.
+    pub period: usize,
+    /// Periods each run has.
+    pub periods: usize,
+}
+
 /// One endpoint's computation.
 pub trait UseCase: 'static {
     /// The POST path that serves it.
@@ -113,6 +127,20 @@ pub trait UseCase: 'static {
         req: Self::Request,
         deadline: &Deadline,
     ) -> Result<Self::Response, ServiceError>;
+    /// True when [`UseCase::run_reporting`] reports progress, so the
+    /// adapter may stream it to a client that asks.
+    const REPORTS_PROGRESS: bool = false;
+    /// [`UseCase::run`], calling `progress` as the work advances (after
+    /// validation: a request refused is refused before any report).
+    fn run_reporting(
+        config: &Config,
+        req: Self::Request,
+        deadline: &Deadline,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Self::Response, ServiceError> {
+        let _ = progress;
+        Self::run(config, req, deadline)
+    }
 }
 
 /// `cost` if it fits the configured limits; else a 422 at `pointer` that

@@ -47,6 +47,11 @@ pub struct TrajectoryWire {
     pub t: Vec<f64>,
     /// Positions (unicycles: centres), samples x n x dim.
     pub positions: Vec<Vec<Row>>,
+    /// Unicycles' headings theta (rad), samples x n; null for other models.
+    pub headings: Option<Vec<Vec<f64>>>,
+    /// Double integrators' velocities (m/s), samples x n x dim; null for
+    /// other models.
+    pub velocities: Option<Vec<Vec<Row>>>,
     /// The inputs applied from each sample on, samples x n: velocities, or
     /// the model's own ([v, omega], accelerations).
     pub controls: Vec<Vec<Row>>,
@@ -190,6 +195,9 @@ fn trajectory_wire(sc: &Scenario, t: scenario::Trajectory) -> TrajectoryWire {
     TrajectoryWire {
         t: t.t,
         positions: cut(t.positions, sc.scene.dim),
+        headings: matches!(sc.model, Model::Unicycle(_)).then_some(t.headings),
+        velocities: matches!(sc.model, Model::DoubleIntegrator(_))
+            .then(|| cut(t.velocities, sc.scene.dim)),
         controls: cut(t.controls, input_width(sc)),
         lambda2: t
             .lambda2
@@ -487,8 +495,17 @@ pub fn compare_response(
     config: &Config,
     req: CompareRequest,
     deadline: &Deadline,
+    progress: &mut dyn FnMut(super::Progress),
 ) -> Result<CompareResponse, ServiceError> {
-    let (sc, names, outs, extras) = compare_runs(config, req, deadline, |_, _, _| {})?;
+    let runs = req.laws.len();
+    let (sc, names, outs, extras) = compare_runs(config, req, deadline, |run, period, periods| {
+        progress(super::Progress {
+            run,
+            runs,
+            period,
+            periods,
+        })
+    })?;
     let plots = extras.plot.then(|| compare_plots(&sc, &names, &outs));
     let mut answer = compare_answer(&sc, &names, &outs, plots);
     if extras.trajectories {
@@ -549,6 +566,24 @@ impl super::UseCase for Simulate {
     ) -> Result<SimulateResponse, ServiceError> {
         simulate_response(config, req, deadline)
     }
+
+    const REPORTS_PROGRESS: bool = true;
+
+    fn run_reporting(
+        config: &Config,
+        req: SimulateRequest,
+        deadline: &Deadline,
+        progress: &mut dyn FnMut(super::Progress),
+    ) -> Result<SimulateResponse, ServiceError> {
+        simulate_with_progress(config, req, deadline, |period, periods| {
+            progress(super::Progress {
+                run: 0,
+                runs: 1,
+                period,
+                periods,
+            })
+        })
+    }
 }
 
 /// `POST /v1/compare`.
@@ -576,6 +611,17 @@ impl super::UseCase for Compare {
         req: CompareRequest,
         deadline: &Deadline,
     ) -> Result<CompareResponse, ServiceError> {
-        compare_response(config, req, deadline)
+        compare_response(config, req, deadline, &mut |_| {})
+    }
+
+    const REPORTS_PROGRESS: bool = true;
+
+    fn run_reporting(
+        config: &Config,
+        req: CompareRequest,
+        deadline: &Deadline,
+        progress: &mut dyn FnMut(super::Progress),
+    ) -> Result<CompareResponse, ServiceError> {
+        compare_response(config, req, deadline, progress)
     }
 }

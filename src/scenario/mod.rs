@@ -199,12 +199,27 @@ pub struct Trajectory {
     pub t: Vec<f64>,
     /// Positions at each sample.
     pub positions: Vec<Vec<P3>>,
+    /// Unicycles' headings theta (rad) at each sample; empty for other models.
+    pub headings: Vec<Vec<f64>>,
+    /// Double integrators' velocities at each sample; empty for other models.
+    pub velocities: Vec<Vec<P3>>,
     /// Controls applied from each sample on (the last sample has none: empty).
     pub controls: Vec<Vec<P3>>,
     /// lambda_2 at each sample.
     pub lambda2: Vec<f64>,
     /// Smallest pairwise distance at each sample.
     pub min_distance: Vec<f64>,
+}
+
+impl Trajectory {
+    /// Records the part of a sample's state that positions do not hold.
+    fn push_state(&mut self, model: &Model, body: &Body) {
+        match model {
+            Model::Unicycle(_) => self.headings.push(body.x.iter().map(|p| p[2]).collect()),
+            Model::DoubleIntegrator(_) => self.velocities.push(body.v.clone()),
+            Model::SingleIntegrator => {}
+        }
+    }
 }
 
 /// A finished (or truncated) run.
@@ -257,6 +272,9 @@ pub fn run(
         if r.step % every == 0 || r.eval.is_none() {
             traj.t.push(r.t);
             traj.positions.push(r.x.to_vec());
+            if let Some(body) = r.body {
+                traj.push_state(&sc.model, body);
+            }
             // The model's inputs when it has its own ([v, omega, 0] or
             // accelerations), else the law's velocities.
             let applied = match r.driven {
@@ -292,15 +310,14 @@ pub fn run(
         ),
     };
     // Where the run ended (unicycles: the centres of the final poses).
-    let end = sc.model.centres(&Body {
-        x: run.x.clone(),
-        v: Vec::new(),
-    });
+    let last = Body { x: run.x, v: run.v };
+    let end = sc.model.centres(&last);
     // A truncated run still ends on its last configuration.
     if run.ending != Ending::Completed && traj.positions.last() != Some(&end) {
         let sample = acc.sample(&end, deadline);
         traj.t.push(run.steps as f64 * sc.dt);
         traj.positions.push(end.clone());
+        traj.push_state(&sc.model, &last);
         traj.controls.push(Vec::new());
         traj.lambda2.push(sample.lambda2);
         traj.min_distance.push(sample.min_distance);

@@ -61,6 +61,9 @@ pub struct Record<'a> {
     pub x: &'a [P3],
     /// Where the law ran (unicycles: the projection points; else `x`).
     pub points: &'a [P3],
+    /// The model's whole state (poses with headings, velocities) when it
+    /// has more than positions; none for single integrators.
+    pub body: Option<&'a Body>,
     /// The obstacles at the period's start.
     pub obstacles: &'a [Obstacle],
     /// A unicycle or double-integrator team's inputs.
@@ -80,6 +83,7 @@ impl<'a> Record<'a> {
         opts: &SimOptions,
         x: &'a [P3],
         points: &'a [P3],
+        body: Option<&'a Body>,
         ctrl: &'a Controller,
         state: &'a LawState,
     ) -> Self {
@@ -88,6 +92,7 @@ impl<'a> Record<'a> {
             t: opts.steps as f64 * opts.dt,
             x,
             points,
+            body,
             obstacles: &ctrl.scene().obstacles,
             driven: None,
             eval: None,
@@ -189,8 +194,10 @@ impl From<DopriExhausted> for Ending {
 /// Final positions, state, how the run ended, and the number of periods run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
-    /// Final positions.
+    /// Final positions (unicycles: poses).
     pub x: Vec<P3>,
+    /// Final velocities of double integrators (else empty).
+    pub v: Vec<P3>,
     /// Final law state.
     pub state: LawState,
     /// How the run ended.
@@ -199,10 +206,12 @@ pub struct Run {
     pub steps: usize,
 }
 
-/// A solve without a control: the deadline's doing when it has passed
-/// (the solver stopped at its time limit), the solver's otherwise.
+/// A solve without a control: the deadline's doing when it has passed or
+/// when a time limit stopped the solve (a kernel that would not fit in the
+/// time left refuses to start before the deadline passes, so `max_time`
+/// can come first), the solver's otherwise.
 fn failed(deadline: &Deadline, kind: &'static str, status: &'static str) -> Ending {
-    if deadline.expired() {
+    if deadline.expired() || status == crate::optimize::SolveStatus::MaxTime.name() {
         Ending::OutOfTime
     } else {
         Ending::SolverFailed(kind, status)
@@ -250,6 +259,7 @@ pub fn simulate(
         Err(e) => {
             return Run {
                 x,
+                v: Vec::new(),
                 state: LawState::default(),
                 ending: Ending::Failed(e.into()),
                 steps: 0,
@@ -258,6 +268,7 @@ pub fn simulate(
     };
     let finish = |x: Vec<P3>, state: LawState, ending: Ending, steps: usize| Run {
         x,
+        v: Vec::new(),
         state,
         ending,
         steps,
@@ -277,6 +288,7 @@ pub fn simulate(
             t: step as f64 * opts.dt,
             x: &x,
             points: &x,
+            body: None,
             obstacles: &ctrl.scene().obstacles,
             driven: None,
             eval: Some(&eval),
@@ -341,7 +353,7 @@ pub fn simulate(
             ));
         }
     }
-    record(&Record::last(opts, &x, &x, &ctrl, &state));
+    record(&Record::last(opts, &x, &x, None, &ctrl, &state));
     finish(x, state, Ending::Completed, opts.steps)
 }
 
@@ -376,8 +388,9 @@ pub fn simulate_model(
     let mut ctrl = ctrl.clone();
     let mut body = body;
     let mut state = state;
-    let finish = |x: Vec<P3>, state: LawState, ending: Ending, steps: usize| Run {
-        x,
+    let finish = |body: Body, state: LawState, ending: Ending, steps: usize| Run {
+        x: body.x,
+        v: body.v,
         state,
         ending,
         steps,
@@ -385,11 +398,11 @@ pub fn simulate_model(
     for step in 0..opts.steps {
         let points = model.points(&body);
         if let Err(why) = admits(&points) {
-            return finish(body.x, state, Ending::Crowded(why), step);
+            return finish(body, state, Ending::Crowded(why), step);
         }
         let st = match ctrl.step(&points, state.clone(), opts.dt, deadline) {
             Ok(s) => s,
-            Err(e) => return finish(body.x, state, step_ending(e), step),
+            Err(e) => return finish(body, state, step_ending(e), step),
         };
         state = st.state;
         let eval = st.eval;
@@ -415,6 +428,7 @@ pub fn simulate_model(
             t: step as f64 * opts.dt,
             x: &centres,
             points: &points,
+            body: Some(&body),
             obstacles: &ctrl.scene().obstacles,
             driven: driven.as_ref(),
             eval: Some(&eval),
@@ -422,14 +436,14 @@ pub fn simulate_model(
             state: &state,
         };
         if !record(&rec) {
-            return finish(body.x, state, Ending::Stopped, step);
+            return finish(body, state, Ending::Stopped, step);
         }
         if let Some((kind, status)) = eval.failure {
-            return finish(body.x, state, failed(deadline, kind, status), step);
+            return finish(body, state, failed(deadline, kind, status), step);
         }
         let Some(driven) = driven else {
             return finish(
-                body.x,
+                body,
                 state,
                 failed(deadline, "law", "numerical_error"),
                 step,
@@ -440,12 +454,7 @@ pub fn simulate_model(
                 .filter
                 .as_ref()
                 .map_or("numerical_error", |o| o.info.status.name());
-            return finish(
-                body.x,
-                state,
-                failed(deadline, "model_filter", status),
-                step,
-            );
+            return finish(body, state, failed(deadline, "model_filter", status), step);
         }
         model.advance(&mut body, &driven.inputs, opts.dt);
         ctrl.advance_scene(opts.dt);
@@ -456,11 +465,18 @@ pub fn simulate_model(
             .flatten()
             .any(|v| !v.is_finite() || v.abs() > 1e12)
         {
-            return finish(body.x, state, Ending::Diverged, step);
+            return finish(body, state, Ending::Diverged, step);
         }
     }
     let centres = model.centres(&body);
     let points = model.points(&body);
-    record(&Record::last(opts, &centres, &points, &ctrl, &state));
-    finish(body.x, state, Ending::Completed, opts.steps)
+    record(&Record::last(
+        opts,
+        &centres,
+        &points,
+        Some(&body),
+        &ctrl,
+        &state,
+    ));
+    finish(body, state, Ending::Completed, opts.steps)
 }

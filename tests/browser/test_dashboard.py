@@ -420,3 +420,90 @@ def test_the_dashboard_sends_its_token_and_never_in_the_url(browser):
     finally:
         proc.terminate()
         proc.wait(timeout=30)
+
+
+def _pixels_per_metre(panel, positions):
+    """The page's scale, from the two robots farthest apart (y up on the page)."""
+    robots = panel.locator("circle.robot")
+    x = np.array(positions)[:, :2]
+    d = np.linalg.norm(x[:, None] - x[None, :], axis=2)
+    i, j = np.unravel_index(np.argmax(d), d.shape)
+    p = [np.array([float(robots.nth(int(r)).get_attribute(a)) for a in ("cx", "cy")]) for r in (i, j)]
+    return np.linalg.norm(p[0] - p[1]) / d[i, j]
+
+
+def test_playback_draws_what_each_model_adds_to_positions(page, api):
+    # A unicycle's heading: the line from its centre points along theta
+    # (y up in the plane, down on the page).
+    open_compare(page, "scenario=unicycle_swap&laws=goal")
+    assert page.locator("#compare-error").is_hidden()
+    want = api.post("/v1/compare", {"scenario": api.get("/v1/scenarios/unicycle_swap"), "laws": ["goal"], "trajectories": True})
+    traj = want["trajectories"][0]
+    assert want["scene"]["model"] == "unicycle" and traj["velocities"] is None
+    panel = page.locator("#playback svg.playback").nth(0)
+    slider = page.locator("#time-slider")
+    for k in [0, len(traj["t"]) // 2, len(traj["t"]) - 1]:
+        slider.fill(str(k))
+        lines = panel.locator("line.heading")
+        assert lines.count() == len(traj["positions"][k])
+        for i, theta in enumerate(traj["headings"][k]):
+            x1, y1, x2, y2 = (float(lines.nth(i).get_attribute(a)) for a in ("x1", "y1", "x2", "y2"))
+            drawn = math.atan2(-(y2 - y1), x2 - x1)
+            off = (drawn - theta + math.pi) % (2 * math.pi) - math.pi
+            assert abs(off) < 0.02, (k, i, drawn, theta)
+
+    # A double integrator's velocity: the arrow ends where the robot would be
+    # one second later at that velocity.
+    open_compare(page, "scenario=double_integrator_braking&laws=goal")
+    want = api.post("/v1/compare", {"scenario": api.get("/v1/scenarios/double_integrator_braking"), "laws": ["goal"], "trajectories": True})
+    traj = want["trajectories"][0]
+    assert traj["headings"] is None
+    panel = page.locator("#playback svg.playback").nth(0)
+    for k in [0, len(traj["t"]) // 3, len(traj["t"]) - 1]:
+        slider.fill(str(k))
+        scale = _pixels_per_metre(panel, traj["positions"][k])
+        arrows = panel.locator("line.velocity")
+        assert arrows.count() == len(traj["positions"][k])
+        for i, (vx, vy) in enumerate(traj["velocities"][k]):
+            x1, y1, x2, y2 = (float(arrows.nth(i).get_attribute(a)) for a in ("x1", "y1", "x2", "y2"))
+            drawn = np.array([x2 - x1, -(y2 - y1)]) / scale
+            assert np.linalg.norm(drawn - [vx, vy]) < 0.01 + 0.01 * math.hypot(vx, vy), (k, i, drawn, vx, vy)
+    assert any(math.hypot(*v) > 0.5 for v in traj["velocities"][0]), "the team starts cruising"
+
+    # A team in space: beside the top view, each robot's altitude on one
+    # linear z axis whose ends are the run's lowest and highest z.
+    open_compare(page, "scenario=drones_3d&laws=formation_displacement")
+    want = api.post("/v1/compare", {"scenario": api.get("/v1/scenarios/drones_3d"), "laws": ["formation_displacement"], "trajectories": True})
+    traj = want["trajectories"][0]
+    z_all = [p[2] for row in traj["positions"] for p in row]
+    strip = page.locator("#playback svg.altitude").nth(0)
+    assert float(strip.locator("text.z-min").text_content()) == round(min(z_all), 2)
+    assert float(strip.locator("text.z-max").text_content()) == round(max(z_all), 2)
+    for k in [0, len(traj["t"]) - 1]:
+        slider.fill(str(k))
+        z = np.array([p[2] for p in traj["positions"][k]])
+        cy = np.array([float(c.get_attribute("cy")) for c in strip.locator("circle.altitude-robot").all()])
+        assert len(cy) == len(z) and np.ptp(z) > 0.1, (k, z)
+        slope, offset = np.polyfit(z, cy, 1)
+        assert slope < 0, "higher robots are drawn higher"
+        assert np.max(np.abs(cy - (slope * z + offset))) < 0.05, (k, cy, z)
+        # The axis: its ends map to the tick labels' z.
+        span = float(strip.locator("line").nth(0).get_attribute("y2")) - float(strip.locator("line").nth(0).get_attribute("y1"))
+        assert abs(-slope * (max(z_all) - min(z_all)) - span) < 0.05
+    shot(page, "playback-3d")
+
+
+def test_a_running_comparison_shows_how_far_it_has_got(page):
+    # The page asks for server-sent events and moves its bar with each
+    # report, before the answer arrives.
+    laws = ["consensus", "connectivity_potential", "hybrid_links"]
+    page.goto(f"{page.base}/ui?scenario=stress_split&laws=" + ",".join(laws))
+    page.wait_for_function(
+        """() => { const b = document.getElementById('compare-bar');
+                   return !b.hidden && b.value > 0 && b.value < 1
+                     && document.getElementById('compare-results').hidden; }""", timeout=60_000)
+    note = page.locator("#compare-progress").text_content()
+    assert "period" in note and "of 3" in note, note
+    page.wait_for_selector("#compare-results:not([hidden])", timeout=60_000)
+    assert page.locator("#compare-bar").is_hidden()
+    assert page.locator("#compare-error").is_hidden()

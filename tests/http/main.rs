@@ -9,6 +9,7 @@ mod admission;
 mod auth;
 mod control;
 mod errors;
+mod events;
 mod graph;
 mod law_combinations;
 mod ops;

@@ -115,7 +115,7 @@ async fn a_run_longer_than_the_time_budget_comes_back_truncated() {
     // A 200 at all (not a 504) means the run stopped itself before the budget.
     assert_eq!(r.status, 200, "{}", r.text);
     assert_eq!(r.json["truncated"], true);
-    assert_eq!(r.json["ending"], "out_of_time");
+    assert_eq!(r.json["ending"], "out_of_time", "{}", r.json["failure"]);
     assert!(r.json["periods"].as_u64().unwrap() < 100_000);
 }
 
