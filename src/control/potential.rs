@@ -43,7 +43,7 @@ pub fn value_and_gradient_by(
     // The lambda_2 variant needs the Fiedler vector only (the price of the
     // eigenvalues); the determinant's gradient needs every eigenvector.
     let vectors = variant == PotentialVariant::Determinant;
-    if deadline.expired() || !deadline.allows(crate::cost::dense_eigen_seconds(n, vectors, false)) {
+    if !deadline.allows(crate::cost::dense_eigen_seconds(n, vectors, false)) {
         return Err(ControlError::OutOfTime);
     }
     let l = laplacian(&g);
@@ -60,10 +60,7 @@ pub fn value_and_gradient_by(
     }
     match variant {
         PotentialVariant::Lambda2 => {
-            // faer, should LAPACK fail, answers every eigenvector.
-            let fiedler = second
-                .or_else(|| all.map(|u| u[n..2 * n].to_vec()))
-                .ok_or_else(|| missing("the Fiedler vector"))?;
+            let fiedler = second.ok_or_else(|| missing("the Fiedler vector"))?;
             let pts: Vec<Vec<f64>> = x.iter().map(|p| p.to_vec()).collect();
             let gl = lambda2_position_gradient(&g, &pts, range, ProximityWeight::Smooth, &fiedler);
             let l2 = vals[1];
@@ -118,4 +115,29 @@ pub fn velocity(
         axpy(ui, -gain, *gi);
     }
     Ok(phi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    /// A 50 x 40 lattice 0.5 m apart in range 1 m: connected, 2000 agents.
+    fn lattice() -> Vec<P3> {
+        (0..2000)
+            .map(|k| [(k % 50) as f64 * 0.5, (k / 50) as f64 * 0.5, 0.0])
+            .collect()
+    }
+
+    #[test]
+    fn an_eigensolve_that_cannot_fit_in_the_time_left_does_not_start() {
+        // At least 0.18 s of dense work at n = 2000 (1.1e10 flops at the
+        // fastest rate the checks learn) against 50 ms, still alive when
+        // the graph is built: the check, not an expired deadline, refuses.
+        for variant in [PotentialVariant::Lambda2, PotentialVariant::Determinant] {
+            let d = Deadline::after(Duration::from_millis(50));
+            let r = value_and_gradient_by(variant, &lattice(), 1.0, &d);
+            assert!(matches!(r, Err(ControlError::OutOfTime)), "{variant:?}");
+        }
+    }
 }

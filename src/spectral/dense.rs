@@ -231,8 +231,9 @@ fn scaled_residual(g: &Graph, normalization: Normalization, v: &[f64], lambda: f
 /// Eigenvalues; all eigenvectors column-major; or only the second one.
 type Symmetric = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
 
-/// Every eigenvalue, ascending, with either all eigenvectors or only the
-/// second one (what the Fiedler pair needs). faer answers when LAPACK fails.
+/// Every eigenvalue, ascending, with either all eigenvectors (column-major,
+/// `want_vectors`) or only the second one (what the Fiedler pair needs),
+/// whichever solver answers: faer answers when LAPACK fails.
 ///
 /// Every dense symmetric eigensolve of the service goes here: LAPACK runs
 /// single-threaded by default and the server runs one solve per core, so a
@@ -242,17 +243,10 @@ type Symmetric = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
 /// at half the rate the first had taught (7.1 s where 4.8 s were predicted,
 /// at n = 2000).
 pub(crate) fn symmetric(m: &Mat<f64>, want_vectors: bool) -> Result<Symmetric, SpectralError> {
-    let faer_full = || -> Result<Symmetric, SpectralError> {
-        let evd = m
-            .self_adjoint_eigen(Side::Lower)
-            .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
-        let values = evd.S().column_vector().iter().copied().collect();
-        let u = evd.U();
-        let columns = (0..u.ncols()).flat_map(|k| u.col(k).iter().copied().collect::<Vec<_>>());
-        Ok((values, Some(columns.collect()), None))
-    };
-    if m.nrows() < 2 {
-        return faer_full();
+    let n = m.nrows();
+    if n < 2 {
+        let (values, all) = faer_full(m)?;
+        return Ok((values, all.filter(|_| want_vectors), None));
     }
     let solved = if want_vectors {
         lapack::eigh(m).map(|(w, u)| (w, Some(u), None))
@@ -261,8 +255,30 @@ pub(crate) fn symmetric(m: &Mat<f64>, want_vectors: bool) -> Result<Symmetric, S
     };
     solved.or_else(|lapack_error| {
         tracing::warn!(%lapack_error, "LAPACK failed; faer's eigensolver answers");
-        faer_full()
+        let (values, all) = faer_full(m)?;
+        Ok(second_only(values, all, want_vectors, n))
     })
+}
+
+/// faer's eigenvalues, ascending, and every eigenvector, column-major.
+fn faer_full(m: &Mat<f64>) -> Result<(Vec<f64>, Option<Vec<f64>>), SpectralError> {
+    let evd = m
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| SpectralError::NoConvergence(format!("{e:?}")))?;
+    let values = evd.S().column_vector().iter().copied().collect();
+    let u = evd.U();
+    let columns = (0..u.ncols()).flat_map(|k| u.col(k).iter().copied().collect::<Vec<_>>());
+    Ok((values, Some(columns.collect())))
+}
+
+/// faer's every-eigenvector answer in the shape a caller asked for: all of
+/// them, or the second column alone.
+fn second_only(values: Vec<f64>, all: Option<Vec<f64>>, want_vectors: bool, n: usize) -> Symmetric {
+    if want_vectors {
+        return (values, all, None);
+    }
+    let second = all.map(|u| u[n..2 * n].to_vec());
+    (values, None, second)
 }
 
 type General = (Vec<f64>, Vec<f64>, Option<Eigenvectors>);
@@ -301,4 +317,44 @@ fn general(l: &faer::Mat<f64>, want_vectors: bool) -> Result<General, SpectralEr
         }
     });
     Ok((re, im, vectors))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The path P_n's Laplacian: its Fiedler vector is cos(pi (i + 1/2) / n).
+    fn path(n: usize) -> Mat<f64> {
+        Mat::from_fn(n, n, |i, j| match i.abs_diff(j) {
+            0 => [i, n - 1 - i].iter().filter(|&&e| e > 0).count() as f64,
+            1 => -1.0,
+            _ => 0.0,
+        })
+    }
+
+    fn aligned(v: &[f64], n: usize) -> f64 {
+        let want: Vec<f64> = (0..n)
+            .map(|i| (std::f64::consts::PI * (i as f64 + 0.5) / n as f64).cos())
+            .collect();
+        let dot: f64 = v.iter().zip(&want).map(|(a, b)| a * b).sum();
+        let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
+        dot.abs() / (norm(v) * norm(&want))
+    }
+
+    #[test]
+    fn every_solver_answers_the_fiedler_vector_in_the_shape_asked_for() {
+        let n = 7;
+        let m = path(n);
+        let (values, all) = faer_full(&m).unwrap();
+        let (_, none, second) = second_only(values.clone(), all.clone(), false, n);
+        assert!(none.is_none());
+        assert!((aligned(&second.unwrap(), n) - 1.0).abs() < 1e-12);
+        let (_, every, none) = second_only(values, all, true, n);
+        assert!(none.is_none() && every.unwrap().len() == n * n);
+        let (w, _, lapack_second) = symmetric(&m, false).unwrap();
+        // lambda_2 of P_n is 2 - 2 cos(pi / n).
+        let l2 = 2.0 - 2.0 * (std::f64::consts::PI / n as f64).cos();
+        assert!((w[1] - l2).abs() < 1e-12 * n as f64);
+        assert!((aligned(&lapack_second.unwrap(), n) - 1.0).abs() < 1e-12);
+    }
 }
