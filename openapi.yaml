@@ -1208,6 +1208,17 @@ components:
             additionalProperties: false
         u_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: 'Single integrators: speed limit (m/s); absent leaves speeds free.'}
         speed_norm: {type: string, enum: [euclidean, box], default: euclidean}
+        speed_polygon:
+          type: [array, 'null']
+          minItems: 3
+          maxItems: 64
+          items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+          description: >-
+            Single integrators in the plane: rows [a_x, a_y, b], each a_x u_x + a_y u_y <= b
+            for every agent, never relaxed and exact in the answer (besides u_max when both
+            are given). Every b must be positive (standing still is allowed) and the normals
+            must bound the polygon. Rows it cannot bind are pruned at its farthest vertex.
+            The Robotarium's octagon: (cos k pi/4, sin k pi/4, m cos(pi/8)), k = 0..7.
         workspace:
           type: [object, 'null']
           required: [min, max]

@@ -22,6 +22,7 @@ use crate::optimize::decentralized::Mode;
 use crate::optimize::double_integrator::{self as di, DoubleIntegrators};
 use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::safe_velocity::{self as sv, Barrier, Limit, Row, SpeedNorm};
+use crate::optimize::speed_polygon::SpeedPolygon;
 use crate::optimize::team::{MovingObstacle, Team, TeamOutcome, P3};
 use crate::optimize::unicycle::{self as uni, Unicycle, Wheels};
 use crate::optimize::{RunInfo, Settings, SolveStatus};
@@ -231,6 +232,9 @@ pub struct SafeVelocityRequest {
     /// The norm of the speed limit.
     #[serde(default)]
     pub speed_norm: SpeedNorm,
+    /// A planar speed polygon, rows [a_x, a_y, b]: a_x u_x + a_y u_y <= b
+    /// for every agent (single integrators in the plane).
+    pub speed_polygon: Option<Vec<[f64; 3]>>,
     /// Box the agents stay in.
     pub workspace: Option<BoxWire>,
     /// Links that must stay within `range`.
@@ -638,6 +642,21 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         }
     }
     req.settings.validate("/settings", &mut errs);
+    let speed_polygon = req.speed_polygon.clone().and_then(|rows| {
+        if kind != Kind::Single || d != 2 {
+            errs.push(
+                "/speed_polygon",
+                format!(
+                    "bounds the velocities of single integrators in the plane; this team is {d}-D {}",
+                    kind.name()
+                ),
+            );
+            return None;
+        }
+        SpeedPolygon::new(rows)
+            .map_err(|why| errs.push("/speed_polygon", why))
+            .ok()
+    });
     let team = Team {
         dim: d,
         positions: pts.clone(),
@@ -651,6 +670,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         vertical_scale: req.vertical_scale,
         u_max: req.u_max,
         speed_norm: req.speed_norm,
+        speed_polygon,
         speed_bound: None,
         keep_edges: keep,
         range: req.range,
@@ -877,14 +897,25 @@ impl super::UseCase for SafeVelocity {
             (None, ds) => ds.unwrap_or(sv::DEFAULT_SAFETY_DISTANCE),
         };
         // Pruning only under a single integrator's speed limit; the other
-        // models are counted with every pair, an upper bound.
-        let u_max = req.u_max.filter(|_| kind == Kind::Single);
+        // models are counted with every pair, an upper bound. A speed
+        // polygon prunes at its farthest vertex, as a disc of that radius.
+        let polygon = req
+            .speed_polygon
+            .clone()
+            .and_then(|rows| SpeedPolygon::new(rows).ok());
+        let polygon_rows = polygon.as_ref().map_or(0, |p| p.rows().len());
+        let (u_max, speed_norm) = match (req.u_max, polygon) {
+            _ if kind != Kind::Single => (None, req.speed_norm),
+            (None, Some(p)) => (Some(p.radius()), SpeedNorm::Euclidean),
+            (u, _) => (u, req.speed_norm),
+        };
         let shape = QpShape {
             safety_distance: widest,
             gamma: req.gamma.unwrap_or(sv::DEFAULT_GAMMA),
             barrier: req.barrier.unwrap_or_default(),
             u_max,
-            speed_norm: req.speed_norm,
+            polygon_rows,
+            speed_norm,
             obstacles: req.obstacles.len(),
             workspace: req.workspace.is_some(),
             keep_edges: req.keep_edges.len(),

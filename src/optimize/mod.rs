@@ -27,6 +27,7 @@ pub mod laplacian_sdp;
 mod pacing;
 pub mod qp_cost;
 pub mod safe_velocity;
+pub mod speed_polygon;
 pub mod supergradient;
 pub mod team;
 pub mod tiny_qp;

@@ -42,6 +42,8 @@ pub struct QpShape {
     pub u_max: Option<f64>,
     /// Its norm.
     pub speed_norm: SpeedNorm,
+    /// Rows of a speed polygon, per agent.
+    pub polygon_rows: usize,
     /// Obstacles.
     pub obstacles: usize,
     /// Whether walls bound the agents.
@@ -68,6 +70,7 @@ impl QpSize {
         let others = nf * (shape.obstacles as f64 + if shape.workspace { 4.0 } else { 0.0 })
             + shape.keep_edges as f64
             + if shape.u_max.is_some() { nf } else { 0.0 }
+            + nf * shape.polygon_rows as f64
             + 1.0;
         Self {
             agents: n,
@@ -115,6 +118,7 @@ mod tests {
             barrier: Barrier::Linear,
             u_max,
             speed_norm: SpeedNorm::Euclidean,
+            polygon_rows: 0,
             obstacles: 2,
             workspace: true,
             keep_edges: 3,

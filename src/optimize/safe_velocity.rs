@@ -292,6 +292,7 @@ impl Problem {
             vertical_scale: 1.0,
             u_max: self.u_max,
             speed_norm: self.speed_norm,
+            speed_polygon: None,
             speed_bound: None,
             keep_edges: self.keep_edges.clone(),
             range: self.range,

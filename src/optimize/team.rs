@@ -10,7 +10,8 @@
 //! - walls, axis k: u_ik <= f gamma alpha(max_k - r_i - p_ik) and the mirror;
 //! - kept edges: 2 p_ij^T (u_i - u_j) <= gamma alpha(R^2 - ||p_ij||^2);
 //! - lambda_2: -grad lambda_2^T u <= gamma alpha(lambda_2 - eps);
-//! - speed: ||u_i|| <= u_max (a cone) or |u_ik| <= u_max (a box), never relaxed.
+//! - speed: ||u_i|| <= u_max (a cone) or |u_ik| <= u_max (a box), and the
+//!   rows a_k . u_i <= b_k of a speed polygon, never relaxed.
 //!
 //! Pairs that cannot bind under the speed limit are pruned on a grid in the
 //! scaled coordinates (z / c_z), where the S-distance is Euclidean: a row
@@ -20,6 +21,7 @@
 use super::barrier_qp::{self as qp, Ball, Constraint, Program};
 use super::decentralized::{self, Mode};
 use super::safe_velocity::{cutoff, Barrier, Row, SpeedNorm};
+use super::speed_polygon::SpeedPolygon;
 use super::{RunInfo, Settings, SolveStatus};
 use crate::deadline::Deadline;
 use crate::graph::builders::{grid_pairs, proximity, ProximityWeight};
@@ -66,6 +68,9 @@ pub struct Team {
     pub u_max: Option<f64>,
     /// Its norm.
     pub speed_norm: SpeedNorm,
+    /// A planar speed polygon every agent's velocity stays in (besides
+    /// `u_max`, when both are given).
+    pub speed_polygon: Option<SpeedPolygon>,
     /// A bound on every ||u_i|| that other rows impose (a unicycle's
     /// actuators): used only to prune rows that cannot bind.
     pub speed_bound: Option<f64>,
@@ -133,12 +138,15 @@ impl Team {
 
     /// The largest speed an agent can have under the limit.
     fn top_speed(&self) -> Option<f64> {
-        self.u_max
-            .map(|u| match self.speed_norm {
-                SpeedNorm::Euclidean => u,
-                SpeedNorm::Box => (self.dim as f64).sqrt() * u,
-            })
-            .or(self.speed_bound)
+        let limit = self.u_max.map(|u| match self.speed_norm {
+            SpeedNorm::Euclidean => u,
+            SpeedNorm::Box => (self.dim as f64).sqrt() * u,
+        });
+        let polygon = self.speed_polygon.as_ref().map(SpeedPolygon::radius);
+        match (limit, polygon) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b).or(self.speed_bound),
+        }
     }
 
     fn pairs(&self, prune: bool) -> Vec<(usize, usize)> {
@@ -300,6 +308,17 @@ impl Team {
                 }
             }
         }
+        if let Some(poly) = &self.speed_polygon {
+            for i in 0..n {
+                for r in poly.rows() {
+                    p.limits.push(Constraint {
+                        label: Row::Speed(i),
+                        a: vec![(col(i, 0), r[0]), (col(i, 1), r[1])],
+                        b: r[2],
+                    });
+                }
+            }
+        }
         Rows {
             program: p,
             pairs_considered,
@@ -354,6 +373,10 @@ impl Team {
                 }
             }
         }
+        // Scaling toward 0 keeps the disc or box limit met.
+        if let Some(poly) = &self.speed_polygon {
+            controls.iter_mut().for_each(|u| poly.limit(u));
+        }
         let objective = controls
             .iter()
             .zip(&self.nominal)
@@ -371,6 +394,13 @@ impl Team {
                     SpeedNorm::Box => u.iter().fold(0.0f64, |m, v| m.max(v.abs())),
                 };
                 if speed >= u_max * (1.0 - qp::ACTIVE_TOL) {
+                    active.push(Row::Speed(i));
+                }
+            }
+        }
+        if let Some(poly) = &self.speed_polygon {
+            for (i, u) in controls.iter().enumerate() {
+                if poly.binds(*u, qp::ACTIVE_TOL) && !active.contains(&Row::Speed(i)) {
                     active.push(Row::Speed(i));
                 }
             }

@@ -16,5 +16,6 @@ mod ops;
 mod optimize;
 mod rigidity;
 mod simulate;
+mod speed_polygon;
 mod ui;
 mod values;
