@@ -1,8 +1,8 @@
 """The drop-in certificates against the Robotarium's formulation, rebuilt
 here row by row from rps ``barrier_certificates.py`` (its package is not
-needed) and solved to 1e-12 by SciPy: on random states where the octagon
-speed limit does not bind, the answers agree; the layouts and the failure
-convention are the Robotarium's."""
+needed) and solved to 1e-12 by SciPy: on random states, the octagon
+speed limit binding on about half of them, the answers agree; the layouts
+and the failure convention are the Robotarium's."""
 
 from __future__ import annotations
 
@@ -74,7 +74,10 @@ def random_state(rng: np.random.Generator, n: int, sep: float, box: float, ybox:
     return np.array(pts).T
 
 
-def agree(ours: np.ndarray, theirs: np.ndarray, tol: float = 1e-5) -> None:
+# 0.1 mm/s: clarabel's interior point meets 1e-8 in gap, which leaves
+# velocities about 1e-5 off at a degenerate vertex of the octagon with a
+# pair or wall row; the Robotarium's cvxopt stops at 1e-2.
+def agree(ours: np.ndarray, theirs: np.ndarray, tol: float = 1e-4) -> None:
     assert ours.shape == theirs.shape
     assert np.max(np.abs(ours - theirs)) < tol, (ours, theirs)
 
@@ -85,20 +88,25 @@ def test_si_certificates_reproduce_the_robotarium_rows(client: Client, boundary:
     make: Any = robotarium.create_si_barrier_certificate_with_boundary if boundary else robotarium.create_si_barrier_certificate
     cert = make(client=client)
     bp = [-1.7, 1.7, -1.1, 1.1] if boundary else None
-    checked = 0
+    disc = make(client=client, speed_limit="disc")
+    bound = 0
     for _ in range(40):
         n = int(rng.integers(2, 7))
-        # Close pairs and (with the boundary) robots near the walls.
+        # Close pairs and (with the boundary) robots near the walls; nominals
+        # fast enough that the octagon binds on about half the robots.
         x = random_state(rng, n, 0.17, 1.55, 0.98) if boundary else random_state(rng, n, 0.17, 0.45)
-        dxi = rng.uniform(-0.12, 0.12, size=(2, n))
+        dxi = rng.uniform(-0.3, 0.3, size=(2, n))
         theirs = rps_solve(dxi, x, 0.15, 100.0, 0.2, bp)
-        if np.max(np.linalg.norm(theirs, axis=0)) > 0.18:
-            continue  # the octagon binds: the formulations differ by design (module docs)
         ours = cert(dxi, x)
         agree(ours, theirs)
         assert cert.last is not None and cert.last.status == "solved"
-        checked += 1
-    assert checked >= 25
+        if np.max(np.linalg.norm(theirs, axis=0)) > 0.18:
+            bound += 1
+            # The disc is another limit: it answers otherwise where the octagon binds.
+            assert np.all(np.linalg.norm(disc(dxi, x), axis=0) <= 0.2 + 1e-12)
+        else:
+            agree(disc(dxi, x), theirs)
+    assert bound >= 10
 
 
 def test_walls_use_the_robotariums_gain(client: Client) -> None:
@@ -119,22 +127,20 @@ def test_uni_certificates_reproduce_the_robotarium_mapping(client: Client, bound
     else:
         cert = robotarium.create_uni_barrier_certificate(client=client)
         ds, gamma, l, bp = 0.15, 100.0, 0.05, None
-    checked = 0
+    bound = 0
     for _ in range(40):
         n = int(rng.integers(2, 7))
         pos = random_state(rng, n, ds + 2 * l + 0.06, 1.45, 0.85) if boundary else random_state(rng, n, ds + 2 * l + 0.06, 0.5)
         x = np.vstack((pos, rng.uniform(-math.pi, math.pi, size=n)))
-        dxu = np.vstack((rng.uniform(-0.1, 0.1, size=n), rng.uniform(-1.5, 1.5, size=n)))
+        dxu = np.vstack((rng.uniform(-0.25, 0.25, size=n), rng.uniform(-3.0, 3.0, size=n)))
         c, s = np.cos(x[2]), np.sin(x[2])
         xi = x[:2] + l * np.vstack((c, s))
         dxi = np.vstack((dxu[0] * c - l * dxu[1] * s, dxu[0] * s + l * dxu[1] * c))
         theirs_si = rps_solve(dxi, xi, ds + 2 * l, gamma, 0.2, bp)
-        if np.max(np.linalg.norm(theirs_si, axis=0)) > 0.18:
-            continue
+        bound += int(np.max(np.linalg.norm(theirs_si, axis=0)) > 0.18)
         theirs = np.vstack((c * theirs_si[0] + s * theirs_si[1], (-s * theirs_si[0] + c * theirs_si[1]) / l))
-        agree(cert(dxu, x), theirs, tol=1e-5 / l)
-        checked += 1
-    assert checked >= 25
+        agree(cert(dxu, x), theirs, tol=1e-4 / l)
+    assert bound >= 10
 
 
 def test_the_failure_convention_is_the_robotariums_unless_asked(client: Client) -> None:
@@ -188,6 +194,8 @@ def test_parameters_are_checked_when_the_certificate_is_created() -> None:
             robotarium.create_uni_barrier_certificate(**bad)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="magnitude_limit"):
         robotarium.create_si_barrier_certificate(magnitude_limit=float("nan"))
+    with pytest.raises(ValueError, match="speed_limit"):
+        robotarium.create_si_barrier_certificate_with_boundary(speed_limit="square")
 
 
 def test_a_nan_in_the_state_is_refused_before_it_is_sent(client: Client) -> None:

@@ -20,15 +20,15 @@ The formulation is the Robotarium's (rps ``barrier_certificates.py``):
   distance to the wall minus D/2, as the Robotarium writes them;
 - unicycles: the single-integrator certificate at the projection points
   p = (x, y) + l (cos theta, sin theta) with D + 2l, inputs lifted with
-  u = v e + l omega e_perp and lowered with v = e . u, omega = e_perp . u / l.
+  u = v e + l omega e_perp and lowered with v = e . u, omega = e_perp . u / l;
+- speed limit: the Robotarium's octagon, row for row (facets
+  (cos k pi/4, sin k pi/4) at ``magnitude_limit * cos(pi/8)``, the wall-less
+  certificate's +x facet at ``magnitude_limit``), as connctl's
+  ``speed_polygon``. ``speed_limit="disc"`` bounds each speed by the disc of
+  radius ``magnitude_limit`` instead, the norm the octagon approximates.
 
 Where connctl differs, and why:
 
-- Speed limit: the Robotarium bounds each velocity by an octagon (facets at
-  ``magnitude_limit * cos(pi/8)``, and the wall-less certificate's +x facet at
-  ``magnitude_limit``); connctl bounds it by the disc of radius
-  ``magnitude_limit``, the norm the octagon approximates. Answers differ only
-  where that limit binds, by at most 8 %.
 - Solver: cvxopt at tolerances 1e-2 and 50 iterations there, clarabel at
   1e-8 here: answers agree to the Robotarium's own tolerance.
 - Failure: where the Robotarium's QP fails it warns and commands zeros; so
@@ -46,7 +46,8 @@ Where connctl differs, and why:
   2 x M) and finite entries when it is called; each failure is a
   ``ValueError`` naming the function and the argument.
 
-connctl's additions are keyword-only and off by default: ``relaxed``,
+connctl's additions are keyword-only: ``speed_limit`` (``"octagon"``, the
+Robotarium's, by default), and, off by default, ``relaxed``,
 ``min_lambda2`` and ``range`` (the lambda_2 connectivity barrier),
 ``client`` (a :class:`connctl.Client`; default one on
 ``http://127.0.0.1:8080``, or ``CONNCTL_URL``).
@@ -67,6 +68,7 @@ __all__ = [
     "create_unicycle_barrier_certificate_with_boundary",
 ]
 
+import math
 import os
 import warnings
 from typing import Any, Callable, Optional
@@ -145,16 +147,40 @@ def _workspace(bp: Any) -> dict[str, list[float]]:
     return {"min": [float(b[0]), float(b[2])], "max": [float(b[1]), float(b[3])]}
 
 
+_SPEED_LIMITS = ("octagon", "disc")
+
+
+def _speed_limit(fn: str, speed_limit: str) -> None:
+    if speed_limit not in _SPEED_LIMITS:
+        raise ValueError(f"{fn}: speed_limit must be one of {_SPEED_LIMITS}, got {speed_limit!r}")
+
+
+def _octagon(magnitude_limit: float, boundary: bool) -> list[list[float]]:
+    """The Robotarium's speed rows [a_x, a_y, b] (rps ``barrier_certificates.py``):
+    eight facets at ``magnitude_limit * cos(pi/8)``; the wall-less certificate
+    writes its +x facet at ``magnitude_limit``."""
+    c8 = magnitude_limit * math.cos(math.pi / 8)
+    rows: list[list[float]] = []
+    for k in range(8):
+        t = k * math.pi / 4
+        rows.append([math.cos(t), math.sin(t), magnitude_limit if k == 0 and not boundary else c8])
+    return rows
+
+
 def _filter_si(
     cert: Certificate, fn: str, dxi: Array, xi: Array, *, safety_radius: float, barrier_gain: float,
-    magnitude_limit: float, boundary: Optional[dict[str, list[float]]], obstacles: Optional[Array],
-    relaxed: bool, min_lambda2: Optional[float], range_: Optional[float], client: Optional[Client],
+    magnitude_limit: float, speed_limit: str, boundary: Optional[dict[str, list[float]]],
+    obstacles: Optional[Array], relaxed: bool, min_lambda2: Optional[float], range_: Optional[float],
+    client: Optional[Client],
 ) -> Optional[Array]:
     """The single-integrator certificate on 2 x N arrays; None where the Robotarium would fail."""
     fields: dict[str, Any] = dict(
         positions=xi.T, nominal=dxi.T, safety_distance=safety_radius, gamma=barrier_gain, barrier="cubic",
-        u_max=magnitude_limit,
     )
+    if speed_limit == "octagon":
+        fields["speed_polygon"] = _octagon(magnitude_limit, boundary is not None)
+    else:
+        fields["u_max"] = magnitude_limit
     if boundary is not None:
         fields.update(workspace=boundary, wall_gain_factor=WALL_GAIN_FACTOR)
     if obstacles is not None and obstacles.size:
@@ -172,10 +198,11 @@ def _filter_si(
 
 def _si_certificate(
     fn: str, box: Optional[dict[str, list[float]]], safety_radius: float, barrier_gain: float,
-    magnitude_limit: float, relaxed: bool, min_lambda2: Optional[float], range_: Optional[float],
-    client: Optional[Client],
+    magnitude_limit: float, speed_limit: str, relaxed: bool, min_lambda2: Optional[float],
+    range_: Optional[float], client: Optional[Client],
 ) -> Certificate:
     _positive(fn, safety_radius=safety_radius, barrier_gain=barrier_gain, magnitude_limit=magnitude_limit)
+    _speed_limit(fn, speed_limit)
 
     def solve(cert: Certificate, dxi: Array, x: Array) -> Array:
         _check(fn, dxi, 2, "dxi")
@@ -187,7 +214,8 @@ def _si_certificate(
         if n < 2:
             return dxi
         out = _filter_si(cert, fn, dxi, x[:2, :], safety_radius=safety_radius, barrier_gain=barrier_gain,
-                         magnitude_limit=magnitude_limit, boundary=box, obstacles=None, relaxed=relaxed,
+                         magnitude_limit=magnitude_limit, speed_limit=speed_limit, boundary=box, obstacles=None,
+                         relaxed=relaxed,
                          min_lambda2=min_lambda2, range_=range_, client=client)
         return np.zeros((2, n)) if out is None else out
 
@@ -196,24 +224,24 @@ def _si_certificate(
 
 def create_si_barrier_certificate(
     safety_radius: float = 0.15, barrier_gain: float = 100.0, magnitude_limit: float = 0.2, *,
-    relaxed: bool = False, min_lambda2: Optional[float] = None, range: Optional[float] = None,
-    client: Optional[Client] = None,
+    speed_limit: str = "octagon", relaxed: bool = False, min_lambda2: Optional[float] = None,
+    range: Optional[float] = None, client: Optional[Client] = None,
 ) -> Certificate:
     """Inter-robot collision avoidance for 2 x N single-integrator velocities."""
     return _si_certificate("create_si_barrier_certificate", None, safety_radius, barrier_gain, magnitude_limit,
-                           relaxed, min_lambda2, range, client)
+                           speed_limit, relaxed, min_lambda2, range, client)
 
 
 def create_si_barrier_certificate_with_boundary(
     safety_radius: float = 0.15, barrier_gain: float = 100.0, magnitude_limit: float = 0.2,
-    boundary_points: Any = None, *, relaxed: bool = False, min_lambda2: Optional[float] = None,
-    range: Optional[float] = None, client: Optional[Client] = None,
+    boundary_points: Any = None, *, speed_limit: str = "octagon", relaxed: bool = False,
+    min_lambda2: Optional[float] = None, range: Optional[float] = None, client: Optional[Client] = None,
 ) -> Certificate:
     """Collision avoidance and a rectangular boundary (default the Robotarium's
     ``[-1.7, 1.7, -1.1, 1.1]``) for 2 x N single-integrator velocities."""
     box = _workspace(boundary_points if boundary_points is not None else [-1.7, 1.7, -1.1, 1.1])
     return _si_certificate("create_si_barrier_certificate_with_boundary", box, safety_radius, barrier_gain,
-                           magnitude_limit, relaxed, min_lambda2, range, client)
+                           magnitude_limit, speed_limit, relaxed, min_lambda2, range, client)
 
 
 def _points(x: Array, l: float) -> Array:
@@ -238,14 +266,15 @@ def _lower(dxi: Array, x: Array, l: float) -> Array:
 
 def create_uni_barrier_certificate(
     barrier_gain: float = 100.0, safety_radius: float = 0.15, projection_distance: float = 0.05,
-    velocity_magnitude_limit: float = 0.2, *, relaxed: bool = False, min_lambda2: Optional[float] = None,
-    range: Optional[float] = None, client: Optional[Client] = None,
+    velocity_magnitude_limit: float = 0.2, *, speed_limit: str = "octagon", relaxed: bool = False,
+    min_lambda2: Optional[float] = None, range: Optional[float] = None, client: Optional[Client] = None,
 ) -> Certificate:
     """Collision avoidance for 2 x N unicycle inputs [v; omega] at 3 x N poses."""
     fn = "create_uni_barrier_certificate"
     l = projection_distance
     _positive(fn, safety_radius=safety_radius, barrier_gain=barrier_gain, projection_distance=l,
               velocity_magnitude_limit=velocity_magnitude_limit)
+    _speed_limit(fn, speed_limit)
 
     def solve(cert: Certificate, dxu: Array, x: Array) -> Array:
         _check(fn, dxu, 2, "dxu")
@@ -254,8 +283,8 @@ def create_uni_barrier_certificate(
         if n < 2:
             return dxu
         out = _filter_si(cert, fn, _lift(dxu, x, l), _points(x, l), safety_radius=safety_radius + 2 * l,
-                         barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit, boundary=None,
-                         obstacles=None, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
+                         barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit,
+                         speed_limit=speed_limit, boundary=None, obstacles=None, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
         return np.zeros((2, n)) if out is None else _lower(out, x, l)
 
     return Certificate(fn, solve)
@@ -263,8 +292,9 @@ def create_uni_barrier_certificate(
 
 def create_uni_barrier_certificate_with_boundary(
     safety_radius: float = 0.12, barrier_gain: float = 150.0, projection_distance: float = 0.03,
-    velocity_magnitude_limit: float = 0.2, boundary_points: Any = None, *, relaxed: bool = False,
-    min_lambda2: Optional[float] = None, range: Optional[float] = None, client: Optional[Client] = None,
+    velocity_magnitude_limit: float = 0.2, boundary_points: Any = None, *, speed_limit: str = "octagon",
+    relaxed: bool = False, min_lambda2: Optional[float] = None, range: Optional[float] = None,
+    client: Optional[Client] = None,
 ) -> Certificate:
     """Collision avoidance, a boundary (default ``[-1.6, 1.6, -1.0, 1.0]``) and
     static obstacle points (``f(dxu, x, obstacles)``, 2 x M) for unicycles."""
@@ -272,6 +302,7 @@ def create_uni_barrier_certificate_with_boundary(
     l = projection_distance
     _positive(fn, safety_radius=safety_radius, barrier_gain=barrier_gain, projection_distance=l,
               velocity_magnitude_limit=velocity_magnitude_limit)
+    _speed_limit(fn, speed_limit)
     box = _workspace(boundary_points if boundary_points is not None else [-1.6, 1.6, -1.0, 1.0])
 
     def solve(cert: Certificate, dxu: Array, x: Array, obstacles: Optional[Array] = None) -> Array:
@@ -283,8 +314,8 @@ def create_uni_barrier_certificate_with_boundary(
         if n < 2 and obs is None:
             return dxu
         out = _filter_si(cert, fn, _lift(dxu, x, l), _points(x, l), safety_radius=safety_radius + 2 * l,
-                         barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit, boundary=box,
-                         obstacles=obs, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
+                         barrier_gain=barrier_gain, magnitude_limit=velocity_magnitude_limit,
+                         speed_limit=speed_limit, boundary=box, obstacles=obs, relaxed=relaxed, min_lambda2=min_lambda2, range_=range, client=client)
         return np.zeros((2, n)) if out is None else _lower(out, x, l)
 
     return Certificate(fn, solve)
