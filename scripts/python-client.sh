@@ -7,7 +7,11 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 VENV="$ROOT/target/pyclient"
 BIN="$ROOT/target/release/connctl"
 # Pinned so CI resolves the same set on every fresh machine.
-PINS=(numpy==2.4.6 orjson==3.13.0 pytest==9.0.2 mypy==2.4.1 scipy==1.17.1 ir-sim==2.10.2)
+# robotarium-python-simulator (rps) is the Robotarium's own simulator, from
+# PyPI: the drop-in certificates run inside it; cvxopt and matplotlib are
+# what it imports.
+PINS=(numpy==2.4.6 orjson==3.13.0 pytest==9.0.2 mypy==2.4.1 scipy==1.17.1 ir-sim==2.10.2
+      robotarium-python-simulator==0.0.0 cvxopt==1.3.3 matplotlib==3.11.2)
 
 rm -rf "$VENV"
 python3 -m venv "$VENV"

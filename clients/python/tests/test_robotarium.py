@@ -7,6 +7,7 @@ and the failure convention are the Robotarium's."""
 from __future__ import annotations
 
 import math
+import os
 import warnings
 from typing import Any, Optional
 
@@ -228,3 +229,29 @@ def test_a_star_import_brings_only_the_certificates() -> None:
     exec("from connctl.robotarium import *", names)
     assert "os" not in names and "Client" not in names and "np" not in names
     assert "create_uni_barrier_certificate_with_boundary" in names
+
+
+def test_a_robotarium_script_runs_in_the_robotariums_simulator_with_only_the_import_changed(base_url: str) -> None:
+    # examples/python/robotarium_crossing.py: ten robots cross to their
+    # antipodes in rps's own simulator (PyPI's robotarium-python-simulator,
+    # headless), the certificate imported from connctl.robotarium. The
+    # simulator's own checks count collisions and boundary exits.
+    import json
+    import pathlib
+    import subprocess
+    import sys
+
+    script = pathlib.Path(__file__).resolve().parents[3] / "examples" / "python" / "robotarium_crossing.py"
+
+    def run(certificate: str) -> dict[str, Any]:
+        out = subprocess.run([sys.executable, str(script), "--certificate", certificate], check=True,
+                             capture_output=True, text=True, timeout=300,
+                             env={**os.environ, "CONNCTL_URL": base_url, "MPLBACKEND": "Agg"})
+        doc: dict[str, Any] = json.loads(out.stdout.strip().splitlines()[-1])
+        return doc
+
+    filtered = run("connctl")
+    assert "collision" not in filtered["errors"] and "boundary" not in filtered["errors"], filtered
+    assert filtered["farthest_from_goal"] < 0.05, filtered
+    # The same crossing unfiltered collides: the check can fail.
+    assert run("none")["errors"].get("collision", 0) > 0
