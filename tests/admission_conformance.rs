@@ -244,6 +244,16 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
             &|n| json!({"n": n, "edges": path(n)}),
         ),
     ));
+    // A random graph's factor fills in far past its edges, so there the
+    // numeric factor is the sample's largest phase; a path's is not.
+    f.push((
+        "/v1/graph/spectrum",
+        "sparse random graph, nodes".into(),
+        grow(
+            &[2500, 5000],
+            &|n| json!({"n": n, "edges": random_edges(n, 4 * n, 12), "method": "sparse"}),
+        ),
+    ));
     f.push((
         "/v1/graph/spectrum",
         "proximity, radius against the area".into(),

@@ -539,8 +539,9 @@ impl super::UseCase for Spectrum {
             }
             _ => None,
         };
-        if let Some((factor, z, what)) = fill {
-            super::admit(
+        // The factor is held while Lanczos runs: it is reserved with the rest.
+        let cost = match fill {
+            Some((factor, z, what)) => super::admit(
                 config,
                 cost.and(factor),
                 "/edges",
@@ -550,8 +551,9 @@ impl super::UseCase for Spectrum {
                     human_count(z)
                 ),
                 SPARSE_ADVICE,
-            )?;
-        }
+            )?,
+            None => cost,
+        };
         super::admit(
             config,
             cost,

@@ -545,13 +545,13 @@ def mixed_pairs(proc, port, listed, only):
                 continue
             other, opath, obody, *_ = listed[(k + 1) % len(listed)]
             reqs = [(path, encoded(body)), (opath, encoded(obody))]
-            # Every core busy: the answer by its deadline + 1 s and the next
-            # request are held, /healthz within 0.5 s; the CPU after the
-            # answer is reported, not held. At half a core a kernel that
-            # cannot poll runs past a rate learned before the load changed
-            # (K2000's edge weights: 0.26 CPU-s 1 s after a 504 in the CI
-            # run of 971d060; docs/bounded-work.md).
-            row = run_requests(proc, port, f"{name} + {other}", reqs, BUSY_HEALTHZ_S, settle=False)
+            # Every core busy: the answer by its deadline + 1 s, the next
+            # request and the CPU stopping within 1 s of the answer are
+            # held, /healthz within 0.5 s. The kernels that cannot poll
+            # start only when they fit the time left at the rate this
+            # machine shows under its present load (docs/bounded-work.md:
+            # they once ran on 0.26 CPU-s past a 504 here).
+            row = run_requests(proc, port, f"{name} + {other}", reqs, BUSY_HEALTHZ_S)
             rows.append(row)
             print(json.dumps(row), flush=True)
             if proc.poll() is not None:
