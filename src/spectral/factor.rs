@@ -105,6 +105,49 @@ mod tests {
         }
     }
 
+    /// A random graph of n nodes and about 4n edges (a path plus chords):
+    /// its factor fills in to millions of nonzeros at n = 8000.
+    fn filling(n: usize) -> crate::graph::Graph {
+        let mut edges: std::collections::BTreeSet<[usize; 2]> =
+            (0..n - 1).map(|i| [i, i + 1]).collect();
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        while edges.len() < 4 * n {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let (a, b) = ((x % n as u64) as usize, ((x >> 32) % n as u64) as usize);
+            if a != b {
+                edges.insert([a.min(b), a.max(b)]);
+            }
+        }
+        let limits = crate::graph::GraphLimits::UNLIMITED;
+        crate::graph::Graph::new(n, edges.into_iter().collect(), None, false, &limits).unwrap()
+    }
+
+    #[test]
+    fn a_numeric_phase_longer_than_the_time_left_does_not_start() {
+        // The fill's flops at the fastest rate the checks learn take more
+        // than twice the 250 ms left.
+        let a = laplacian_sparse(&filling(8000), 1.0);
+        let symbolic = factorize_symbolic_cholesky(
+            a.as_ref().symbolic(),
+            Side::Lower,
+            Default::default(),
+            Default::default(),
+        )
+        .unwrap();
+        let flops = crate::spectral::cost::sparse_factor_flops(symbolic.len_val());
+        assert!(
+            flops / (4.0 * crate::cost::DENSE_FLOPS) > 0.5,
+            "{flops} flops"
+        );
+        let short = Deadline::after(Duration::from_millis(250));
+        assert!(matches!(
+            Factor::new(a.as_ref(), &short),
+            Err(SpectralError::TimedOut)
+        ));
+    }
+
     #[test]
     fn the_numeric_phase_does_not_start_past_the_deadline() {
         let (_, g) = builders::random_geometric(40, 5.0, 7);
