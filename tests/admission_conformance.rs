@@ -285,6 +285,22 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
             json!({"positions": uniform(n, side, 7, 2), "nominal": vec![[0.1, 0.0]; n], "u_max": 0.3})
         }),
     ));
+    // The Robotarium's octagon: eight more rows per agent, pruned at its
+    // farthest vertex.
+    f.push((
+        "/v1/control/safe-velocity",
+        "planar crowd under a speed polygon, agents".into(),
+        grow(&[10, 40, 160, 640], &|n| {
+            let side = side_for(n, 0.5, 4.0);
+            let rows: Vec<[f64; 3]> = (0..8)
+                .map(|k| {
+                    let t = k as f64 * std::f64::consts::FRAC_PI_4;
+                    [t.cos(), t.sin(), 0.3 * std::f64::consts::FRAC_PI_8.cos()]
+                })
+                .collect();
+            json!({"positions": uniform(n, side, 7, 2), "nominal": vec![[0.1, 0.0]; n], "speed_polygon": rows})
+        }),
+    ));
     f.push((
         "/v1/control/safe-velocity",
         "obstacles".into(),
