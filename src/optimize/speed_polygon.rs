@@ -173,6 +173,25 @@ mod tests {
     }
 
     #[test]
+    fn limiting_divides_each_row_by_its_own_offset() {
+        // Unit facets except the one at pi/4, pulled in to 0.5: (2, 2) meets
+        // it first (2 sqrt 2 / 0.5 against 2 / 1) and lands on its foot,
+        // (0.5 / sqrt 2, 0.5 / sqrt 2). A regular octagon is symmetric under
+        // y -> -y, which hides a sign slip in the dot product; this one is not.
+        let mut rows = octagon(1.0);
+        rows[1][2] = 0.5;
+        let p = SpeedPolygon::new(rows).unwrap();
+        let mut u = [2.0, 2.0, 0.0];
+        p.limit(&mut u);
+        let want = 0.5 / 2f64.sqrt();
+        assert!(
+            (u[0] - want).abs() < 1e-15 && (u[1] - want).abs() < 1e-15,
+            "{u:?}"
+        );
+        assert!(p.holds(u) && p.binds(u, 1e-12));
+    }
+
+    #[test]
     fn rows_that_are_no_speed_limit_are_refused_with_why() {
         let half: Vec<[f64; 3]> = (0..4)
             .map(|k| {

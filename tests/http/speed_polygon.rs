@@ -46,6 +46,9 @@ async fn a_far_nominal_lands_on_the_facet_or_the_vertex_it_points_at() {
             [(PI / 8.0).cos(), (PI / 8.0).sin()],
             [m * (PI / 8.0).cos(), m * (PI / 8.0).sin()],
         ),
+        // Off-axis but still at the +x facet: the QP's projection keeps the
+        // y component, which scaling the nominal into the polygon would not.
+        (octagon(m, c8), [1.0, 0.05], [c8, 0.05]),
         // Inside: untouched.
         (octagon(m, c8), [0.05, -0.1], [0.05, -0.1]),
     ];
