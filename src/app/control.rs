@@ -16,6 +16,7 @@ use crate::control::estimator::EstimatorState;
 use crate::control::filter::Filter;
 use crate::control::laws::{CostScene, LawSpec};
 use crate::control::model::Model;
+use crate::control::period::{period, team_law, Drive};
 use crate::control::StepError;
 use crate::control::{ControlError, Controller, Event, GraphRule, Law, LawState, Scene, P3};
 use crate::cost::{human_count, Cost};
@@ -392,10 +393,8 @@ pub struct StepInput {
     pub controller: Controller,
     /// The team: dimension, model and state.
     pub team: Team,
-    /// Where the law runs (the model's points: unicycles' projection points).
-    pub points: Vec<P3>,
-    /// The model's own filter (other models than single integrators).
-    pub model_filter: Option<Filter>,
+    /// The model and the filter on its own inputs.
+    pub drive: Drive,
     /// The state sent back, checked.
     pub state: LawState,
     /// Time until the next step (s).
@@ -504,9 +503,8 @@ pub fn step_price(
 }
 
 /// Validates the agents, the law, the request-level filter and the scene
-/// for a `dim`-D team at `positions` (where the law runs). `wrap` puts the
-/// filter around the law (single integrators); otherwise the model applies
-/// it to its own inputs.
+/// for a `dim`-D team of `model` at `positions` (where the law runs); the
+/// controller runs [`team_law`].
 #[allow(clippy::too_many_arguments)]
 pub fn controller_parts(
     config: &Config,
@@ -515,7 +513,7 @@ pub fn controller_parts(
     dim: usize,
     spec: LawSpec,
     filter: Option<Filter>,
-    wrap: bool,
+    model: &Model,
     scene: SceneWire,
 ) -> Option<Parts> {
     let n = positions.len();
@@ -539,11 +537,7 @@ pub fn controller_parts(
     if !errs.is_empty() {
         return None;
     }
-    let wrapped = if wrap {
-        law.clone().filtered(filter.as_ref())
-    } else {
-        law.clone()
-    };
+    let wrapped = team_law(model, law.clone(), filter.as_ref());
     let controller = check_law(config, errs, n, &wrapped, &scene, "/law", "")?;
     errs.is_empty().then_some(Parts {
         law,
@@ -590,19 +584,24 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
         graph: req.graph,
         u_max: req.u_max,
     };
-    let si = team.model == Model::SingleIntegrator;
     check_model_filter(&mut errs, &team.model, req.filter.as_ref(), "/filter");
     let points = team.model.points(&team.body);
     let parts = controller_parts(
-        config, &mut errs, &points, team.dim, req.law, req.filter, si, scene,
+        config,
+        &mut errs,
+        &points,
+        team.dim,
+        req.law,
+        req.filter,
+        &team.model,
+        scene,
     );
     errs.into_result()?;
     let parts = parts.expect("no errors");
     Ok(StepInput {
+        drive: Drive::new(team.model.clone(), parts.filter, &parts.controller),
         controller: parts.controller,
-        model_filter: parts.filter.filter(|_| !si),
         team,
-        points,
         state,
         dt: req.dt,
     })
@@ -640,16 +639,22 @@ pub fn step_response(
     deadline: &Deadline,
 ) -> Result<StepResponse, ServiceError> {
     let input = step_input(config, req)?;
-    let (model, body, dim) = (&input.team.model, &input.team.body, input.team.dim);
-    let x = &input.points;
-    let step = input
-        .controller
-        .step(x, input.state, input.dt, deadline)
-        .map_err(|e| match e {
-            StepError::State(errs) => ServiceError::Invalid(errs),
-            StepError::Dt(m) => ServiceError::invalid("/dt", m),
-            StepError::Control(c) => control_error(config, c),
-        })?;
+    let (model, dim) = (&input.team.model, input.team.dim);
+    let p = period(
+        &input.controller,
+        &input.drive,
+        &input.team.body,
+        input.state,
+        input.dt,
+        deadline,
+    )
+    .map_err(|e| match e {
+        StepError::State(errs) => ServiceError::Invalid(errs),
+        StepError::Dt(m) => ServiceError::invalid("/dt", m),
+        StepError::Control(c) => control_error(config, c),
+    })?;
+    let x = &p.points;
+    let step = p.step;
     let lambda2 = if step.directed {
         None
     } else {
@@ -673,45 +678,25 @@ pub fn step_response(
             lambda2_true: truth,
         }
     });
-    let velocities = eval.u.filter(|u| u.iter().flatten().all(|v| v.is_finite()));
+    let velocities = p.velocities;
     let input_width = match model {
         Model::Unicycle(_) => 2,
         _ => dim,
     };
-    // The model's inputs, through its own filter when the request has one.
+    // The model's own filter, when it ran, else the law's.
     let mut qp =
         d.qp.map(|o| team_wire(&Model::SingleIntegrator, dim, dim, o, None));
-    let mut model_failure = None;
-    let inputs = velocities.as_deref().and_then(|u| {
-        let unfiltered = model.inputs(body, u);
-        let Some(f) = &input.model_filter else {
-            return Some(unfiltered);
-        };
-        let range = f.needs_range().then(|| input.controller.range(f.range));
-        let safe = model.safe(
-            f,
-            input.controller.scene(),
-            body,
-            &unfiltered,
-            range,
-            deadline,
-        );
-        if safe.inputs.is_none() {
-            model_failure = Some(("model_filter", safe.outcome.info.status.name()));
+    let inputs = p.driven.and_then(|driven| {
+        let refused = driven.refused();
+        if let Some(outcome) = driven.filter {
+            let applied = (!refused).then(|| driven.inputs.clone());
+            qp = Some(team_wire(model, dim, input_width, outcome, applied));
         }
-        qp = Some(team_wire(
-            model,
-            dim,
-            input_width,
-            safe.outcome,
-            safe.inputs.clone(),
-        ));
-        safe.inputs
+        (!refused).then_some(driven.inputs)
     });
     let controls = inputs.as_deref().and_then(|c| finite_rows(c, input_width));
-    let failure = eval
+    let failure = p
         .failure
-        .or(model_failure)
         .or_else(|| controls.is_none().then_some(("law", "numerical_error")));
     let moved = *model != Model::SingleIntegrator;
     Ok(StepResponse {

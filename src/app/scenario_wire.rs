@@ -11,7 +11,7 @@ use super::step_model::{dimension, prepare, StateRows, StepModelWire};
 use crate::config::Config;
 use crate::control::filter::Filter;
 use crate::control::laws::LawSpec;
-use crate::control::model::Model;
+use crate::control::period::team_law;
 use crate::control::{Law, P3};
 use crate::scenario::{Initial, Metrics, Scenario};
 use crate::sim::{DopriOptions, Ending, Integrator};
@@ -357,7 +357,6 @@ impl ScenarioWire {
         let spec = self
             .law
             .unwrap_or_else(|| LawSpec::named("consensus").expect("a law"));
-        let si = team.model == Model::SingleIntegrator;
         check_model_filter(&mut errs, &team.model, self.filter.as_ref(), "/filter");
         let points = team.model.points(&team.body);
         let parts = controller_parts(
@@ -367,7 +366,7 @@ impl ScenarioWire {
             team.dim,
             spec,
             self.filter,
-            si,
+            &team.model,
             scene,
         );
         errs.into_result()?;
@@ -415,7 +414,7 @@ pub fn law_for(
             config,
             &mut local,
             sc.x0.len(),
-            &sc.wrap(law.clone()),
+            &team_law(&sc.model, law.clone(), sc.filter.as_ref()),
             &sc.scene,
             at,
             "/scenario",

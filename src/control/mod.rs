@@ -29,6 +29,7 @@ pub mod kim_mesbahi;
 mod law;
 pub mod laws;
 pub mod model;
+pub mod period;
 pub mod potential;
 pub mod task;
 pub mod tension;

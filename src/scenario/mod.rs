@@ -7,9 +7,10 @@ pub mod metrics;
 pub mod placement;
 
 use crate::control::model::{Body, Model};
+use crate::control::period::{filter_wraps_law, team_law, Drive};
 use crate::control::{Controller, GraphRule, Law, LawState, Scene, P3};
 use crate::deadline::Deadline;
-use crate::sim::{simulate, simulate_model, Drive, Ending, Integrator, SimOptions};
+use crate::sim::{simulate, simulate_model, Ending, Integrator, SimOptions};
 use crate::validate::Invalids;
 
 pub use metrics::Metrics;
@@ -157,32 +158,6 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// `law` through the scenario's filter, when it has one and the team
-    /// is single integrators (other models filter their own inputs).
-    pub fn wrap(&self, law: Law) -> Law {
-        match self.model {
-            Model::SingleIntegrator => law.filtered(self.filter.as_ref()),
-            _ => law,
-        }
-    }
-
-    /// The model, its filter and the filter's range, for teams that are
-    /// not single integrators.
-    fn drive(&self, ctrl: &Controller) -> Option<Drive> {
-        if self.model == Model::SingleIntegrator {
-            return None;
-        }
-        Some(Drive {
-            model: self.model.clone(),
-            filter: self.filter.clone(),
-            range: self
-                .filter
-                .as_ref()
-                .filter(|f| f.needs_range())
-                .map(|f| ctrl.range(f.range)),
-        })
-    }
-
     /// The range the metrics watch: the communication radius, else 1 m.
     pub fn communication_range(scene: &Scene) -> f64 {
         match scene.graph {
@@ -249,11 +224,11 @@ pub fn run(
     let unfiltered = law.unwrap_or(&sc.law).clone();
     // Invasiveness is measured against the law before the filter, or
     // against the nominal inside a filtering law.
-    let nominal = match (&sc.filter, &sc.model) {
-        (Some(_), Model::SingleIntegrator) => Some(unfiltered.clone()),
+    let nominal = match &sc.filter {
+        Some(_) if filter_wraps_law(&sc.model) => Some(unfiltered.clone()),
         _ => metrics::nominal_of(&unfiltered),
     };
-    let law = sc.wrap(unfiltered);
+    let law = team_law(&sc.model, unfiltered, sc.filter.as_ref());
     let ctrl = Controller::new(law, sc.scene.clone(), sc.x0.len())?;
     let nominal = match nominal {
         Some(l) => Some(Controller::new(l, sc.scene.clone(), sc.x0.len())?),
@@ -288,8 +263,10 @@ pub fn run(
         progress(r.step);
         true
     };
-    let run = match sc.drive(&ctrl) {
-        None => simulate(
+    // Single integrators flow with the law inside each period; the other
+    // models hold their inputs over it (`crate::sim`).
+    let run = match sc.model {
+        Model::SingleIntegrator => simulate(
             &ctrl,
             &sc.x0,
             LawState::default(),
@@ -298,9 +275,9 @@ pub fn run(
             admits,
             observe,
         ),
-        Some(drive) => simulate_model(
+        _ => simulate_model(
             &ctrl,
-            &drive,
+            &Drive::new(sc.model.clone(), sc.filter.clone(), &ctrl),
             sc.body.clone(),
             LawState::default(),
             &opts,

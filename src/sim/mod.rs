@@ -14,11 +14,11 @@
 
 pub use crate::ode::{dopri5, rk4_step, DopriExhausted, DopriOptions, DopriStats};
 
-use crate::control::filter::Filter;
-use crate::control::model::{Body, Model};
+use crate::control::model::Body;
+use crate::control::period::period;
+pub use crate::control::period::{Drive, Driven};
 use crate::control::{ControlError, Controller, Eval, Event, LawState, Obstacle, StepError, P3};
 use crate::deadline::Deadline;
-use crate::optimize::team::TeamOutcome;
 
 /// How positions flow between control updates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,56 +100,6 @@ impl<'a> Record<'a> {
             state,
         }
     }
-}
-
-/// What a unicycle or double-integrator team applied over a period.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Driven {
-    /// The inputs applied ([v, omega, 0] or accelerations).
-    pub inputs: Vec<P3>,
-    /// The law's inputs before the model's filter.
-    pub unfiltered: Vec<P3>,
-    /// The model's filter, when it ran.
-    pub filter: Option<TeamOutcome>,
-    /// sum_i |inputs_i|^2 in the model's metric ([`Model::input_norm`]).
-    pub effort: f64,
-    /// sum_i |inputs_i - unfiltered_i| in that metric.
-    pub moved: f64,
-}
-
-impl Driven {
-    fn new(
-        model: &Model,
-        inputs: Vec<P3>,
-        unfiltered: Vec<P3>,
-        filter: Option<TeamOutcome>,
-    ) -> Self {
-        let effort = inputs.iter().map(|&u| model.input_norm(u).powi(2)).sum();
-        let moved = inputs
-            .iter()
-            .zip(&unfiltered)
-            .map(|(&a, &b)| model.input_norm(crate::control::sub(a, b)))
-            .sum();
-        Self {
-            inputs,
-            unfiltered,
-            filter,
-            effort,
-            moved,
-        }
-    }
-}
-
-/// A team that is not a single integrator: its model, the model's filter
-/// and the filter's range (kept edges, the lambda_2 barrier).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Drive {
-    /// The model.
-    pub model: Model,
-    /// Its safety filter.
-    pub filter: Option<Filter>,
-    /// The filter's range.
-    pub range: Option<f64>,
 }
 
 /// Whether a period whose law runs at these points fits what the run was
@@ -400,63 +350,32 @@ pub fn simulate_model(
         if let Err(why) = admits(&points) {
             return finish(body, state, Ending::Crowded(why), step);
         }
-        let st = match ctrl.step(&points, state.clone(), opts.dt, deadline) {
-            Ok(s) => s,
+        let mut p = match period(&ctrl, drive, &body, state.clone(), opts.dt, deadline) {
+            Ok(p) => p,
             Err(e) => return finish(body, state, step_ending(e), step),
         };
-        state = st.state;
-        let eval = st.eval;
-        let driven = eval.u.as_ref().map(|u| {
-            let unfiltered = model.inputs(&body, u);
-            match &drive.filter {
-                Some(f) => {
-                    let safe =
-                        model.safe(f, ctrl.scene(), &body, &unfiltered, drive.range, deadline);
-                    Driven::new(
-                        model,
-                        safe.inputs.unwrap_or_default(),
-                        unfiltered,
-                        Some(safe.outcome),
-                    )
-                }
-                None => Driven::new(model, unfiltered.clone(), unfiltered, None),
-            }
-        });
+        state = std::mem::take(&mut p.step.state);
         let centres = model.centres(&body);
         let rec = Record {
             step,
             t: step as f64 * opts.dt,
             x: &centres,
-            points: &points,
+            points: &p.points,
             body: Some(&body),
             obstacles: &ctrl.scene().obstacles,
-            driven: driven.as_ref(),
-            eval: Some(&eval),
-            events: &st.events,
+            driven: p.driven.as_ref(),
+            eval: Some(&p.step.eval),
+            events: &p.step.events,
             state: &state,
         };
         if !record(&rec) {
             return finish(body, state, Ending::Stopped, step);
         }
-        if let Some((kind, status)) = eval.failure {
+        let Some(inputs) = p.inputs() else {
+            let (kind, status) = p.failure.unwrap_or(("law", "numerical_error"));
             return finish(body, state, failed(deadline, kind, status), step);
-        }
-        let Some(driven) = driven else {
-            return finish(
-                body,
-                state,
-                failed(deadline, "law", "numerical_error"),
-                step,
-            );
         };
-        if driven.inputs.len() != body.x.len() {
-            let status = driven
-                .filter
-                .as_ref()
-                .map_or("numerical_error", |o| o.info.status.name());
-            return finish(body, state, failed(deadline, "model_filter", status), step);
-        }
-        model.advance(&mut body, &driven.inputs, opts.dt);
+        model.advance(&mut body, inputs, opts.dt);
         ctrl.advance_scene(opts.dt);
         if body
             .x
