@@ -10,7 +10,7 @@
 
 use std::collections::BTreeSet;
 
-use connctl::app::safe_velocity::ObstacleWire;
+use connctl::app::obstacle_wire::ObstacleWire;
 use connctl::control::filter::Filter;
 use connctl::control::filter::Workspace;
 use connctl::control::laws::Law;

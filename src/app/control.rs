@@ -3,159 +3,27 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::graph_input::{edges_of, EdgeWire};
-use super::optimize::micros;
+use super::common::{micros, FailureWire};
+use super::filter_report::{team_wire, SafeVelocityResponse};
+use super::model_wire::{mapping_wire, prepare, MappingWire, StateRows, StepModelWire, Team};
+use super::obstacle_wire::ObstacleWire;
+use super::period_price::{admit_step, task_graph_edges};
 use super::row::Row;
-use super::safe_velocity::{
-    obstacles_of, rows_of, team_wire, vector, ObstacleWire, SafeVelocityResponse,
-};
-use super::step_model::{mapping_wire, prepare, MappingWire, StateRows, StepModelWire, Team};
+use super::scene_wire::{check_model_filter, controller_parts, GoalWire, GraphRuleWire, SceneWire};
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;
 use crate::control::filter::Filter;
 use crate::control::laws::{CostScene, LawSpec};
 use crate::control::model::Model;
-use crate::control::period::{period, team_law, Drive};
+use crate::control::period::{period, Drive};
 use crate::control::StepError;
-use crate::control::{ControlError, Controller, Event, GraphRule, Law, LawState, Scene, P3};
-use crate::cost::{human_count, Cost};
+use crate::control::{ControlError, Controller, Event, LawState, P3};
+use crate::cost::Cost;
 use crate::deadline::Deadline;
-use crate::graph::crowding::Crowding;
-use crate::graph::{Graph, GraphLimits};
+use crate::graph::Graph;
 use crate::optimize::lambda2_subspace::Method;
-use crate::validate::{check_finite, Invalids, MAX_COORD};
-
-/// The graph the task laws use: explicit edges, or a disk graph.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GraphRuleWire {
-    /// Explicit edges (directed [i, j]: i uses j).
-    pub edges: Option<Vec<EdgeWire>>,
-    /// Edge weights, parallel to `edges` (default 1).
-    pub weights: Option<Vec<f64>>,
-    /// Whether `edges` are directed.
-    #[serde(default)]
-    pub directed: bool,
-    /// The disk graph of this radius (m), rebuilt from positions.
-    pub communication_radius: Option<f64>,
-}
-
-/// The goal on the wire: one point for the team, or one per agent.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum GoalWire {
-    /// Every agent's (or the centroid's) goal.
-    One(Vec<f64>),
-    /// Agent i's goal is the i-th point.
-    Each(Vec<Row>),
-}
-
-/// The scene fields shared by `/v1/control/step` and scenarios.
-#[derive(Debug, Clone, Default)]
-pub struct SceneWire {
-    /// The goal: one point, or one per agent.
-    pub goal: Option<GoalWire>,
-    /// The target shape, one point per agent.
-    pub formation: Option<Vec<Row>>,
-    /// Obstacles (radius 0: points), optionally moving.
-    pub obstacles: Vec<ObstacleWire>,
-    /// The graph the task laws use (absent: complete).
-    pub graph: Option<GraphRuleWire>,
-    /// Speed limit (m/s).
-    pub u_max: Option<f64>,
-}
-
-impl SceneWire {
-    /// Validates the scene for `n` agents of a `dim`-D team (pointers at
-    /// the request's top level).
-    pub fn build(self, errs: &mut Invalids, n: usize, dim: usize, config: &Config) -> Scene {
-        let why = format!("the team is {dim}-D");
-        let (goal, goals) = match self.goal {
-            None => (None, None),
-            Some(GoalWire::One(g)) => (Some(vector(errs, "/goal", &g, dim, &why)), None),
-            Some(GoalWire::Each(gs)) => {
-                if gs.len() != n {
-                    errs.push(
-                        "/goal",
-                        format!(
-                            "has {} points; give one for the team or one per agent ({n})",
-                            gs.len()
-                        ),
-                    );
-                }
-                let gs = rows_of(errs, "/goal", &gs, dim, &why);
-                let m = gs.len().max(1) as f64;
-                let c = gs
-                    .iter()
-                    .fold([0.0; 3], |a, p| crate::control::mean_step(a, *p, m));
-                (Some(c), (gs.len() == n).then_some(gs))
-            }
-        };
-        let formation = self
-            .formation
-            .as_ref()
-            .map(|f| rows_of(errs, "/formation", f, dim, &why));
-        let obstacles = obstacles_of(errs, &self.obstacles, dim);
-        if let Some(u) = self.u_max {
-            check_finite(errs, || "/u_max".into(), u, MAX_COORD);
-            if u <= 0.0 {
-                errs.push("/u_max", format!("must be positive, got {u}"));
-            }
-        }
-        let graph = match self.graph {
-            None => GraphRule::Complete,
-            Some(g) => match (edges_of(g.edges), g.communication_radius) {
-                (Some(_), Some(_)) => {
-                    errs.push("/graph", "give `edges` or `communication_radius`, not both");
-                    GraphRule::Complete
-                }
-                (Some(edges), None) => {
-                    let limits = GraphLimits {
-                        max_nodes: config.max_agents,
-                        max_edges: config.graph.max_edges,
-                    };
-                    match Graph::new(n, edges, g.weights, g.directed, &limits) {
-                        Ok(graph) => GraphRule::Edges(graph),
-                        Err(e) => {
-                            errs.0.extend(e.prefixed("/graph").0);
-                            GraphRule::Complete
-                        }
-                    }
-                }
-                (None, Some(r)) => {
-                    check_finite(errs, || "/graph/communication_radius".into(), r, MAX_COORD);
-                    if r <= 0.0 {
-                        errs.push(
-                            "/graph/communication_radius",
-                            format!("must be positive, got {r}"),
-                        );
-                    }
-                    if g.weights.is_some() || g.directed {
-                        errs.push(
-                            "/graph",
-                            "a communication_radius graph is undirected with unit weights",
-                        );
-                    }
-                    GraphRule::Radius(r)
-                }
-                (None, None) => {
-                    errs.push("/graph", "give `edges` or `communication_radius`");
-                    GraphRule::Complete
-                }
-            },
-        };
-        Scene {
-            dim,
-            graph,
-            goal,
-            goals,
-            formation,
-            obstacles,
-            u_max: self.u_max,
-        }
-    }
-}
+use crate::validate::{check_finite, Invalids};
 
 /// The estimator's variables on the wire.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -300,15 +168,6 @@ pub struct EstimatorDiagWire {
     pub max_error: Option<f64>,
 }
 
-/// The solve that produced no control.
-#[derive(Debug, Clone, Serialize)]
-pub struct FailureWire {
-    /// The law that ran it.
-    pub law: &'static str,
-    /// Its solver status.
-    pub status: &'static str,
-}
-
 /// What a step reports besides the controls.
 #[derive(Debug, Clone, Serialize)]
 pub struct DiagnosticsWire {
@@ -399,164 +258,6 @@ pub struct StepInput {
     pub state: LawState,
     /// Time until the next step (s).
     pub dt: f64,
-}
-
-/// A validated law, the request-level filter to wrap around it, and the
-/// controller of the filtered law in its scene.
-pub struct Parts {
-    /// The validated law, before the filter.
-    pub law: Law,
-    /// The request-level filter.
-    pub filter: Option<Filter>,
-    /// The controller of the filtered law in its scene.
-    pub controller: Controller,
-}
-
-/// Checks a law against the team size limits and its scene and returns its
-/// controller; pointers that Controller::new puts at `/law` are moved to
-/// `at`, the scene's (`/goal`, `/formation`, `/positions`, ...) get
-/// `scene_at` in front.
-pub fn check_law(
-    config: &Config,
-    errs: &mut Invalids,
-    n: usize,
-    law: &Law,
-    scene: &Scene,
-    at: &str,
-    scene_at: &str,
-) -> Option<Controller> {
-    law.visit(&mut |l: &Law| {
-        let limit = l.behaviour().agent_limit(config);
-        if let Some((name, max)) = limit.filter(|&(_, max)| n > max) {
-            errs.push(
-                format!("{scene_at}/positions"),
-                format!("{} allows at most {max} agents ({name}), got {n}", l.kind()),
-            );
-        }
-    });
-    match Controller::new(law.clone(), scene.clone(), n) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            for mut i in e.0 {
-                i.pointer = match i.pointer.strip_prefix("/law") {
-                    Some(rest) => format!("{at}{rest}"),
-                    None => format!("{scene_at}{}", i.pointer),
-                };
-                errs.push(i.pointer, i.detail);
-            }
-            None
-        }
-    }
-}
-
-/// Bytes per edge of a task graph rebuilt each step (edge list, weights,
-/// adjacency in both directions).
-const GRAPH_EDGE_BYTES: f64 = 256.0;
-
-/// Edges of the task graph at `x` under the wire rule (absent: complete).
-pub fn task_graph_edges(x: &[P3], rule: Option<&GraphRuleWire>) -> f64 {
-    match rule {
-        Some(GraphRuleWire { edges: Some(e), .. }) => e.len() as f64,
-        Some(GraphRuleWire {
-            communication_radius: Some(r),
-            ..
-        }) => Crowding::of(x, *r).pairs,
-        _ => Crowding::all(x.len()).pairs,
-    }
-}
-
-/// What one step of `law` costs at `x`, with a task graph of `graph_edges`
-/// edges, admitted against the configured limits (a 422 at `at`, the
-/// positions' pointer, that names the law and how to make the step smaller).
-pub fn admit_step(
-    config: &Config,
-    at: &str,
-    x: &[P3],
-    law: &Law,
-    scene: &CostScene,
-    graph_edges: f64,
-) -> Result<Cost, ServiceError> {
-    super::admit(
-        config,
-        step_price(config, x, law, scene, graph_edges),
-        at,
-        format!(
-            "one step of {} over {} agents and a task graph of {} edges",
-            law.kind(),
-            x.len(),
-            human_count(graph_edges)
-        ),
-        "give fewer agents, a smaller communication radius, or a u_max that lets distant pairs be pruned",
-    )
-}
-
-/// One step of `law` at `x` with a task graph of `graph_edges` edges.
-pub fn step_price(
-    config: &Config,
-    x: &[P3],
-    law: &Law,
-    scene: &CostScene,
-    graph_edges: f64,
-) -> Cost {
-    law.cost(x, scene, config)
-        .and(Cost::memory(GRAPH_EDGE_BYTES * graph_edges))
-}
-
-/// Validates the agents, the law, the request-level filter and the scene
-/// for a `dim`-D team of `model` at `positions` (where the law runs); the
-/// controller runs [`team_law`].
-#[allow(clippy::too_many_arguments)]
-pub fn controller_parts(
-    config: &Config,
-    errs: &mut Invalids,
-    positions: &[P3],
-    dim: usize,
-    spec: LawSpec,
-    filter: Option<Filter>,
-    model: &Model,
-    scene: SceneWire,
-) -> Option<Parts> {
-    let n = positions.len();
-    if n == 0 {
-        errs.push("/positions", "needs at least one agent");
-    }
-    if n > config.max_agents {
-        errs.push(
-            "/positions",
-            format!("{n} agents exceed the limit of {}", config.max_agents),
-        );
-    }
-    let law = spec.validated("/law", errs);
-    if let Some(f) = &filter {
-        f.validate("/filter", errs);
-    }
-    let scene = scene.build(errs, n, dim, config);
-    if let Some(f) = &filter {
-        f.require("/filter", &scene, n, errs);
-    }
-    if !errs.is_empty() {
-        return None;
-    }
-    let wrapped = team_law(model, law.clone(), filter.as_ref());
-    let controller = check_law(config, errs, n, &wrapped, &scene, "/law", "")?;
-    errs.is_empty().then_some(Parts {
-        law,
-        filter,
-        controller,
-    })
-}
-
-/// A model's filter: double integrators have no first-order rows (kept
-/// edges, the lambda_2 barrier), as on the safe-velocity endpoint.
-pub fn check_model_filter(errs: &mut Invalids, model: &Model, filter: Option<&Filter>, at: &str) {
-    if let (Model::DoubleIntegrator(_), Some(f)) = (model, filter) {
-        if f.min_lambda2.is_some() || f.keep_graph_edges {
-            errs.push(
-                at,
-                "kept edges and the lambda_2 barrier are first-order rows: a double-integrator team's filter keeps its pairs, obstacles and walls (nest a lambda2_barrier law to shape its velocities)",
-            );
-        }
-    }
 }
 
 fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceError> {

@@ -478,9 +478,6 @@ impl super::UseCase for Laplacian {
 /// `POST /v1/graph/spectrum`.
 pub struct Spectrum;
 
-/// What to do about a sparse factor that fills in.
-pub const SPARSE_ADVICE: &str = "graphs without local structure (random graphs, expanders) fill in almost densely: give a smaller graph, or at most the dense limit's nodes with method dense";
-
 /// The graph's size and whether the dense path answers.
 fn spectrum_path(config: &Config, req: &SpectrumRequest) -> (GraphSize, bool) {
     let g = GraphSize::of(
@@ -550,7 +547,7 @@ impl super::UseCase for Spectrum {
                     g.n,
                     human_count(z)
                 ),
-                SPARSE_ADVICE,
+                super::graph_input::SPARSE_ADVICE,
             )?,
             None => cost,
         };

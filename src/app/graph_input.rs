@@ -240,3 +240,6 @@ impl GraphSize {
         }
     }
 }
+
+/// What to do about a sparse factor that fills in.
+pub const SPARSE_ADVICE: &str = "graphs without local structure (random graphs, expanders) fill in almost densely: give a smaller graph, or at most the dense limit's nodes with method dense";

@@ -6,29 +6,46 @@
 //! the CLI, the benches, the fuzz target and the examples all call this layer;
 //! [`visit_use_cases`] is the one list of endpoints they share.
 //!
+//! Use cases are siblings: none imports another (`tests/architecture.rs`
+//! holds them to it). What several speak lives at the bottom:
+//! - [`common`]: positive and finite values, per-agent rows, solve times,
+//!   a failed solve; [`row`]: a row as JSON spells it;
 //! - [`graph_input`]: a graph as requests spell it;
+//! - [`model_wire`]: the robot models' wire forms and their state rows;
+//! - [`obstacle_wire`]: obstacles; [`scene_wire`]: the team's world and the
+//!   validated law and filter around it;
+//! - [`filter_report`]: how a safety filter's solve ended;
+//! - [`period_price`]: what one control period costs.
+//!
+//! The use cases:
 //! - [`graph`]: `laplacian` and `spectrum`; [`rigidity`]: `rigidity`;
 //! - [`safe_velocity`]: the safety filter of every robot model;
 //! - [`optimize`]: `edge-weights`, `add-edges`;
-//! - [`control`]: `control/step` and the scene as requests spell it;
-//! - [`scenario_wire`]: scenario documents; [`simulate`]: `simulate`, `compare`;
+//! - [`control`]: the `control/step` endpoint;
+//! - [`simulate`]: `simulate`, `compare`, with its parts [`scenario_wire`]
+//!   (scenario documents) and [`run_price`] (a run's price);
 //! - [`catalog`]: the shipped scenarios and the laws, by name;
-//! - [`decode`]: JSON bytes to typed requests, with pointers.
+//! - [`decode`]: JSON bytes to typed requests, with pointers ([`nulls`]).
 
 pub mod catalog;
+pub mod common;
 pub mod control;
 pub mod decode;
+pub mod filter_report;
 pub mod graph;
 pub mod graph_input;
+pub mod model_wire;
 pub mod nulls;
+pub mod obstacle_wire;
 pub mod optimize;
+pub mod period_price;
 pub mod rigidity;
 pub mod row;
 pub mod run_price;
 pub mod safe_velocity;
 pub mod scenario_wire;
+pub mod scene_wire;
 pub mod simulate;
-pub mod step_model;
 
 use std::time::Duration;
 

@@ -2,25 +2,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
+use super::common::positive;
+use super::graph_input::{edges_of, EdgeWire};
 use super::ServiceError;
 use crate::config::Config;
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::Graph;
-use crate::optimize::{edge_weights as ew, RunInfo, Settings};
-use crate::validate::{check_finite, Invalids};
-
-pub(crate) fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
-    check_finite(errs, || pointer.to_string(), x, MAX_COORD);
-    if x <= 0.0 {
-        errs.push(pointer, format!("must be positive, got {x}"));
-    }
-}
-
-pub(crate) fn micros(info: &RunInfo) -> u64 {
-    info.solve_time.as_micros().min(u128::from(u64::MAX)) as u64
-}
+use crate::optimize::{edge_weights as ew, Settings};
+use crate::validate::Invalids;
 
 /// The `EdgeWeightsRequest` document.
 #[derive(Debug, Clone, Deserialize)]
@@ -357,7 +347,7 @@ impl super::UseCase for EdgeWeights {
                     req.n,
                     crate::cost::human_count(z)
                 ),
-                super::graph::SPARSE_ADVICE,
+                super::graph_input::SPARSE_ADVICE,
             );
         }
         let pos = crate::graph::ordering::reverse_cuthill_mckee(&g);

@@ -8,7 +8,7 @@
 //! functions, in O(n + pairs), the order of the period itself; the run
 //! ends (`crowded`, with why) before a period over its allowance.
 
-use super::control::step_price;
+use super::period_price::step_price;
 use super::scenario_wire::ScenarioWire;
 use super::ServiceError;
 use crate::config::Config;
@@ -181,7 +181,7 @@ pub fn runs<'a>(
         // Each run's trajectory stays until the response is written.
         kept = kept.and(trajectory);
         let x = &sc.x0;
-        let step = super::control::admit_step(
+        let step = super::period_price::admit_step(
             config,
             "/scenario/initial",
             x,

@@ -8,11 +8,14 @@
 //! its pointer). Defaults that differ by model (gamma, alpha) are filled in
 //! here from the model's module, where each is declared once.
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
+use super::common::{optional_positive, positive, rows_of, vector};
+use super::filter_report::{Kind, Report, SafeVelocityResponse};
 use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
-use super::optimize::{micros, positive};
-use super::row::{Entries, Row as WireRow};
+use super::model_wire::{form_of, FormWire, PerAgent, UnicycleWire};
+use super::obstacle_wire::{obstacles_of, ObstacleWire};
+use super::row::Row as WireRow;
 use super::ServiceError;
 use crate::config::Config;
 use crate::cost::Cost;
@@ -21,110 +24,12 @@ use crate::graph::crowding::Crowding;
 use crate::optimize::decentralized::Mode;
 use crate::optimize::double_integrator::{self as di, DoubleIntegrators};
 use crate::optimize::qp_cost::{QpShape, QpSize};
-use crate::optimize::safe_velocity::{self as sv, Barrier, Limit, Row, SpeedNorm};
+use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm};
 use crate::optimize::speed_polygon::SpeedPolygon;
-use crate::optimize::team::{MovingObstacle, Team, TeamOutcome, P3};
-use crate::optimize::unicycle::{self as uni, Unicycle, Wheels};
-use crate::optimize::{RunInfo, Settings, SolveStatus};
+use crate::optimize::team::{Team, P3};
+use crate::optimize::unicycle::Unicycle;
+use crate::optimize::Settings;
 use crate::validate::{check_finite, Invalids};
-
-/// Wheel parameters on the wire.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WheelWire {
-    /// Wheel radius r (m).
-    pub radius: f64,
-    /// Distance L between the wheels (m).
-    pub base_length: f64,
-    /// Wheel speed limit (rad/s).
-    pub max_speed: f64,
-}
-
-/// `a_max`: one bound for the team or one per agent.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
-pub enum PerAgent {
-    /// The same for every agent.
-    One(f64),
-    /// One per agent.
-    Each(Vec<f64>),
-}
-
-impl PerAgent {
-    /// One positive value per agent (pointers at `at`).
-    pub fn resolve(&self, errs: &mut Invalids, at: &str, n: usize) -> Vec<f64> {
-        match self {
-            Self::One(a) => {
-                positive(errs, at, *a);
-                vec![*a; n]
-            }
-            Self::Each(v) => {
-                if v.len() != n {
-                    errs.push(
-                        at,
-                        format!("has {} entries, expected one per agent ({n})", v.len()),
-                    );
-                }
-                for (i, &a) in v.iter().enumerate() {
-                    positive(errs, &format!("{at}/{i}"), a);
-                }
-                v.clone()
-            }
-        }
-    }
-}
-
-/// A unicycle model on the wire (the safety filter's and the step's).
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct UnicycleWire {
-    /// l (m).
-    pub projection_distance: Option<f64>,
-    /// |v| limit (m/s).
-    pub v_max: Option<f64>,
-    /// |omega| limit (rad/s).
-    pub omega_max: Option<f64>,
-    /// Wheel limits.
-    pub wheel: Option<WheelWire>,
-}
-
-impl UnicycleWire {
-    /// The validated model (pointers below `/model`).
-    pub fn model(&self, errs: &mut Invalids) -> Unicycle {
-        let l = self
-            .projection_distance
-            .unwrap_or(uni::DEFAULT_PROJECTION_DISTANCE);
-        positive(errs, "/model/projection_distance", l);
-        optional_positive(errs, "/model/v_max", self.v_max);
-        optional_positive(errs, "/model/omega_max", self.omega_max);
-        if let Some(w) = self.wheel {
-            positive(errs, "/model/wheel/radius", w.radius);
-            positive(errs, "/model/wheel/base_length", w.base_length);
-            positive(errs, "/model/wheel/max_speed", w.max_speed);
-        }
-        Unicycle {
-            projection_distance: l,
-            v_max: self.v_max,
-            omega_max: self.omega_max,
-            wheels: self.wheel.map(|w| Wheels {
-                radius: w.radius,
-                base_length: w.base_length,
-                max_speed: w.max_speed,
-            }),
-        }
-    }
-}
-
-/// The second-order barrier on the wire.
-#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum FormWire {
-    /// Braking distance (Wang, Ames & Egerstedt).
-    #[default]
-    Braking,
-    /// Exponential / high-order CBF.
-    Ecbf,
-}
 
 /// The robot model (`kind`).
 #[derive(Debug, Clone, Deserialize)]
@@ -148,48 +53,12 @@ pub enum ModelWire {
     },
 }
 
-/// An obstacle on the wire: a disc or ball, optionally moving.
-#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ObstacleWire {
-    /// Centre (m), d entries.
-    pub center: Vec<f64>,
-    /// Radius (m); 0 for a point.
-    pub radius: f64,
-    /// Constant velocity (m/s), d entries; absent is static.
-    pub velocity: Option<Vec<f64>>,
-}
-
-/// The obstacles of a `d`-D team (pointers `/obstacles/k/...`): centres and
-/// velocities of width d, finite radii >= 0 (0 is a point).
-pub(crate) fn obstacles_of(
-    errs: &mut Invalids,
-    wires: &[ObstacleWire],
-    d: usize,
-) -> Vec<MovingObstacle> {
-    let why = format!("the team is {d}-D");
-    let mut obstacles = Vec::with_capacity(wires.len());
-    for (k, o) in wires.iter().enumerate() {
-        let at = format!("/obstacles/{k}");
-        let c = vector(errs, &format!("{at}/center"), &o.center, d, &why);
-        let v = o
-            .velocity
-            .as_ref()
-            .map(|v| vector(errs, &format!("{at}/velocity"), v, d, &why));
-        check_finite(errs, || format!("{at}/radius"), o.radius, MAX_COORD);
-        if o.radius < 0.0 {
-            errs.push(
-                format!("{at}/radius"),
-                format!("must be nonnegative, got {}", o.radius),
-            );
-        }
-        obstacles.push(MovingObstacle {
-            center: c,
-            radius: o.radius,
-            velocity: v.unwrap_or([0.0; 3]),
-        });
+fn kind_of(m: &Option<ModelWire>) -> Kind {
+    match m {
+        None | Some(ModelWire::SingleIntegrator) => Kind::Single,
+        Some(ModelWire::Unicycle(_)) => Kind::Unicycle,
+        Some(ModelWire::DoubleIntegrator { .. }) => Kind::Double,
     }
-    obstacles
 }
 
 /// An axis-aligned box on the wire.
@@ -262,185 +131,12 @@ fn one() -> f64 {
     1.0
 }
 
-/// A row on the wire.
-#[derive(Debug, Clone, Serialize)]
-pub struct ActiveWire {
-    /// `pair`, `obstacle`, `workspace`, `keep_edge`, `lambda2`, `speed` or `actuator`.
-    pub kind: &'static str,
-    /// The agents in the row.
-    pub agents: Vec<usize>,
-    /// The obstacle's index.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub obstacle: Option<usize>,
-    /// The wall (`x_min` ... `z_max`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wall: Option<&'static str>,
-    /// The actuator limit (`linear_speed`, `angular_speed`, `wheel`, `acceleration`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub limit: Option<&'static str>,
-}
-
-/// A relaxed row and its slack.
-#[derive(Debug, Clone, Serialize)]
-pub struct SlackWire {
-    /// The row.
-    #[serde(flatten)]
-    pub row: ActiveWire,
-    /// By how much it is relaxed.
-    pub slack: f64,
-}
-
-/// The `SafeVelocityResponse` document.
-#[derive(Debug, Clone, Serialize)]
-pub struct SafeVelocityResponse {
-    /// How the solve ended.
-    pub status: &'static str,
-    /// `single_integrator`, `unicycle` or `double_integrator`.
-    pub model: &'static str,
-    /// 2 or 3.
-    pub dim: usize,
-    /// The filtered inputs (velocities, [v, omega] or accelerations), or null.
-    pub controls: Option<Vec<WireRow>>,
-    /// ||x - nominal||^2 (unicycles: (v - v^)^2 + l^2 (omega - omega^)^2).
-    pub objective: Option<f64>,
-    /// Interior-point iterations.
-    pub iterations: u32,
-    /// Solve time (us).
-    pub solve_time_us: u64,
-    /// Rows that hold with equality.
-    pub active_constraints: Vec<ActiveWire>,
-    /// Relaxed rows (status infeasible_relaxed).
-    pub slacks: Vec<SlackWire>,
-    /// Pair rows after pruning.
-    pub pairs_considered: usize,
-    /// lambda_2 of the smooth proximity graph (with min_lambda2).
-    pub lambda2: Option<f64>,
-    /// `centralized` or `decentralized`.
-    pub mode: &'static str,
-    /// Decentralized: each agent's status (`status` is the worst).
-    pub statuses: Option<Vec<&'static str>>,
-}
-
-pub(crate) fn row_wire(r: Row) -> ActiveWire {
-    const WALLS: [&str; 6] = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
-    let (kind, agents, obstacle, wall, limit) = match r {
-        Row::Pair(i, j) => ("pair", vec![i, j], None, None, None),
-        Row::Obstacle { agent, obstacle } => ("obstacle", vec![agent], Some(obstacle), None, None),
-        Row::Workspace { agent, wall } => ("workspace", vec![agent], None, Some(WALLS[wall]), None),
-        Row::KeepEdge(i, j) => ("keep_edge", vec![i, j], None, None, None),
-        Row::Lambda2 => ("lambda2", Vec::new(), None, None, None),
-        Row::Speed(i) => ("speed", vec![i], None, None, None),
-        Row::Actuator { agent, limit } => {
-            let name = match limit {
-                Limit::LinearSpeed => "linear_speed",
-                Limit::AngularSpeed => "angular_speed",
-                Limit::Wheel => "wheel",
-                Limit::Acceleration => "acceleration",
-            };
-            ("actuator", vec![agent], None, None, Some(name))
-        }
-    };
-    ActiveWire {
-        kind,
-        agents,
-        obstacle,
-        wall,
-        limit,
-    }
-}
-
-/// The model a request names, with its state's pointer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Kind {
-    Single,
-    Unicycle,
-    Double,
-}
-
-impl Kind {
-    fn of(m: &Option<ModelWire>) -> Self {
-        match m {
-            None | Some(ModelWire::SingleIntegrator) => Self::Single,
-            Some(ModelWire::Unicycle(_)) => Self::Unicycle,
-            Some(ModelWire::DoubleIntegrator { .. }) => Self::Double,
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            Self::Single => "single_integrator",
-            Self::Unicycle => "unicycle",
-            Self::Double => "double_integrator",
-        }
-    }
-}
-
-/// Checks rows of one width (pointers `{at}/{i}`); returns them padded to 3.
-pub(crate) fn rows_of<R: Entries>(
-    errs: &mut Invalids,
-    at: &str,
-    rows: &[R],
-    width: usize,
-    why: &str,
-) -> Vec<P3> {
-    rows.iter()
-        .enumerate()
-        .map(|(i, r)| {
-            checked(
-                errs,
-                &|| format!("{at}/{i}"),
-                r.entries(),
-                r.count(),
-                width,
-                why,
-            )
-        })
-        .collect()
-}
-
-/// One vector of `width` entries at `at` (a centre, a velocity, a corner).
-pub(crate) fn vector(errs: &mut Invalids, at: &str, v: &[f64], width: usize, why: &str) -> P3 {
-    checked(errs, &|| at.to_string(), v, v.len(), width, why)
-}
-
-/// The point of a row of `count` entries (`v` the first ones) at the
-/// pointer `at` makes, which is built only for an error.
-fn checked(
-    errs: &mut Invalids,
-    at: &dyn Fn() -> String,
-    v: &[f64],
-    count: usize,
-    width: usize,
-    why: &str,
-) -> P3 {
-    if count != width {
-        errs.push(
-            at(),
-            format!("has {count} entries, expected {width} ({why})"),
-        );
-    }
-    let mut p = [0.0; 3];
-    for (k, &x) in v.iter().take(3).enumerate() {
-        if !x.is_finite() || x.abs() > MAX_COORD {
-            check_finite(errs, || format!("{}/{k}", at()), x, MAX_COORD);
-        }
-        p[k] = x;
-    }
-    p
-}
-
 fn absent<T>(errs: &mut Invalids, at: &str, v: &Option<T>, model: Kind, instead: &str) {
     if v.is_some() {
         errs.push(
             at,
             format!("is not used by the {} model; {instead}", model.name()),
         );
-    }
-}
-
-fn optional_positive(errs: &mut Invalids, at: &str, v: Option<f64>) {
-    if let Some(x) = v {
-        positive(errs, at, x);
     }
 }
 
@@ -533,7 +229,7 @@ fn state(
 
 fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settings), ServiceError> {
     let mut errs = Invalids::default();
-    let kind = Kind::of(&req.model);
+    let kind = kind_of(&req.model);
     let (d, pts, velocities) = state(&mut errs, &req, kind);
     let n = pts.len();
     if n > config.max_agents {
@@ -716,7 +412,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
             }
             let bounds = a_max.resolve(&mut errs, "/model/a_max", n);
             optional_positive(&mut errs, "/model/v_max", v_max);
-            let form = super::step_model::form_of(&mut errs, "/model", barrier, poles);
+            let form = form_of(&mut errs, "/model", barrier, poles);
             Filter::Double(DoubleIntegrators {
                 team,
                 velocities: velocities.unwrap_or_default(),
@@ -728,97 +424,6 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
     };
     errs.into_result()?;
     Ok((filter, req.settings))
-}
-
-fn finite_rows(rows: Vec<WireRow>) -> Option<Vec<WireRow>> {
-    rows.iter()
-        .all(|r| r.entries().iter().all(|x| x.is_finite()))
-        .then_some(rows)
-}
-
-/// What a model's filter found, before encoding.
-struct Report {
-    kind: Kind,
-    dim: usize,
-    controls: Option<Vec<WireRow>>,
-    objective: Option<f64>,
-    info: RunInfo,
-    active: Vec<Row>,
-    slacks: Vec<(Row, f64)>,
-    pairs_considered: usize,
-    lambda2: Option<f64>,
-    statuses: Option<Vec<SolveStatus>>,
-}
-
-impl Report {
-    /// A report whose controls are the outcome's own (velocities or accelerations).
-    fn of_inputs(kind: Kind, dim: usize, mut o: TeamOutcome) -> Self {
-        let c = o.controls.take().map(|c| rows(c, dim));
-        let objective = o.objective;
-        Self::of_team(kind, dim, c, objective, o)
-    }
-
-    fn of_team(
-        kind: Kind,
-        dim: usize,
-        controls: Option<Vec<WireRow>>,
-        objective: Option<f64>,
-        o: TeamOutcome,
-    ) -> Self {
-        Self {
-            kind,
-            dim,
-            controls,
-            objective,
-            info: o.info,
-            active: o.active,
-            slacks: o.slacks,
-            pairs_considered: o.pairs_considered,
-            lambda2: o.lambda2,
-            statuses: o.statuses,
-        }
-    }
-
-    fn wire(self) -> SafeVelocityResponse {
-        let had = self.controls.is_some();
-        let controls = self.controls.and_then(finite_rows);
-        SafeVelocityResponse {
-            status: if had && controls.is_none() {
-                "numerical_error"
-            } else {
-                self.info.status.name()
-            },
-            model: self.kind.name(),
-            dim: self.dim,
-            controls,
-            objective: self.objective.filter(|x| x.is_finite()),
-            iterations: self.info.iterations,
-            solve_time_us: micros(&self.info),
-            active_constraints: self.active.into_iter().map(row_wire).collect(),
-            slacks: self
-                .slacks
-                .into_iter()
-                .map(|(r, s)| SlackWire {
-                    row: row_wire(r),
-                    slack: s,
-                })
-                .collect(),
-            pairs_considered: self.pairs_considered,
-            lambda2: self.lambda2.filter(|x| x.is_finite()),
-            mode: if self.statuses.is_some() {
-                "decentralized"
-            } else {
-                "centralized"
-            },
-            statuses: self
-                .statuses
-                .map(|s| s.into_iter().map(SolveStatus::name).collect()),
-        }
-    }
-}
-
-fn rows(v: Vec<P3>, d: usize) -> Vec<WireRow> {
-    super::row::rows(&v, d)
 }
 
 /// The safe-velocity endpoint without HTTP.
@@ -849,33 +454,12 @@ pub fn safe_velocity_response(
     Ok(report.wire())
 }
 
-/// The wire form of a filter's outcome inside a step's diagnostics: the
-/// law's QP (single-integrator rows at the points) or a model's filter,
-/// whose `controls` are the model's inputs (width `input` entries).
-pub(crate) fn team_wire(
-    model: &crate::control::model::Model,
-    dim: usize,
-    input: usize,
-    mut out: TeamOutcome,
-    controls: Option<Vec<P3>>,
-) -> SafeVelocityResponse {
-    let kind = match model {
-        crate::control::model::Model::SingleIntegrator => Kind::Single,
-        crate::control::model::Model::Unicycle(_) => Kind::Unicycle,
-        crate::control::model::Model::DoubleIntegrator(_) => Kind::Double,
-    };
-    let own = out.controls.take();
-    let c = controls.or(own).map(|c| rows(c, input));
-    let objective = out.objective;
-    Report::of_team(kind, dim, c, objective, out).wire()
-}
-
 /// `POST /v1/control/safe-velocity`.
 pub struct SafeVelocity;
 
 impl super::UseCase for SafeVelocity {
     fn cost(config: &Config, req: &SafeVelocityRequest) -> Result<Cost, ServiceError> {
-        let kind = Kind::of(&req.model);
+        let kind = kind_of(&req.model);
         let Some(state) = (match kind {
             Kind::Unicycle => req.poses.as_ref(),
             _ => req.positions.as_ref(),

@@ -3,11 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::control::{check_law, check_model_filter, controller_parts, GraphRuleWire, SceneWire};
-use super::optimize::positive;
+use super::common::{positive, rows_of, vector};
+use super::model_wire::{dimension, prepare, StateRows, StepModelWire};
+use super::obstacle_wire::ObstacleWire;
 use super::row::Row;
-use super::safe_velocity::{rows_of, vector, ObstacleWire};
-use super::step_model::{dimension, prepare, StateRows, StepModelWire};
+use super::scene_wire::{
+    check_law, check_model_filter, controller_parts, GraphRuleWire, SceneWire,
+};
 use crate::config::Config;
 use crate::control::filter::Filter;
 use crate::control::laws::LawSpec;
@@ -94,7 +96,7 @@ pub struct ScenarioWire {
     /// Initial positions.
     pub initial: InitialWire,
     /// The goal: one point for the team, or one per agent.
-    pub goal: Option<super::control::GoalWire>,
+    pub goal: Option<super::scene_wire::GoalWire>,
     /// The robot model (default single integrator).
     pub model: Option<StepModelWire>,
     /// The target shape.
@@ -281,7 +283,7 @@ impl ScenarioWire {
         {
             rows += len(positions) + len(poses) + len(velocities);
         }
-        if let Some(super::control::GoalWire::Each(g)) = &self.goal {
+        if let Some(super::scene_wire::GoalWire::Each(g)) = &self.goal {
             rows += g.len();
         }
         let edges = self

@@ -7,6 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::common::FailureWire;
 use super::row::Row;
 use super::run_price;
 use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
@@ -59,15 +60,6 @@ pub struct TrajectoryWire {
     pub lambda2: Vec<Option<f64>>,
     /// Smallest pairwise distance at each sample.
     pub min_distance: Vec<f64>,
-}
-
-/// The solve that ended a run.
-#[derive(Debug, Clone, Serialize)]
-pub struct FailureWire {
-    /// The law that ran it.
-    pub law: &'static str,
-    /// Its solver status.
-    pub status: &'static str,
 }
 
 /// One run's summary.
@@ -297,7 +289,7 @@ pub struct CompareRequest {
 
 /// What a playback draws besides the robots: the fixed world of the scenario.
 #[derive(Debug, Clone, Serialize)]
-pub struct SceneWire {
+pub struct PlaybackSceneWire {
     /// Range R (m) of the communication graph the metrics watch; a link's
     /// weight is the smooth proximity weight exp((R^2 - d^2)^2 ln 2 / R^4) - 1.
     pub range: f64,
@@ -330,7 +322,7 @@ pub struct ObstacleOut {
     pub velocity: Vec<f64>,
 }
 
-impl SceneWire {
+impl PlaybackSceneWire {
     fn of(sc: &Scenario) -> Self {
         let fixed = match &sc.scene.graph {
             GraphRule::Edges(g) => Some(g),
@@ -390,7 +382,7 @@ pub struct CompareResponse {
     /// `trajectories`).
     pub trajectories: Option<Vec<TrajectoryWire>>,
     /// The scenario's world (with `trajectories`).
-    pub scene: Option<SceneWire>,
+    pub scene: Option<PlaybackSceneWire>,
 }
 
 /// What a comparison returns besides its table.
@@ -509,7 +501,7 @@ pub fn compare_response(
     let plots = extras.plot.then(|| compare_plots(&sc, &names, &outs));
     let mut answer = compare_answer(&sc, &names, &outs, plots);
     if extras.trajectories {
-        answer.scene = Some(SceneWire::of(&sc));
+        answer.scene = Some(PlaybackSceneWire::of(&sc));
         answer.trajectories = Some(
             outs.into_iter()
                 .map(|o| trajectory_wire(&sc, o.trajectory))

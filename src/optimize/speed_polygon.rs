@@ -14,6 +14,9 @@ use super::team::P3;
 /// Most half-planes a speed polygon may have.
 pub const MAX_ROWS: usize = 64;
 
+/// Rounding nudges [`SpeedPolygon::limit`] takes before it stops the agent.
+const NUDGES: usize = 64;
+
 /// A bounded convex polygon a_k . u <= b_k with b_k > 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedPolygon {
@@ -78,8 +81,11 @@ impl SpeedPolygon {
         if over <= 1.0 {
             return;
         }
+        // 1 / over lands within a few ulps of the boundary; the nudges only
+        // undo rounding, so a handful suffice, and standing still (b > 0)
+        // always holds should they not.
         let mut f = 1.0 / over;
-        loop {
+        for _ in 0..NUDGES {
             let w = [u[0] * f, u[1] * f, u[2]];
             if self.holds(w) {
                 *u = w;
@@ -87,6 +93,7 @@ impl SpeedPolygon {
             }
             f *= 1.0 - f64::EPSILON;
         }
+        *u = [0.0, 0.0, u[2]];
     }
 
     /// True when some row is within `tol` (relative to its b) of binding.

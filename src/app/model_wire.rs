@@ -8,13 +8,111 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::optimize::positive;
+use super::common::{optional_positive, positive, rows_of};
 use super::row::Row;
-use super::safe_velocity::{rows_of, FormWire, PerAgent, UnicycleWire};
 use crate::control::model::{Body, Model, Tracking, DEFAULT_VELOCITY_GAIN};
 use crate::control::P3;
 use crate::optimize::double_integrator::{self as di, SecondOrder};
+use crate::optimize::unicycle::{self as uni, Unicycle, Wheels};
 use crate::validate::Invalids;
+
+/// Wheel parameters on the wire.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelWire {
+    /// Wheel radius r (m).
+    pub radius: f64,
+    /// Distance L between the wheels (m).
+    pub base_length: f64,
+    /// Wheel speed limit (rad/s).
+    pub max_speed: f64,
+}
+
+/// `a_max`: one bound for the team or one per agent.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PerAgent {
+    /// The same for every agent.
+    One(f64),
+    /// One per agent.
+    Each(Vec<f64>),
+}
+
+impl PerAgent {
+    /// One positive value per agent (pointers at `at`).
+    pub fn resolve(&self, errs: &mut Invalids, at: &str, n: usize) -> Vec<f64> {
+        match self {
+            Self::One(a) => {
+                positive(errs, at, *a);
+                vec![*a; n]
+            }
+            Self::Each(v) => {
+                if v.len() != n {
+                    errs.push(
+                        at,
+                        format!("has {} entries, expected one per agent ({n})", v.len()),
+                    );
+                }
+                for (i, &a) in v.iter().enumerate() {
+                    positive(errs, &format!("{at}/{i}"), a);
+                }
+                v.clone()
+            }
+        }
+    }
+}
+
+/// A unicycle model on the wire (the safety filter's and the step's).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnicycleWire {
+    /// l (m).
+    pub projection_distance: Option<f64>,
+    /// |v| limit (m/s).
+    pub v_max: Option<f64>,
+    /// |omega| limit (rad/s).
+    pub omega_max: Option<f64>,
+    /// Wheel limits.
+    pub wheel: Option<WheelWire>,
+}
+
+impl UnicycleWire {
+    /// The validated model (pointers below `/model`).
+    pub fn model(&self, errs: &mut Invalids) -> Unicycle {
+        let l = self
+            .projection_distance
+            .unwrap_or(uni::DEFAULT_PROJECTION_DISTANCE);
+        positive(errs, "/model/projection_distance", l);
+        optional_positive(errs, "/model/v_max", self.v_max);
+        optional_positive(errs, "/model/omega_max", self.omega_max);
+        if let Some(w) = self.wheel {
+            positive(errs, "/model/wheel/radius", w.radius);
+            positive(errs, "/model/wheel/base_length", w.base_length);
+            positive(errs, "/model/wheel/max_speed", w.max_speed);
+        }
+        Unicycle {
+            projection_distance: l,
+            v_max: self.v_max,
+            omega_max: self.omega_max,
+            wheels: self.wheel.map(|w| Wheels {
+                radius: w.radius,
+                base_length: w.base_length,
+                max_speed: w.max_speed,
+            }),
+        }
+    }
+}
+
+/// The second-order barrier on the wire.
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FormWire {
+    /// Braking distance (Wang, Ames & Egerstedt).
+    #[default]
+    Braking,
+    /// Exponential / high-order CBF.
+    Ecbf,
+}
 
 /// A double-integrator team on the wire: its tracking layer and the
 /// second-order filter a request-level `filter` turns on.
