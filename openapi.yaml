@@ -970,7 +970,7 @@ components:
         edges:
           type: [array, 'null']
           items: {$ref: '#/components/schemas/Edge'}
-        dim: {type: [integer, 'null'], minimum: 1, maximum: 12, default: 2, description: 'Dimension. 1: rigid means connected (exact). 2: the pebble game (exact). 3 and above: the generic rank over F_p at random positions (exact with probability 1 - 1e-15; rigid components not reported).'}
+        dim: {type: [integer, 'null'], minimum: 1, maximum: 12, default: 2, description: 'Dimension. 1: rigid means connected (exact). 2: the pebble game (exact). 3 and above: the generic rank over F_p at random positions (exact with probability 1 - 1e-15; rigid components by implied distances, null past their work limit).'}
         positions:
           type: [array, 'null']
           items: {$ref: '#/components/schemas/Point'}
@@ -1083,7 +1083,7 @@ components:
       maxItems: 3
     RobotModel:
       description: |
-        The robot model (`dynamics.md`); absent is `single_integrator`.
+        The robot model (docs/dynamics.md); absent is `single_integrator`.
         - `single_integrator`: `positions` (n x d) in, velocities out.
         - `unicycle` (planar): `poses` [x, y, theta] in, [v, omega] out. The
           filter acts on the projection points p = (x, y) + l e(theta)
@@ -1093,11 +1093,7 @@ components:
           0.016 m, L = 0.11 m, max_speed = 12.5 rad/s). Never relaxed.
         - `double_integrator`: `positions` and `velocities` (n x d) in,
           accelerations out, ||a_i|| <= a_max,i (never relaxed). `barrier`:
-          `braking` (default; h = sqrt(2 A gap) + closing rate, Wang, Ames &
-          Egerstedt 2017) or `ecbf` (h'' + (p1 + p2) h' + p1 p2 h >= 0,
-          `poles` [p1, p2], default [2, 2]). Defaults for this model:
-          `gamma` 5, `barrier` (alpha) linear. `v_max` is kept by the row
-          2 v . a <= 10 (v_max^2 - ||v||^2) (relaxable).
+          `braking` (default) or `ecbf`; see DoubleIntegratorModel.
       oneOf:
         - {$ref: '#/components/schemas/SingleIntegratorModel'}
         - {$ref: '#/components/schemas/UnicycleModel'}
@@ -1133,28 +1129,18 @@ components:
         - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
     DoubleIntegratorModel:
       type: object
-      required: [kind, a_max]
-      properties:
-        kind: {const: double_integrator}
-        a_max: {$ref: '#/components/schemas/AccelerationBound'}
-        v_max: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9}
-        barrier: {type: [string, 'null'], enum: [braking, ecbf, null], default: braking}
-        poles:
-          type: [array, 'null']
-          items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}
-          minItems: 2
-          maxItems: 2
-      additionalProperties: false
-    TrackedDoubleIntegratorModel:
-      type: object
       description: |
-        A double integrator driven by a velocity law through a = k_v (u - v),
-        scaled into ||a_i|| <= a_max,i. With a request-level `filter`, the
-        second-order filter of /v1/control/safe-velocity runs on a: `barrier`
-        (`braking` or `ecbf` with `poles`), `gamma` (braking gain, default 5,
-        alpha linear) and `v_max` are its rows' parameters; the filter's
-        `safety_distance`, `workspace`, `wall_gain_factor` and `settings`
-        apply, its first-order `gamma` and `barrier` do not.
+        Accelerations a_i bounded by ||a_i|| <= a_max,i (never relaxed).
+        A velocity law (control/step, scenarios) drives it through the
+        tracking layer a = k_v (u - v) (`velocity_gain` k_v), scaled into the
+        bounds; `safe-velocity` takes accelerations as its nominal and
+        refuses `velocity_gain`. The second-order filter: `barrier`
+        `braking` (h = sqrt(2 A gap) + closing rate, Wang, Ames & Egerstedt
+        2017) or `ecbf` (h'' + (p1 + p2) h' + p1 p2 h >= 0, `poles`
+        [p1, p2], default [2, 2]), with gain `gamma` (default 5; on
+        safe-velocity the request's `gamma` may give it instead, not both)
+        and alpha linear; `v_max` is kept by the row
+        2 v . a <= 10 (v_max^2 - ||v||^2) (relaxable).
       required: [kind, a_max]
       properties:
         kind: {const: double_integrator}
@@ -1553,7 +1539,7 @@ components:
         variables per agent); cyclic pursuit in space is pursuit of the next
         agent, not a planar rotation.
         Every law computes velocities for points; `model` maps them to the
-        robots' inputs (`dynamics.md` §1). `unicycle` (planar): send `poses`
+        robots' inputs (docs/dynamics.md §1). `unicycle` (planar): send `poses`
         [x, y, theta]; the law runs at the projection points
         p = (x, y) + l e(theta) and its velocities leave as v = e . u,
         omega = e_perp . u / l, scaled into the actuator limits.
@@ -1568,9 +1554,7 @@ components:
       properties:
         model:
           oneOf:
-            - {$ref: '#/components/schemas/SingleIntegratorModel'}
-            - {$ref: '#/components/schemas/UnicycleModel'}
-            - {$ref: '#/components/schemas/TrackedDoubleIntegratorModel'}
+            - {$ref: '#/components/schemas/RobotModel'}
             - {type: 'null'}
         positions: {type: [array, 'null'], minItems: 1, items: {$ref: '#/components/schemas/Vec'}, description: 'n x d (m); unicycles send poses instead.'}
         poses:
@@ -1718,9 +1702,7 @@ components:
         model:
           description: 'The robot model (default single integrator). Unicycles and double integrators move exactly under inputs held over each period; with `filter`, the model''s own filter runs on its inputs.'
           oneOf:
-            - {$ref: '#/components/schemas/SingleIntegratorModel'}
-            - {$ref: '#/components/schemas/UnicycleModel'}
-            - {$ref: '#/components/schemas/TrackedDoubleIntegratorModel'}
+            - {$ref: '#/components/schemas/RobotModel'}
             - {type: 'null'}
         goal: {oneOf: [{$ref: '#/components/schemas/Goal'}, {type: 'null'}]}
         formation: {type: [array, 'null'], items: {$ref: '#/components/schemas/Vec'}}

@@ -102,6 +102,14 @@ pub fn check_finite(errs: &mut Invalids, pointer: impl FnOnce() -> String, x: f6
 /// Largest magnitude accepted for a coordinate or parameter (m, m/s, 1/s).
 pub const MAX_COORD: f64 = 1e9;
 
+/// Checks that a parameter is finite, within [`MAX_COORD`] and positive.
+pub fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
+    check_finite(errs, || pointer.to_string(), x, MAX_COORD);
+    if x <= 0.0 {
+        errs.push(pointer, format!("must be positive, got {x}"));
+    }
+}
+
 /// Checks that every coordinate of `pts` is finite and within [`MAX_COORD`].
 pub fn points(errs: &mut Invalids, pointer: &str, pts: &[[f64; 2]]) {
     for (i, p) in pts.iter().enumerate() {

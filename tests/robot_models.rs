@@ -653,6 +653,17 @@ fn bad_model_input_names_the_field() {
             json!({"model": {"kind": "double_integrator", "a_max": 0}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
             vec!["/model/a_max"],
         ),
+        // One model form on every endpoint: the step's tracking gain means
+        // nothing to a filter whose nominal is already an acceleration, and
+        // the barrier gain is given once.
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1, "velocity_gain": 2}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/velocity_gain"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1, "gamma": 3}, "gamma": 3, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/gamma"],
+        ),
         (
             json!({"positions": [[0, 0, 0]], "nominal": [[0, 0, 0]], "obstacles": [{"center": [1, 1], "radius": 0.1}]}),
             vec!["/obstacles/0/center"],
@@ -927,5 +938,47 @@ fn a_step_filter_scales_its_wall_rows_apart_from_its_pairs() {
         let u = controls(&step(body(f)).unwrap());
         let want = (5.0 - x).min(f * gamma * (1.0 - ds / 2.0 - x));
         assert!((u[0][0] - want).abs() < 1e-7, "f = {f}: {u:?} vs {want}");
+    }
+}
+
+/// The double integrator's one wire form: its gain gamma in the model means
+/// what the filter's `gamma` beside it means, and the braking row is active
+/// at the closed form of `docs/dynamics.md` §2.3 for that gamma.
+#[test]
+fn a_double_integrators_gamma_reads_the_same_in_the_model_and_beside_it() {
+    // Two agents closing head on at 0.6 m/s each, d - D_s = 2 m, equal
+    // bounds a_max = 1 (A = 2), zero nominal.
+    let scene = |model: Value, extra: Value| {
+        let mut b = json!({
+            "model": model,
+            "positions": [[0.0, 0.0], [2.15, 0.0]],
+            "velocities": [[0.6, 0.0], [-0.6, 0.0]],
+            "nominal": [[0.0, 0.0], [0.0, 0.0]],
+            "safety_distance": 0.15,
+        });
+        for (k, v) in extra.as_object().unwrap() {
+            b[k] = v.clone();
+        }
+        controls(&ok(b))
+    };
+    let base = json!({"kind": "double_integrator", "a_max": 1});
+    let mut in_model = base.clone();
+    in_model["gamma"] = json!(0.5);
+    let a = scene(in_model, json!({}));
+    let b = scene(base.clone(), json!({"gamma": 0.5}));
+    assert_eq!(a, b);
+    // h = sqrt(2 A (d - D_s)) + s = 1.628 with s = -1.2; dv lies along n,
+    // so the pair row is -n.(a_0 - a_1) <= gamma h + A s / sqrt(2 A (d - D_s)).
+    let (d, s, big_a) = (2.0_f64, -1.2_f64, 2.0_f64);
+    let h = (2.0 * big_a * d).sqrt() + s;
+    let rhs = |gamma: f64| gamma * h + big_a * s / (2.0 * big_a * d).sqrt();
+    for (gamma, u) in [(0.5, &a), (5.0, &scene(base.clone(), json!({})))] {
+        // n = (p_0 - p_1)/d = -x, so -n.(a_0 - a_1) = a_0x - a_1x; symmetric
+        // braking a_0x = -a_1x = -b with 2b = -rhs when the row binds.
+        let want = (rhs(gamma) / 2.0).min(0.0);
+        assert!(
+            (u[0][0] - want).abs() < 1e-6 && (u[1][0] + want).abs() < 1e-6,
+            "gamma {gamma}: {u:?}, want +-{want}"
+        );
     }
 }

@@ -14,6 +14,7 @@ use connctl::app::obstacle_wire::ObstacleWire;
 use connctl::control::filter::Filter;
 use connctl::control::filter::Workspace;
 use connctl::control::laws::Law;
+use connctl::control::model::{unicycle::Wheel, Model, MODEL_KINDS};
 use connctl::optimize::Settings;
 use schemars::{JsonSchema, SchemaGenerator};
 use serde_json::Value;
@@ -29,22 +30,22 @@ fn spec_schema<'a>(spec: &'a Value, name: &str) -> &'a Value {
         .unwrap_or_else(|| panic!("openapi.yaml has no schema {name}: document it"))
 }
 
+fn camel(kind: &str) -> String {
+    kind.split('_')
+        .map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_uppercase().chain(c).collect::<String>())
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
 /// The spec schema documenting each law kind.
 fn spec_name(kind: &str) -> String {
     match kind {
         "cyclic_pursuit" | "formation_displacement" | "formation_distance" => "ConsensusLaw".into(),
-        k => {
-            let camel: String = k
-                .split('_')
-                .map(|w| {
-                    let mut c = w.chars();
-                    c.next()
-                        .map(|f| f.to_uppercase().chain(c).collect::<String>())
-                        .unwrap_or_default()
-                })
-                .collect();
-            format!("{camel}Law")
-        }
+        k => format!("{}Law", camel(k)),
     }
 }
 
@@ -246,6 +247,7 @@ fn shared_parameter_schemas_match_their_types() {
         ("SolverSettings", derived::<Settings>()),
         ("Workspace", derived::<Workspace>()),
         ("StepObstacle", derived::<ObstacleWire>()),
+        ("Wheel", derived::<Wheel>()),
     ] {
         compare(name, spec_schema(&spec, name), &derived, &mut problems);
     }
@@ -254,4 +256,106 @@ fn shared_parameter_schemas_match_their_types() {
         "openapi.yaml drifted from the types:\n{}",
         problems.join("\n")
     );
+}
+
+/// Each model's parameter schema, inlined from the generator's definitions.
+fn model_schemas() -> Vec<(&'static str, Value)> {
+    let mut generator = SchemaGenerator::default();
+    let schemas = Model::schemas(&mut generator);
+    let defs = generator.definitions().clone();
+    schemas
+        .into_iter()
+        .map(|(kind, schema)| {
+            let mut derived = schema.to_value();
+            if let Some(r) = derived.get("$ref").and_then(|r| r.as_str()) {
+                derived = defs[r.rsplit('/').next().unwrap()].clone();
+            }
+            (kind, derived)
+        })
+        .collect()
+}
+
+#[test]
+fn model_schemas_match_the_model_types() {
+    let spec = spec();
+    let mut problems = Vec::new();
+    for (kind, derived) in model_schemas() {
+        let name = format!("{}Model", camel(kind));
+        let documented = spec_schema(&spec, &name);
+        if documented["properties"]["kind"]["const"].as_str() != Some(kind) {
+            problems.push(format!("{name} does not name kind {kind}"));
+        }
+        if documented["additionalProperties"] != Value::Bool(false) {
+            problems.push(format!("{name} must close its properties, as serde does"));
+        }
+        compare(
+            &format!("{name} ({kind})"),
+            documented,
+            &derived,
+            &mut problems,
+        );
+    }
+    assert!(
+        problems.is_empty(),
+        "openapi.yaml drifted from the model types:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// Every endpoint that takes a team's model takes the one `RobotModel`,
+/// which offers each model once.
+#[test]
+fn every_endpoint_takes_the_one_model_form() {
+    let spec = spec();
+    let offered: BTreeSet<String> = spec_schema(&spec, "RobotModel")["oneOf"]
+        .as_array()
+        .expect("RobotModel is a oneOf")
+        .iter()
+        .filter_map(|v| v["$ref"].as_str())
+        .map(|r| r.rsplit('/').next().unwrap().to_string())
+        .collect();
+    let models: BTreeSet<String> = MODEL_KINDS
+        .iter()
+        .map(|k| format!("{}Model", camel(k)))
+        .collect();
+    assert_eq!(offered, models, "RobotModel.oneOf");
+    for request in ["SafeVelocityRequest", "StepRequest", "Scenario"] {
+        let model = &spec_schema(&spec, request)["properties"]["model"];
+        let refs: Vec<&str> = model["oneOf"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{request}.model is a oneOf"))
+            .iter()
+            .filter_map(|v| v["$ref"].as_str())
+            .collect();
+        assert_eq!(
+            refs,
+            ["#/components/schemas/RobotModel"],
+            "{request}.model takes RobotModel (or null)"
+        );
+    }
+}
+
+/// The wire reads what the spec documents: each model's example object
+/// parses, and a property from another model's form does not.
+#[test]
+fn the_model_wire_reads_each_documented_form() {
+    for ok in [
+        serde_json::json!({"kind": "single_integrator"}),
+        serde_json::json!({"kind": "unicycle", "projection_distance": 0.03, "wheel": {"radius": 0.016, "base_length": 0.11, "max_speed": 12.5}}),
+        serde_json::json!({"kind": "double_integrator", "a_max": [1, 2], "velocity_gain": 3, "gamma": 4, "barrier": "ecbf", "poles": [1, 2]}),
+    ] {
+        let m: Model = serde_json::from_value(ok.clone()).unwrap_or_else(|e| panic!("{ok}: {e}"));
+        assert_eq!(m.name(), ok["kind"]);
+    }
+    for bad in [
+        serde_json::json!({"kind": "single_integrator", "v_max": 1}),
+        serde_json::json!({"kind": "unicycle", "a_max": 1}),
+        serde_json::json!({"kind": "double_integrator"}),
+        serde_json::json!({"kind": "bicycle"}),
+    ] {
+        assert!(
+            serde_json::from_value::<Model>(bad.clone()).is_err(),
+            "{bad}"
+        );
+    }
 }

@@ -10,12 +10,7 @@ use crate::optimize::team::P3;
 use crate::optimize::RunInfo;
 use crate::validate::{check_finite, Invalids};
 
-pub(crate) fn positive(errs: &mut Invalids, pointer: &str, x: f64) {
-    check_finite(errs, || pointer.to_string(), x, MAX_COORD);
-    if x <= 0.0 {
-        errs.push(pointer, format!("must be positive, got {x}"));
-    }
-}
+pub(crate) use crate::validate::positive;
 
 pub(crate) fn micros(info: &RunInfo) -> u64 {
     info.solve_time.as_micros().min(u128::from(u64::MAX)) as u64

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::common::{micros, FailureWire};
 use super::filter_report::{team_wire, SafeVelocityResponse};
-use super::model_wire::{mapping_wire, prepare, MappingWire, StateRows, StepModelWire, Team};
+use super::model_wire::{mapping_wire, prepare, MappingWire, StateRows, Team};
 use super::obstacle_wire::ObstacleWire;
 use super::period_price::{admit_step, task_graph_edges};
 use super::row::Row;
@@ -105,7 +105,7 @@ impl StateWire {
 #[serde(deny_unknown_fields)]
 pub struct StepRequest {
     /// The robot model (default single integrator).
-    pub model: Option<StepModelWire>,
+    pub model: Option<Model>,
     /// Agent positions (m), one row of 2 or 3 per agent (not for unicycles).
     pub positions: Option<Vec<Row>>,
     /// Unicycles: poses [x, y, theta].
@@ -266,7 +266,7 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
     if req.dt <= 0.0 {
         errs.push("/dt", format!("must be positive, got {}", req.dt));
     }
-    if matches!(req.model, Some(StepModelWire::DoubleIntegrator(_))) && req.velocities.is_none() {
+    if matches!(req.model, Some(Model::DoubleIntegrator(_))) && req.velocities.is_none() {
         errs.push("/velocities", "is required by the double_integrator model");
     }
     let team = prepare(&mut errs, req.model.as_ref(), state_rows(&req));
@@ -380,13 +380,10 @@ pub fn step_response(
         }
     });
     let velocities = p.velocities;
-    let input_width = match model {
-        Model::Unicycle(_) => 2,
-        _ => dim,
-    };
+    let input_width = model.input_width(dim);
     // The model's own filter, when it ran, else the law's.
     let mut qp =
-        d.qp.map(|o| team_wire(&Model::SingleIntegrator, dim, dim, o, None));
+        d.qp.map(|o| team_wire(&Model::default(), dim, dim, o, None));
     let inputs = p.driven.and_then(|driven| {
         let refused = driven.refused();
         if let Some(outcome) = driven.filter {
@@ -399,7 +396,7 @@ pub fn step_response(
     let failure = p
         .failure
         .or_else(|| controls.is_none().then_some(("law", "numerical_error")));
-    let moved = *model != Model::SingleIntegrator;
+    let moved = model.mapping().is_some();
     Ok(StepResponse {
         status: failure.map_or("ok", |f| f.1),
         model: model.name(),

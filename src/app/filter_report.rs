@@ -97,28 +97,6 @@ pub(crate) fn row_wire(r: Row) -> ActiveWire {
     }
 }
 
-/// The model whose filter reports (it sets the controls' width and names).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// Single integrators.
-    Single,
-    /// Unicycles.
-    Unicycle,
-    /// Double integrators.
-    Double,
-}
-
-impl Kind {
-    /// The model's name on the wire.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Single => "single_integrator",
-            Self::Unicycle => "unicycle",
-            Self::Double => "double_integrator",
-        }
-    }
-}
-
 fn finite_rows(rows: Vec<WireRow>) -> Option<Vec<WireRow>> {
     rows.iter()
         .all(|r| r.entries().iter().all(|x| x.is_finite()))
@@ -127,7 +105,8 @@ fn finite_rows(rows: Vec<WireRow>) -> Option<Vec<WireRow>> {
 
 /// What a model's filter found, before encoding.
 pub(crate) struct Report {
-    kind: Kind,
+    /// The model's wire name.
+    model: &'static str,
     dim: usize,
     controls: Option<Vec<WireRow>>,
     objective: Option<f64>,
@@ -140,22 +119,15 @@ pub(crate) struct Report {
 }
 
 impl Report {
-    /// A report whose controls are the outcome's own (velocities or accelerations).
-    pub(crate) fn of_inputs(kind: Kind, dim: usize, mut o: TeamOutcome) -> Self {
-        let c = o.controls.take().map(|c| rows(c, dim));
-        let objective = o.objective;
-        Self::of_team(kind, dim, c, objective, o)
-    }
-
     pub(crate) fn of_team(
-        kind: Kind,
+        model: &'static str,
         dim: usize,
         controls: Option<Vec<WireRow>>,
         objective: Option<f64>,
         o: TeamOutcome,
     ) -> Self {
         Self {
-            kind,
+            model,
             dim,
             controls,
             objective,
@@ -177,7 +149,7 @@ impl Report {
             } else {
                 self.info.status.name()
             },
-            model: self.kind.name(),
+            model: self.model,
             dim: self.dim,
             controls,
             objective: self.objective.filter(|x| x.is_finite()),
@@ -220,13 +192,8 @@ pub(crate) fn team_wire(
     mut out: TeamOutcome,
     controls: Option<Vec<P3>>,
 ) -> SafeVelocityResponse {
-    let kind = match model {
-        crate::control::model::Model::SingleIntegrator => Kind::Single,
-        crate::control::model::Model::Unicycle(_) => Kind::Unicycle,
-        crate::control::model::Model::DoubleIntegrator(_) => Kind::Double,
-    };
     let own = out.controls.take();
     let c = controls.or(own).map(|c| rows(c, input));
     let objective = out.objective;
-    Report::of_team(kind, dim, c, objective, out).wire()
+    Report::of_team(model.name(), dim, c, objective, out).wire()
 }

@@ -13,7 +13,7 @@ use super::scenario_wire::ScenarioWire;
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::laws::CostScene;
-use crate::control::model::Model;
+use crate::control::model::State;
 use crate::control::{GraphRule, Law, P3};
 use crate::cost::{human_bytes, human_count, Cost};
 use crate::graph::crowding::Crowding;
@@ -163,10 +163,10 @@ pub fn runs<'a>(
     let n = sc.x0.len() as f64;
     // Positions and controls per sample, plus lambda_2 and the distance;
     // a unicycle's heading and a double integrator's velocity besides.
-    let state = match sc.model {
-        Model::SingleIntegrator => 0.0,
-        Model::Unicycle(_) => 1.0,
-        Model::DoubleIntegrator(_) => sc.scene.dim as f64,
+    let state = match sc.model.state() {
+        State::Positions => 0.0,
+        State::Poses => 1.0,
+        State::PositionsAndVelocities => sc.scene.dim as f64,
     };
     let trajectory = crate::cost::json_numbers(samples * ((4.0 + state) * n + 3.0));
     let mut total = Cost::default();

@@ -1,5 +1,5 @@
 //! `POST /v1/control/safe-velocity`: the safety filter of every robot model
-//! (`dynamics.md`; wire form `api.md` "Robot models"): single integrators in
+//! (`docs/dynamics.md`; wire form `docs/api.md` "Robot models"): single integrators in
 //! 2-D or 3-D (the default), unicycles (poses in, (v, omega) out) and double
 //! integrators (positions and velocities in, accelerations out).
 //!
@@ -11,55 +11,24 @@
 use serde::Deserialize;
 
 use super::common::{optional_positive, positive, rows_of, vector};
-use super::filter_report::{Kind, Report, SafeVelocityResponse};
+use super::filter_report::{Report, SafeVelocityResponse};
 use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
-use super::model_wire::{form_of, FormWire, PerAgent, UnicycleWire};
 use super::obstacle_wire::{obstacles_of, ObstacleWire};
 use super::row::Row as WireRow;
 use super::ServiceError;
 use crate::config::Config;
+use crate::control::model::{Body, Model, State};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::crowding::Crowding;
 use crate::optimize::decentralized::Mode;
-use crate::optimize::double_integrator::{self as di, DoubleIntegrators};
+use crate::optimize::double_integrator as di;
 use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm};
 use crate::optimize::speed_polygon::SpeedPolygon;
 use crate::optimize::team::{Team, P3};
-use crate::optimize::unicycle::Unicycle;
 use crate::optimize::Settings;
 use crate::validate::{check_finite, Invalids};
-
-/// The robot model (`kind`).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ModelWire {
-    /// u = dp/dt.
-    SingleIntegrator,
-    /// Poses [x, y, theta], inputs [v, omega].
-    Unicycle(UnicycleWire),
-    /// Inputs a = dv/dt.
-    DoubleIntegrator {
-        /// Acceleration bound(s) (m/s^2).
-        a_max: PerAgent,
-        /// Speed bound (m/s).
-        v_max: Option<f64>,
-        /// `braking` or `ecbf`.
-        #[serde(default)]
-        barrier: FormWire,
-        /// ECBF poles [p1, p2] (1/s).
-        poles: Option<[f64; 2]>,
-    },
-}
-
-fn kind_of(m: &Option<ModelWire>) -> Kind {
-    match m {
-        None | Some(ModelWire::SingleIntegrator) => Kind::Single,
-        Some(ModelWire::Unicycle(_)) => Kind::Unicycle,
-        Some(ModelWire::DoubleIntegrator { .. }) => Kind::Double,
-    }
-}
 
 /// An axis-aligned box on the wire.
 #[derive(Debug, Clone, Deserialize)]
@@ -76,7 +45,7 @@ pub struct BoxWire {
 #[serde(deny_unknown_fields)]
 pub struct SafeVelocityRequest {
     /// The robot model (default single integrator).
-    pub model: Option<ModelWire>,
+    pub model: Option<Model>,
     /// Positions (m), n x d: integrators.
     pub positions: Option<Vec<WireRow>>,
     /// Poses [x, y, theta] (m, rad): unicycles.
@@ -131,7 +100,7 @@ fn one() -> f64 {
     1.0
 }
 
-fn absent<T>(errs: &mut Invalids, at: &str, v: &Option<T>, model: Kind, instead: &str) {
+fn absent<T>(errs: &mut Invalids, at: &str, v: &Option<T>, model: &Model, instead: &str) {
     if v.is_some() {
         errs.push(
             at,
@@ -140,61 +109,63 @@ fn absent<T>(errs: &mut Invalids, at: &str, v: &Option<T>, model: Kind, instead:
     }
 }
 
-/// A validated request, ready to solve.
-enum Filter {
-    Single(Team),
-    Unicycle(Unicycle, Team, Vec<[f64; 3]>, Vec<[f64; 2]>),
-    Double(DoubleIntegrators),
+/// A validated request, ready to solve: the model, the rows' parameters
+/// and the team's state, the nominal inputs.
+struct Filter {
+    model: Model,
+    team: Team,
+    body: Body,
+    nominal: Vec<P3>,
 }
 
 fn state(
     errs: &mut Invalids,
     req: &SafeVelocityRequest,
-    kind: Kind,
+    model: &Model,
 ) -> (usize, Vec<P3>, Option<Vec<P3>>) {
-    let (at, rows) = match kind {
-        Kind::Unicycle => ("/poses", req.poses.as_deref()),
+    let (at, rows) = match model.state() {
+        State::Poses => ("/poses", req.poses.as_deref()),
         _ => ("/positions", req.positions.as_deref()),
     };
-    match kind {
-        Kind::Unicycle => absent(
+    match model.state() {
+        State::Poses => absent(
             errs,
             "/positions",
             &req.positions,
-            kind,
+            model,
             "send poses [x, y, theta]",
         ),
-        _ => absent(errs, "/poses", &req.poses, kind, "send positions"),
+        _ => absent(errs, "/poses", &req.poses, model, "send positions"),
     }
     let Some(rows) = rows else {
-        errs.push(at, format!("is required by the {} model", kind.name()));
+        errs.push(at, format!("is required by the {} model", model.name()));
         return (2, Vec::new(), None);
     };
     if rows.is_empty() {
         errs.push(at, "needs at least one agent");
     }
-    let dim = match kind {
-        Kind::Unicycle => 3,
+    let dim = match model.state() {
+        State::Poses => 3,
         _ => rows.first().map_or(2, WireRow::count),
     };
-    if kind != Kind::Unicycle && !(dim == 2 || dim == 3) {
+    if model.state() != State::Poses && !(dim == 2 || dim == 3) {
         errs.push(
             format!("{at}/0"),
             format!("has {dim} entries; positions are 2-D or 3-D"),
         );
     }
-    let why = match kind {
-        Kind::Unicycle => "[x, y, theta]".to_string(),
+    let why = match model.state() {
+        State::Poses => "[x, y, theta]".to_string(),
         _ => format!("the team is {dim}-D, set by {at}/0"),
     };
     let pts = rows_of(errs, at, rows, dim, &why);
-    let d = if kind == Kind::Unicycle {
+    let d = if model.state() == State::Poses {
         2
     } else {
         dim.clamp(2, 3)
     };
-    let velocities = match kind {
-        Kind::Double => match &req.velocities {
+    let velocities = match model.state() {
+        State::PositionsAndVelocities => match &req.velocities {
             Some(v) => {
                 if v.len() != pts.len() {
                     errs.push(
@@ -218,7 +189,7 @@ fn state(
                 errs,
                 "/velocities",
                 &req.velocities,
-                kind,
+                model,
                 "only double integrators have velocities",
             );
             None
@@ -229,12 +200,13 @@ fn state(
 
 fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settings), ServiceError> {
     let mut errs = Invalids::default();
-    let kind = kind_of(&req.model);
-    let (d, pts, velocities) = state(&mut errs, &req, kind);
+    let model = req.model.clone().unwrap_or_default();
+    let layout = model.state();
+    let (d, pts, velocities) = state(&mut errs, &req, &model);
     let n = pts.len();
     if n > config.max_agents {
         errs.push(
-            if kind == Kind::Unicycle {
+            if layout == State::Poses {
                 "/poses"
             } else {
                 "/positions"
@@ -242,7 +214,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
             format!("{n} agents exceed the limit of {}", config.max_agents),
         );
     }
-    let input = if kind == Kind::Unicycle { 2 } else { d };
+    let input = model.input_width(d);
     // Without a state (n = 0) its own error says enough.
     if req.nominal.len() != n && n > 0 {
         errs.push(
@@ -253,10 +225,10 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
             ),
         );
     }
-    let what = match kind {
-        Kind::Single => format!("a {d}-D velocity"),
-        Kind::Unicycle => "[v, omega]".to_string(),
-        Kind::Double => format!("a {d}-D acceleration"),
+    let what = match layout {
+        State::Positions => format!("a {d}-D velocity"),
+        State::Poses => "[v, omega]".to_string(),
+        State::PositionsAndVelocities => format!("a {d}-D acceleration"),
     };
     let nominal = rows_of(&mut errs, "/nominal", &req.nominal, input, &what);
     let radii = match (&req.radii, req.safety_distance) {
@@ -282,8 +254,19 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
             vec![ds / 2.0; n]
         }
     };
-    let (gamma_default, barrier_default) = match kind {
-        Kind::Double => (di::DEFAULT_GAMMA, di::DEFAULT_BARRIER),
+    let (gamma_default, barrier_default) = match &model {
+        Model::DoubleIntegrator(m) => {
+            if let (Some(_), Some(_)) = (m.gamma, req.gamma) {
+                errs.push("/model/gamma", "give gamma once: in the model or beside it");
+            }
+            if m.velocity_gain.is_some() {
+                errs.push(
+                    "/model/velocity_gain",
+                    "is the tracking layer of control/step and scenarios; the nominal here is already an acceleration",
+                );
+            }
+            (m.gamma.unwrap_or(di::DEFAULT_GAMMA), di::DEFAULT_BARRIER)
+        }
         _ => (sv::DEFAULT_GAMMA, Barrier::Cubic),
     };
     let gamma = req.gamma.unwrap_or(gamma_default);
@@ -339,12 +322,12 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
     }
     req.settings.validate("/settings", &mut errs);
     let speed_polygon = req.speed_polygon.clone().and_then(|rows| {
-        if kind != Kind::Single || d != 2 {
+        if layout != State::Positions || d != 2 {
             errs.push(
                 "/speed_polygon",
                 format!(
                     "bounds the velocities of single integrators in the plane; this team is {d}-D {}",
-                    kind.name()
+                    model.name()
                 ),
             );
             return None;
@@ -373,54 +356,27 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         min_lambda2: req.min_lambda2,
         mode: req.mode,
     };
-    let filter = match req.model.clone().unwrap_or(ModelWire::SingleIntegrator) {
-        ModelWire::SingleIntegrator => {
-            optional_positive(&mut errs, "/u_max", req.u_max);
-            Filter::Single(team)
-        }
-        ModelWire::Unicycle(wire) => {
-            absent(
-                &mut errs,
-                "/u_max",
-                &req.u_max,
-                kind,
-                "limit v_max, omega_max or the wheels in the model",
-            );
-            let model = wire.model(&mut errs);
-            let poses = pts.to_vec();
-            let nom = nominal.iter().map(|u| [u[0], u[1]]).collect();
-            Filter::Unicycle(model, team, poses, nom)
-        }
-        ModelWire::DoubleIntegrator {
-            a_max,
-            v_max,
-            barrier,
-            poles,
-        } => {
-            absent(
-                &mut errs,
-                "/u_max",
-                &req.u_max,
-                kind,
-                "bound speeds with the model's v_max",
-            );
-            if !team.keep_edges.is_empty() || team.min_lambda2.is_some() {
-                errs.push(
-                    if team.min_lambda2.is_some() { "/min_lambda2" } else { "/keep_edges" },
-                    "kept edges and the lambda_2 barrier are first-order rows: filter velocities (a single-integrator or unicycle team), not accelerations",
-                );
-            }
-            let bounds = a_max.resolve(&mut errs, "/model/a_max", n);
-            optional_positive(&mut errs, "/model/v_max", v_max);
-            let form = form_of(&mut errs, "/model", barrier, poles);
-            Filter::Double(DoubleIntegrators {
-                team,
-                velocities: velocities.unwrap_or_default(),
-                a_max: bounds,
-                v_max,
-                form,
-            })
-        }
+    model.validate(&mut errs, "/model", n);
+    match model.speed_limit() {
+        Ok(()) => optional_positive(&mut errs, "/u_max", req.u_max),
+        Err(instead) => absent(&mut errs, "/u_max", &req.u_max, &model, instead),
+    }
+    if layout == State::PositionsAndVelocities
+        && (!team.keep_edges.is_empty() || team.min_lambda2.is_some())
+    {
+        errs.push(
+            if team.min_lambda2.is_some() { "/min_lambda2" } else { "/keep_edges" },
+            "kept edges and the lambda_2 barrier are first-order rows: filter velocities (a single-integrator or unicycle team), not accelerations",
+        );
+    }
+    let filter = Filter {
+        model,
+        team,
+        body: Body {
+            x: pts,
+            v: velocities.unwrap_or_default(),
+        },
+        nominal,
     };
     errs.into_result()?;
     Ok((filter, req.settings))
@@ -432,26 +388,14 @@ pub fn safe_velocity_response(
     req: SafeVelocityRequest,
     deadline: &Deadline,
 ) -> Result<SafeVelocityResponse, ServiceError> {
-    let (filter, settings) = validate(config, req)?;
-    let report = match filter {
-        Filter::Single(team) => {
-            let d = team.dim;
-            Report::of_inputs(Kind::Single, d, team.solve(&settings, deadline))
-        }
-        Filter::Unicycle(model, team, poses, nominal) => {
-            let o = model.solve(&team, &poses, &nominal, &settings, deadline);
-            let c = o.controls.map(|c| {
-                c.into_iter()
-                    .map(|[v, w]| WireRow::of([v, w, 0.0], 2))
-                    .collect()
-            });
-            Report::of_team(Kind::Unicycle, 2, c, o.objective, o.points)
-        }
-        Filter::Double(m) => {
-            Report::of_inputs(Kind::Double, m.team.dim, m.solve(&settings, deadline))
-        }
-    };
-    Ok(report.wire())
+    let (f, settings) = validate(config, req)?;
+    let d = f.team.dim;
+    let input = f.model.input_width(d);
+    let safe = f
+        .model
+        .filter(f.team, &f.body, &f.nominal, &settings, deadline);
+    let controls = safe.inputs.map(|c| super::row::rows(&c, input));
+    Ok(Report::of_team(f.model.name(), d, controls, safe.objective, safe.outcome).wire())
 }
 
 /// `POST /v1/control/safe-velocity`.
@@ -459,9 +403,9 @@ pub struct SafeVelocity;
 
 impl super::UseCase for SafeVelocity {
     fn cost(config: &Config, req: &SafeVelocityRequest) -> Result<Cost, ServiceError> {
-        let kind = kind_of(&req.model);
-        let Some(state) = (match kind {
-            Kind::Unicycle => req.poses.as_ref(),
+        let layout = req.model.as_ref().map_or(State::Positions, |m| m.state());
+        let Some(state) = (match layout {
+            State::Poses => req.poses.as_ref(),
             _ => req.positions.as_ref(),
         }) else {
             return Ok(Cost::default());
@@ -489,7 +433,7 @@ impl super::UseCase for SafeVelocity {
             .and_then(|rows| SpeedPolygon::new(rows).ok());
         let polygon_rows = polygon.as_ref().map_or(0, |p| p.rows().len());
         let (u_max, speed_norm) = match (req.u_max, polygon) {
-            _ if kind != Kind::Single => (None, req.speed_norm),
+            _ if layout != State::Positions => (None, req.speed_norm),
             (None, Some(p)) => (Some(p.radius()), SpeedNorm::Euclidean),
             (u, _) => (u, req.speed_norm),
         };

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::common::{positive, rows_of, vector};
-use super::model_wire::{dimension, prepare, StateRows, StepModelWire};
+use super::model_wire::{dimension, prepare, StateRows};
 use super::obstacle_wire::ObstacleWire;
 use super::row::Row;
 use super::scene_wire::{
@@ -13,6 +13,7 @@ use super::scene_wire::{
 use crate::config::Config;
 use crate::control::filter::Filter;
 use crate::control::laws::LawSpec;
+use crate::control::model::Model;
 use crate::control::period::team_law;
 use crate::control::{Law, P3};
 use crate::scenario::{Initial, Metrics, Scenario};
@@ -98,7 +99,7 @@ pub struct ScenarioWire {
     /// The goal: one point for the team, or one per agent.
     pub goal: Option<super::scene_wire::GoalWire>,
     /// The robot model (default single integrator).
-    pub model: Option<StepModelWire>,
+    pub model: Option<Model>,
     /// The target shape.
     pub formation: Option<Vec<Row>>,
     /// Obstacles, optionally moving.
@@ -301,7 +302,7 @@ impl ScenarioWire {
         errs.clone().into_result()?;
         let x0: Vec<P3> = start.initial.positions()?;
         let rows = super::row::rows(&x0, start.dim);
-        let unicycle = matches!(self.model, Some(StepModelWire::Unicycle(_)));
+        let unicycle = matches!(self.model, Some(Model::Unicycle(_)));
         if unicycle && start.dim == 3 {
             errs.push(
                 "/model",

@@ -14,7 +14,7 @@ use super::scenario_wire::{ending_name, law_for, MetricsWire, ScenarioWire};
 use super::ServiceError;
 use crate::config::Config;
 use crate::control::laws::LawSpec;
-use crate::control::model::Model;
+use crate::control::model::State;
 use crate::control::{GraphRule, Law, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
@@ -175,20 +175,16 @@ fn cut(rows: Vec<Vec<P3>>, width: usize) -> Vec<Vec<Row>> {
     rows.iter().map(|r| super::row::rows(r, width)).collect()
 }
 
-/// The width of a model's inputs: [v, omega] for unicycles, else dim.
 fn input_width(sc: &Scenario) -> usize {
-    match sc.model {
-        Model::Unicycle(_) => 2,
-        _ => sc.scene.dim,
-    }
+    sc.model.input_width(sc.scene.dim)
 }
 
 fn trajectory_wire(sc: &Scenario, t: scenario::Trajectory) -> TrajectoryWire {
     TrajectoryWire {
         t: t.t,
         positions: cut(t.positions, sc.scene.dim),
-        headings: matches!(sc.model, Model::Unicycle(_)).then_some(t.headings),
-        velocities: matches!(sc.model, Model::DoubleIntegrator(_))
+        headings: (sc.model.state() == State::Poses).then_some(t.headings),
+        velocities: (sc.model.state() == State::PositionsAndVelocities)
             .then(|| cut(t.velocities, sc.scene.dim)),
         controls: cut(t.controls, input_width(sc)),
         lambda2: t

@@ -100,7 +100,7 @@ pub struct Filter {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radii: Option<Vec<f64>>,
     /// One QP for the team, or one per agent with its share of each pair
-    /// row (`dynamics.md` §3: kept edges and the lambda_2 row stay whole).
+    /// row (`docs/dynamics.md` §3: kept edges and the lambda_2 row stay whole).
     pub mode: Mode,
     /// Solver settings.
     pub settings: Settings,

@@ -19,7 +19,7 @@ use crate::optimize::team::TeamOutcome;
 /// True when the team's filter wraps its law: single integrators, whose
 /// inputs are the law's velocities.
 pub fn filter_wraps_law(model: &Model) -> bool {
-    matches!(model, Model::SingleIntegrator)
+    model.filter_wraps_law()
 }
 
 /// The law a team runs: `law` inside `filter` when the filter wraps the
@@ -86,7 +86,7 @@ pub struct Driven {
     pub unfiltered: Vec<P3>,
     /// The model's filter, when it ran.
     pub filter: Option<TeamOutcome>,
-    /// sum_i |inputs_i|^2 in the model's metric ([`Model::input_norm`]).
+    /// sum_i |inputs_i|^2 in the model's metric ([`super::model::Dynamics::input_norm`]).
     pub effort: f64,
     /// sum_i |inputs_i - unfiltered_i| in that metric.
     pub moved: f64,

@@ -1,4 +1,4 @@
-//! Decentralized filters (`dynamics.md` §3): one small QP per agent over its
+//! Decentralized filters (`docs/dynamics.md` §3): one small QP per agent over its
 //! own inputs, from any model's centralized program.
 //!
 //! Agent i keeps every row that touches its columns, restricted to them, with

@@ -1,4 +1,4 @@
-//! The double-integrator safety filter (`dynamics.md` §2.3): accelerations a
+//! The double-integrator safety filter (`docs/dynamics.md` §2.3): accelerations a
 //! for agents with positions p and velocities v, ||a_i|| <= a_max,i.
 //!
 //! `Braking` (Wang, Ames & Egerstedt 2017): for a gap g >= 0 closing at

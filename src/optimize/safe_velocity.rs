@@ -199,7 +199,7 @@ pub enum Row {
     },
 }
 
-/// The actuator limits of the robot models (`dynamics.md` §1).
+/// The actuator limits of the robot models (`docs/dynamics.md` §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Limit {
     /// |v| <= v_max (unicycle; a double integrator's v_max is a relaxable

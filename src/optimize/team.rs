@@ -1,5 +1,5 @@
 //! The single-integrator safety filter in the plane or in space
-//! (`dynamics.md` §2.1): the rows of a team of discs (balls in 3-D) with
+//! (`docs/dynamics.md` §2.1): the rows of a team of discs (balls in 3-D) with
 //! radii, moving obstacles, an axis-aligned box, kept edges and the lambda_2
 //! barrier, over the stacked velocities u (`dim` columns per agent).
 //!

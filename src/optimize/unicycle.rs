@@ -1,4 +1,4 @@
-//! The unicycle safety filter (`dynamics.md` §2.2): the single-integrator
+//! The unicycle safety filter (`docs/dynamics.md` §2.2): the single-integrator
 //! rows at the projection points p = (x, y) + l e(theta), with each body
 //! radius grown by l (the body disc lies in the disc of radius r + l around
 //! p, so D_s' = D_s + 2l), plus linear actuator rows at fixed theta:

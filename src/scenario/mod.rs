@@ -6,7 +6,7 @@ pub mod builtin;
 pub mod metrics;
 pub mod placement;
 
-use crate::control::model::{Body, Model};
+use crate::control::model::{Body, Model, State};
 use crate::control::period::{filter_wraps_law, team_law, Drive};
 use crate::control::{Controller, GraphRule, Law, LawState, Scene, P3};
 use crate::deadline::Deadline;
@@ -189,10 +189,10 @@ pub struct Trajectory {
 impl Trajectory {
     /// Records the part of a sample's state that positions do not hold.
     fn push_state(&mut self, model: &Model, body: &Body) {
-        match model {
-            Model::Unicycle(_) => self.headings.push(body.x.iter().map(|p| p[2]).collect()),
-            Model::DoubleIntegrator(_) => self.velocities.push(body.v.clone()),
-            Model::SingleIntegrator => {}
+        match model.state() {
+            State::Poses => self.headings.push(body.x.iter().map(|p| p[2]).collect()),
+            State::PositionsAndVelocities => self.velocities.push(body.v.clone()),
+            State::Positions => {}
         }
     }
 }
@@ -265,8 +265,8 @@ pub fn run(
     };
     // Single integrators flow with the law inside each period; the other
     // models hold their inputs over it (`crate::sim`).
-    let run = match sc.model {
-        Model::SingleIntegrator => simulate(
+    let run = if sc.model.filter_wraps_law() {
+        simulate(
             &ctrl,
             &sc.x0,
             LawState::default(),
@@ -274,8 +274,9 @@ pub fn run(
             deadline,
             admits,
             observe,
-        ),
-        _ => simulate_model(
+        )
+    } else {
+        simulate_model(
             &ctrl,
             &Drive::new(sc.model.clone(), sc.filter.clone(), &ctrl),
             sc.body.clone(),
@@ -284,7 +285,7 @@ pub fn run(
             deadline,
             admits,
             observe,
-        ),
+        )
     };
     // Where the run ended (unicycles: the centres of the final poses).
     let last = Body { x: run.x, v: run.v };

@@ -230,11 +230,7 @@ pub(crate) fn obstacle_pairs(x: &[P3], scene: &CostScene) -> Cost {
 
 /// A positive finite parameter.
 pub(crate) fn positive(errs: &mut Invalids, at: &str, name: &str, x: f64) {
-    let p = format!("{at}/{name}");
-    check_finite(errs, || p.clone(), x, MAX_COORD);
-    if x <= 0.0 {
-        errs.push(p, format!("must be positive, got {x}"));
-    }
+    crate::validate::positive(errs, &format!("{at}/{name}"), x);
 }
 
 /// A nonnegative finite parameter (a gain: 0 switches the term off).

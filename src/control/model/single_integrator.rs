@@ -1,0 +1,56 @@
+//! `single_integrator`: dp/dt = u in 2-D or 3-D, the default model. The
+//! law's velocities are the inputs, so the safety filter wraps the law
+//! (`docs/dynamics.md` §2.1) and nothing is mapped.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::{Body, Dynamics, ModelKind, Safe, State};
+use crate::control::{axpy, P3};
+use crate::deadline::Deadline;
+use crate::optimize::team::Team;
+use crate::optimize::Settings;
+use crate::validate::Invalids;
+
+/// A single integrator: no parameters.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SingleIntegrator {}
+
+impl ModelKind for SingleIntegrator {
+    const KIND: &'static str = "single_integrator";
+}
+
+impl Dynamics for SingleIntegrator {
+    fn validate(&self, _: &mut Invalids, _: &str, _: usize) {}
+
+    fn state(&self) -> State {
+        State::Positions
+    }
+
+    fn filter_wraps_law(&self) -> bool {
+        true
+    }
+
+    fn inputs(&self, _: &Body, u: &[P3]) -> Vec<P3> {
+        u.to_vec()
+    }
+
+    fn filter(
+        &self,
+        team: Team,
+        _: &Body,
+        _: &[P3],
+        settings: &Settings,
+        deadline: &Deadline,
+    ) -> Safe {
+        Safe::of_inputs(team.solve(settings, deadline))
+    }
+
+    /// p += u dt.
+    fn advance(&self, body: &mut Body, inputs: &[P3], dt: f64) {
+        for (p, &u) in body.x.iter_mut().zip(inputs) {
+            axpy(p, dt, u);
+        }
+    }
+}
