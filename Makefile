@@ -126,7 +126,7 @@ MUTANTS_SHARD ?= 0/1
 mutants:
 	command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
 	cargo mutants --shard $(MUTANTS_SHARD) --sharding round-robin --profile mutants --timeout 180 --features workloads \
-	  -f 'src/control/**/*.rs' -f src/optimize/safe_velocity.rs \
+	  -f 'src/control/**/*.rs' -f src/optimize/rows.rs \
 	  -f src/scenario/metrics.rs -f 'src/ode/*.rs'
 
 # Mutants on every change: cargo-mutants over what changed since the last
@@ -137,7 +137,7 @@ mutants:
 # change to those files leaves no missed mutant in its diff
 # (ARCHITECTURE.md, "Mutants on every change").
 MUTANTS_BASE ?= $(shell cat docs/mutants-base)
-MUTANTS_SCOPE = -f 'src/control/**/*.rs' -f src/optimize/safe_velocity.rs -f src/optimize/team.rs \
+MUTANTS_SCOPE = -f 'src/control/**/*.rs' -f src/optimize/rows.rs -f src/optimize/team.rs \
   -f src/optimize/unicycle.rs -f src/optimize/double_integrator.rs -f src/optimize/decentralized.rs \
   -f src/optimize/barrier_qp.rs -f src/optimize/tiny_qp.rs -f src/scenario/metrics.rs -f 'src/ode/*.rs' \
   -f 'src/app/*.rs' -f src/cost.rs -f src/api/budget.rs -f src/api/auth.rs -f src/app/nulls.rs \

@@ -1205,14 +1205,7 @@ components:
             are given). Every b must be positive (standing still is allowed) and the normals
             must bound the polygon. Rows it cannot bind are pruned at its farthest vertex.
             The Robotarium's octagon: (cos k pi/4, sin k pi/4, m cos(pi/8)), k = 0..7.
-        workspace:
-          type: [object, 'null']
-          required: [min, max]
-          description: 'Axis-aligned box (m) the agents stay in; wider than the agents on every axis.'
-          properties:
-            min: {$ref: '#/components/schemas/Vec'}
-            max: {$ref: '#/components/schemas/Vec'}
-          additionalProperties: false
+        workspace: {oneOf: [{$ref: '#/components/schemas/Workspace'}, {type: 'null'}]}
         wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma (0.4 reproduces the Robotarium).'}
         vertical_scale: {type: [number, 'null'], minimum: 1, maximum: 1.0e+9, default: 1, description: 'c_z: in 3-D the pair keep-out is an ellipsoid c_z times taller (S = diag(1, 1, 1/c_z^2)).'}
         keep_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: Links that must stay within `range`.}
@@ -1763,7 +1756,7 @@ components:
       additionalProperties: false
     Workspace:
       type: object
-      description: Axis-aligned box (m) the agents' discs (balls) stay in, one entry per axis of the team; wider than the safety distance on every axis.
+      description: Axis-aligned box (m) the agents' discs (balls) stay in, one entry per axis of the team; wider than the agents on every axis.
       required: [min, max]
       properties:
         min: {$ref: '#/components/schemas/Vec'}

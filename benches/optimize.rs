@@ -13,8 +13,8 @@ use std::time::Duration;
 
 use connctl::deadline::Deadline;
 use connctl::graph::builders;
-use connctl::optimize::safe_velocity::{solve, solve_all_pairs};
 use connctl::optimize::{edge_weights, Settings};
+use connctl::workloads::planar::{solve, solve_all_pairs};
 use connctl::workloads::qp_instance;
 
 /// Every robot model's filter on the same 100-agent crowd as the planar QP
@@ -60,7 +60,7 @@ fn robot_model_filters(c: &mut Criterion) {
     });
     let mut accel = team.clone();
     accel.gamma = 5.0;
-    accel.barrier = connctl::optimize::safe_velocity::Barrier::Linear;
+    accel.barrier = connctl::optimize::rows::Barrier::Linear;
     let di = DoubleIntegrators {
         velocities: team.nominal.clone(),
         team: accel,

@@ -12,9 +12,10 @@ use serde_json::{json, Value};
 use connctl::deadline::Deadline;
 use connctl::graph::builders::random_geometric;
 use connctl::graph::Graph;
-use connctl::optimize::{edge_weights, safe_velocity, Settings};
+use connctl::optimize::{edge_weights, Settings};
 use connctl::rigidity::pebble::PebbleGame;
 use connctl::spectral::{lapack, spectrum, Method, SpectrumOptions};
+use connctl::workloads::planar as safe_velocity;
 use connctl::workloads::{laman, qp_instance, random_2n};
 
 /// Best wall time of `reps` runs (s) and the last answer.

@@ -146,3 +146,168 @@ fn the_numerics_know_nothing_of_the_application_or_http() {
     }
     assert!(broken.is_empty(), "{broken:#?}");
 }
+
+/// A file's module path below `src/` (`optimize/team.rs` is
+/// `["optimize", "team"]`, `control/model/mod.rs` is `["control", "model"]`).
+fn module_of(path: &Path) -> Vec<String> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let rel = path.strip_prefix(&src).unwrap().with_extension("");
+    let mut m: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().to_string())
+        .collect();
+    if m.last().is_some_and(|l| l == "mod") {
+        m.pop();
+    }
+    m
+}
+
+/// The first path segments named after `prefix` on a line, braces
+/// included: `super::{rows::Row, team}` names `rows` and `team`.
+fn named_after(line: &str, prefix: &str) -> Vec<String> {
+    let ident = |s: &str| -> String {
+        s.chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect()
+    };
+    let mut out = Vec::new();
+    let mut rest = line;
+    while let Some(i) = rest.find(prefix) {
+        // `super::` inside `crate::x::super::` does not occur; a longer
+        // path such as `a_super::` would not be Rust.
+        rest = &rest[i + prefix.len()..];
+        if let Some(group) = rest.strip_prefix('{') {
+            let mut depth = 1;
+            let mut start = true;
+            for (k, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            break;
+                        }
+                    }
+                    ',' if depth == 1 => start = true,
+                    c if start && !c.is_whitespace() => {
+                        out.push(ident(&group[k..]));
+                        start = false;
+                    }
+                    _ => {}
+                }
+            }
+        } else {
+            out.push(ident(rest));
+        }
+    }
+    out
+}
+
+/// Every circle among the modules of `layer` that are not nested in one
+/// another (a `mod.rs` declaring its files and they using its items is the
+/// shape of Rust, not a circle).
+fn circles(layer: &str) -> Vec<Vec<String>> {
+    let files = sources(layer);
+    let nodes: Vec<Vec<String>> = files.iter().map(|(p, _)| module_of(p)).collect();
+    let nested = |a: &[String], b: &[String]| a.starts_with(b) || b.starts_with(a);
+    let resolve = |from: &[String], target: Vec<String>| -> Option<usize> {
+        // The longest known module that is a prefix of the named path.
+        (1..=target.len())
+            .rev()
+            .find_map(|k| nodes.iter().position(|n| n[..] == target[..k]))
+            .filter(|&j| !nested(from, &nodes[j]))
+    };
+    let mut edges: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); nodes.len()];
+    for (i, (_, text)) in files.iter().enumerate() {
+        let me = &nodes[i];
+        // `super::` from a.rs and from a/mod.rs alike is a's parent.
+        let parent: Vec<String> = me[..me.len() - 1].to_vec();
+        for line in code(text) {
+            if line.contains("mod tests") {
+                break;
+            }
+            for name in named_after(line, "super::") {
+                let mut t = parent.clone();
+                t.push(name);
+                if let Some(j) = resolve(me, t) {
+                    edges[i].insert(j);
+                }
+            }
+            let mut rest = line;
+            while let Some(k) = rest.find("crate::") {
+                rest = &rest[k + "crate::".len()..];
+                let path: Vec<String> = rest
+                    .split("::")
+                    .map(|s| {
+                        s.chars()
+                            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                            .collect::<String>()
+                    })
+                    .take_while(|s| !s.is_empty())
+                    .collect();
+                if path.first().is_some_and(|p| p == layer) {
+                    if let Some(j) = resolve(me, path) {
+                        edges[i].insert(j);
+                    }
+                }
+            }
+        }
+    }
+    // Depth-first search for back edges; each circle reported once by its
+    // members in order.
+    let mut found = BTreeSet::new();
+    fn walk(
+        v: usize,
+        edges: &[BTreeSet<usize>],
+        stack: &mut Vec<usize>,
+        done: &mut Vec<bool>,
+        found: &mut BTreeSet<Vec<usize>>,
+    ) {
+        stack.push(v);
+        for &w in &edges[v] {
+            if let Some(at) = stack.iter().position(|&s| s == w) {
+                let mut c = stack[at..].to_vec();
+                let m = c.iter().enumerate().min_by_key(|(_, x)| **x).unwrap().0;
+                c.rotate_left(m);
+                found.insert(c);
+            } else if !done[w] {
+                walk(w, edges, stack, done, found);
+            }
+        }
+        stack.pop();
+        done[v] = true;
+    }
+    let mut done = vec![false; nodes.len()];
+    for v in 0..nodes.len() {
+        if !done[v] {
+            walk(v, &edges, &mut Vec::new(), &mut done, &mut found);
+        }
+    }
+    found
+        .into_iter()
+        .map(|c| c.into_iter().map(|i| nodes[i].join("::")).collect())
+        .collect()
+}
+
+#[test]
+fn the_application_control_and_optimize_have_no_import_circles() {
+    let mut all = Vec::new();
+    for layer in ["app", "control", "optimize"] {
+        all.extend(circles(layer));
+    }
+    assert!(all.is_empty(), "import circles: {all:#?}");
+}
+
+/// The circle detector itself: two sibling files naming each other, one
+/// through a brace group, form a circle; a file naming its parent does not.
+#[test]
+fn the_circle_reader_sees_grouped_imports() {
+    assert_eq!(
+        named_after("use super::{rows::{Row, Barrier}, team::Team};", "super::"),
+        ["rows", "team"]
+    );
+    assert_eq!(
+        named_after("let x = super::team::f();", "super::"),
+        ["team"]
+    );
+}

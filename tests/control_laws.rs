@@ -13,7 +13,7 @@ use connctl::control::{
 use connctl::deadline::Deadline;
 use connctl::graph::builders::ProximityWeight;
 use connctl::graph::{Graph, GraphLimits};
-use connctl::optimize::safe_velocity::Barrier;
+use connctl::optimize::rows::Barrier;
 use connctl::sim::{admit_every_period, simulate, Ending, Integrator, Record, SimOptions};
 use rand::{Rng, SeedableRng};
 

@@ -14,7 +14,7 @@ use connctl::control::{
 };
 use connctl::deadline::Deadline;
 use connctl::graph::{Graph, GraphLimits};
-use connctl::optimize::safe_velocity::Barrier;
+use connctl::optimize::rows::Barrier;
 use nalgebra::{DMatrix, SymmetricEigen};
 
 mod planar;

@@ -1,10 +1,11 @@
 //! The safe-velocity QP: constraints hold, pruning is exact, infeasibility is honest.
 
 use connctl::deadline::Deadline;
-use connctl::optimize::safe_velocity::{
-    max_violation, pruning_radius, solve, Barrier, Obstacle, Problem, Row, SpeedNorm, Workspace,
-};
+use connctl::optimize::rows::{Barrier, Row, SpeedNorm};
 use connctl::optimize::{Settings, SolveStatus};
+use connctl::workloads::planar::{
+    max_violation, pruning_radius, solve, Obstacle, Problem, Workspace,
+};
 use rand::{Rng, SeedableRng};
 
 fn random_problem(n: usize, seed: u64, norm: SpeedNorm) -> Problem {
@@ -84,7 +85,7 @@ fn pruned_qp_has_the_all_pairs_optimum() {
     for seed in 0..6 {
         let p = random_problem(25, 10 + seed, SpeedNorm::Euclidean);
         let pruned = solve(&p, &Settings::default(), &Deadline::never());
-        let unpruned = connctl::optimize::safe_velocity::solve_all_pairs(&p, &Settings::default());
+        let unpruned = connctl::workloads::planar::solve_all_pairs(&p, &Settings::default());
         let (a, b) = (pruned.controls.unwrap(), unpruned.controls.unwrap());
         let diff = a
             .iter()

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::common::micros;
 use super::row::Row as WireRow;
-use crate::optimize::safe_velocity::{Limit, Row};
+use crate::optimize::rows::{Limit, Row};
 use crate::optimize::team::{TeamOutcome, P3};
 use crate::optimize::{RunInfo, SolveStatus};
 

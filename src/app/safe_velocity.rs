@@ -17,6 +17,7 @@ use super::obstacle_wire::{obstacles_of, ObstacleWire};
 use super::row::Row as WireRow;
 use super::ServiceError;
 use crate::config::Config;
+use crate::control::filter::Workspace;
 use crate::control::model::{Body, Model, State};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
@@ -24,21 +25,11 @@ use crate::graph::crowding::Crowding;
 use crate::optimize::decentralized::Mode;
 use crate::optimize::double_integrator as di;
 use crate::optimize::qp_cost::{QpShape, QpSize};
-use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm};
+use crate::optimize::rows::{self as sv, Barrier, SpeedNorm};
 use crate::optimize::speed_polygon::SpeedPolygon;
 use crate::optimize::team::{Team, P3};
 use crate::optimize::Settings;
 use crate::validate::{check_finite, Invalids};
-
-/// An axis-aligned box on the wire.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BoxWire {
-    /// Lower corner (m).
-    pub min: Vec<f64>,
-    /// Upper corner (m).
-    pub max: Vec<f64>,
-}
 
 /// The `SafeVelocityRequest` document.
 #[derive(Debug, Clone, Deserialize)]
@@ -74,7 +65,7 @@ pub struct SafeVelocityRequest {
     /// for every agent (single integrators in the plane).
     pub speed_polygon: Option<Vec<[f64; 3]>>,
     /// Box the agents stay in.
-    pub workspace: Option<BoxWire>,
+    pub workspace: Option<Workspace>,
     /// Links that must stay within `range`.
     #[serde(default)]
     pub keep_edges: Vec<EdgeWire>,

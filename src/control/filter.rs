@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::{Scene, P3};
 use crate::deadline::Deadline;
 use crate::optimize::decentralized::Mode;
-use crate::optimize::safe_velocity::{self as sv, Barrier, SpeedNorm};
+use crate::optimize::rows::{self as sv, Barrier, SpeedNorm};
 use crate::optimize::team::{Team, TeamOutcome};
 use crate::optimize::Settings;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
@@ -128,8 +128,10 @@ impl Default for Filter {
 impl Filter {
     /// Checks the values (pointers below `at`, e.g. `/filter`).
     pub fn validate(&self, at: &str, errs: &mut Invalids) {
-        use crate::control::laws::{positive, positive_opt};
-        positive(errs, at, "wall_gain_factor", self.wall_gain_factor);
+        let positive = |errs: &mut Invalids, name: &str, x: f64| {
+            crate::validate::positive(errs, &format!("{at}/{name}"), x)
+        };
+        positive(errs, "wall_gain_factor", self.wall_gain_factor);
         if let Some(e) = self.min_lambda2 {
             check_finite(errs, || format!("{at}/min_lambda2"), e, MAX_COORD);
             if e < 0.0 {
@@ -139,12 +141,14 @@ impl Filter {
                 );
             }
         }
-        positive(errs, at, "safety_distance", self.safety_distance);
-        positive(errs, at, "gamma", self.gamma);
-        positive_opt(errs, at, "range", self.range);
+        positive(errs, "safety_distance", self.safety_distance);
+        positive(errs, "gamma", self.gamma);
+        if let Some(r) = self.range {
+            positive(errs, "range", r);
+        }
         if let Some(r) = &self.radii {
             for (i, &x) in r.iter().enumerate() {
-                positive(errs, &format!("{at}/radii"), &i.to_string(), x);
+                positive(errs, &format!("radii/{i}"), x);
             }
         }
         if let Some(w) = &self.workspace {
@@ -193,7 +197,7 @@ impl Filter {
     pub fn cost(
         &self,
         x: &[P3],
-        scene: &crate::control::laws::CostScene,
+        scene: &super::CostScene,
         dense_max_nodes: usize,
     ) -> crate::cost::Cost {
         let shape = crate::optimize::qp_cost::QpShape {

@@ -304,3 +304,17 @@ pub fn lambda2_of(g: &Graph, deadline: &Deadline) -> Result<f64, ControlError> {
 pub(crate) fn mean_step(a: P3, b: P3, n: f64) -> P3 {
     [a[0] + b[0] / n, a[1] + b[1] / n, a[2] + b[2] / n]
 }
+
+/// What a law's or the filter's cost depends on besides positions (kept
+/// here, below both, so neither imports the other for it).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CostScene {
+    /// 2 or 3.
+    pub dim: usize,
+    /// The communication range the law would use.
+    pub range: Option<f64>,
+    /// The scene's speed limit.
+    pub u_max: Option<f64>,
+    /// The scene's obstacles.
+    pub obstacles: usize,
+}

@@ -28,7 +28,7 @@
 
 use super::barrier_qp::{self as qp, Ball, Constraint, Program};
 use super::decentralized;
-use super::safe_velocity::{Barrier, Limit, Row};
+use super::rows::{Barrier, Limit, Row};
 use super::team::{dot, limit_norm, sub, Team, TeamOutcome, P3};
 use super::Settings;
 use crate::deadline::Deadline;

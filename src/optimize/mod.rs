@@ -1,8 +1,10 @@
 //! Convex programs solved with clarabel.
 //!
-//! - [`safe_velocity`]: the barrier-certificate QP (collision, obstacle,
-//!   workspace and connectivity constraints, second-order-cone speed limit),
-//!   with a slack-relaxed fallback when the hard problem is infeasible;
+//! - [`team`], [`unicycle`], [`double_integrator`], [`decentralized`]: the
+//!   barrier-certificate QPs of every robot model (collision, obstacle,
+//!   workspace and connectivity rows, speed limits), one program
+//!   ([`barrier_qp`]) with a slack-relaxed fallback when the hard problem is
+//!   infeasible, in the vocabulary of [`rows`];
 //! - [`edge_weights`]: lambda_2-maximising edge weights (Boyd 2006) as an SDP
 //!   on a banded basis of the complement of 1;
 //! - [`add_edges`]: choosing k edges to add (Ghosh & Boyd 2006): SDP
@@ -26,7 +28,7 @@ pub mod lambda2_subspace;
 pub mod laplacian_sdp;
 mod pacing;
 pub mod qp_cost;
-pub mod safe_velocity;
+pub mod rows;
 pub mod speed_polygon;
 pub mod supergradient;
 pub mod team;

@@ -5,7 +5,7 @@
 //! of the pruning width form a separator that the elimination cannot avoid;
 //! without a speed limit every pair couples and the front is the whole team).
 
-use super::safe_velocity::{cutoff, Barrier, SpeedNorm};
+use super::rows::{cutoff, Barrier, SpeedNorm};
 use crate::cost::{self, Cost};
 use crate::graph::crowding::Crowding;
 

@@ -9,7 +9,8 @@
 //! that leave no angular gap of pi or more bound the polygon, so it has a
 //! largest speed (the farthest vertex), which prunes rows as u_max does.
 
-use super::team::P3;
+/// A velocity of the team's QP (third entry 0 in the plane).
+type P3 = [f64; 3];
 
 /// Most half-planes a speed polygon may have.
 pub const MAX_ROWS: usize = 64;

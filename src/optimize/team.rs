@@ -20,7 +20,7 @@
 
 use super::barrier_qp::{self as qp, Ball, Constraint, Program};
 use super::decentralized::{self, Mode};
-use super::safe_velocity::{cutoff, Barrier, Row, SpeedNorm};
+use super::rows::{cutoff, Barrier, Row, SpeedNorm};
 use super::speed_polygon::SpeedPolygon;
 use super::{RunInfo, Settings, SolveStatus};
 use crate::deadline::Deadline;

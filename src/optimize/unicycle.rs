@@ -11,7 +11,7 @@
 //! QP in (v, omega) with weights (1, l^2).
 
 use super::barrier_qp::Constraint;
-use super::safe_velocity::{Limit, Row};
+use super::rows::{Limit, Row};
 use super::team::{Team, TeamOutcome, P3};
 use super::Settings;
 use crate::deadline::Deadline;

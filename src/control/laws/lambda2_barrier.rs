@@ -19,7 +19,7 @@ use crate::control::filter::Filter;
 use crate::control::{ControlError, Controller, Eval, LawState, Scene, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
-use crate::optimize::safe_velocity::Barrier;
+use crate::optimize::rows::Barrier;
 use crate::validate::Invalids;
 
 /// A nominal law run through the safe-velocity QP.

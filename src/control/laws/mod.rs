@@ -298,18 +298,7 @@ impl std::fmt::Display for Child {
     }
 }
 
-/// What a law's cost depends on besides positions.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct CostScene {
-    /// 2 or 3.
-    pub dim: usize,
-    /// The communication range the law would use.
-    pub range: Option<f64>,
-    /// The scene's speed limit.
-    pub u_max: Option<f64>,
-    /// The scene's obstacles.
-    pub obstacles: usize,
-}
+pub use super::CostScene;
 
 macro_rules! laws {
     ($($module:ident :: $name:ident),+ $(,)?) => {

@@ -6,7 +6,9 @@
 
 use rand::{Rng, SeedableRng};
 
-use crate::optimize::safe_velocity::{Obstacle, Problem};
+pub mod planar;
+
+use planar::{Obstacle, Problem};
 
 /// Henneberg type I/II sequence: a Laman graph with 2n - 3 edges.
 pub fn laman(n: usize, seed: u64) -> Vec<[usize; 2]> {
