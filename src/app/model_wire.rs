@@ -119,7 +119,10 @@ fn positions(errs: &mut Invalids, rows: StateRows) -> (usize, Vec<P3>) {
         errs.push(at, "needs at least one agent");
     }
     let Some(dim) = dimension(errs, at, p) else {
-        return (2, Vec::new());
+        // The nearest dimension, so the other rows are still checked
+        // against a width the request could have meant.
+        let near = p.first().map_or(2, Row::count).clamp(2, 3);
+        return (near, Vec::new());
     };
     let why = format!("the team is {dim}-D, set by {at}/0");
     (dim, rows_of(errs, at, p, dim, &why))

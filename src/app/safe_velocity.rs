@@ -13,6 +13,7 @@ use serde::Deserialize;
 use super::common::{optional_positive, positive, rows_of, vector};
 use super::filter_report::{Report, SafeVelocityResponse};
 use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
+use super::model_wire::{prepare, StateRows, Team as Prepared};
 use super::obstacle_wire::{obstacles_of, ObstacleWire};
 use super::row::Row as WireRow;
 use super::ServiceError;
@@ -109,92 +110,27 @@ struct Filter {
     nominal: Vec<P3>,
 }
 
-fn state(
-    errs: &mut Invalids,
-    req: &SafeVelocityRequest,
-    model: &Model,
-) -> (usize, Vec<P3>, Option<Vec<P3>>) {
-    let (at, rows) = match model.state() {
-        State::Poses => ("/poses", req.poses.as_deref()),
-        _ => ("/positions", req.positions.as_deref()),
-    };
-    match model.state() {
-        State::Poses => absent(
-            errs,
-            "/positions",
-            &req.positions,
-            model,
-            "send poses [x, y, theta]",
-        ),
-        _ => absent(errs, "/poses", &req.poses, model, "send positions"),
-    }
-    let Some(rows) = rows else {
-        errs.push(at, format!("is required by the {} model", model.name()));
-        return (2, Vec::new(), None);
-    };
-    if rows.is_empty() {
-        errs.push(at, "needs at least one agent");
-    }
-    let dim = match model.state() {
-        State::Poses => 3,
-        _ => rows.first().map_or(2, WireRow::count),
-    };
-    if model.state() != State::Poses && !(dim == 2 || dim == 3) {
-        errs.push(
-            format!("{at}/0"),
-            format!("has {dim} entries; positions are 2-D or 3-D"),
-        );
-    }
-    let why = match model.state() {
-        State::Poses => "[x, y, theta]".to_string(),
-        _ => format!("the team is {dim}-D, set by {at}/0"),
-    };
-    let pts = rows_of(errs, at, rows, dim, &why);
-    let d = if model.state() == State::Poses {
-        2
-    } else {
-        dim.clamp(2, 3)
-    };
-    let velocities = match model.state() {
-        State::PositionsAndVelocities => match &req.velocities {
-            Some(v) => {
-                if v.len() != pts.len() {
-                    errs.push(
-                        "/velocities",
-                        format!(
-                            "has {} rows, expected one per agent ({})",
-                            v.len(),
-                            pts.len()
-                        ),
-                    );
-                }
-                Some(rows_of(errs, "/velocities", v, d, &why))
-            }
-            None => {
-                errs.push("/velocities", "is required by the double_integrator model");
-                None
-            }
-        },
-        _ => {
-            absent(
-                errs,
-                "/velocities",
-                &req.velocities,
-                model,
-                "only double integrators have velocities",
-            );
-            None
-        }
-    };
-    (d, pts, velocities)
-}
-
 fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settings), ServiceError> {
     let mut errs = Invalids::default();
     let model = req.model.clone().unwrap_or_default();
     let layout = model.state();
-    let (d, pts, velocities) = state(&mut errs, &req, &model);
-    let n = pts.len();
+    if layout == State::PositionsAndVelocities && req.velocities.is_none() {
+        errs.push("/velocities", "is required by the double_integrator model");
+    }
+    let Prepared {
+        dim: d,
+        model,
+        body,
+    } = prepare(
+        &mut errs,
+        Some(&model),
+        StateRows {
+            positions: req.positions.as_deref().map(|r| ("/positions", r)),
+            poses: req.poses.as_deref().map(|r| ("/poses", r)),
+            velocities: req.velocities.as_deref().map(|r| ("/velocities", r)),
+        },
+    );
+    let n = body.x.len();
     if n > config.max_agents {
         errs.push(
             if layout == State::Poses {
@@ -329,7 +265,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
     });
     let team = Team {
         dim: d,
-        positions: pts.clone(),
+        positions: body.x.clone(),
         nominal: nominal.clone(),
         radii,
         gamma,
@@ -347,7 +283,6 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         min_lambda2: req.min_lambda2,
         mode: req.mode,
     };
-    model.validate(&mut errs, "/model", n);
     match model.speed_limit() {
         Ok(()) => optional_positive(&mut errs, "/u_max", req.u_max),
         Err(instead) => absent(&mut errs, "/u_max", &req.u_max, &model, instead),
@@ -363,10 +298,7 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
     let filter = Filter {
         model,
         team,
-        body: Body {
-            x: pts,
-            v: velocities.unwrap_or_default(),
-        },
+        body,
         nominal,
     };
     errs.into_result()?;
