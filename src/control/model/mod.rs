@@ -249,6 +249,8 @@ impl Default for Model {
     }
 }
 
+/// A model is used as what it does (`model.advance(..)`), so call sites need
+/// neither a match nor a `dynamics()` hop.
 impl std::ops::Deref for Model {
     type Target = dyn Dynamics;
     fn deref(&self) -> &Self::Target {
