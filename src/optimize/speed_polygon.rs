@@ -180,6 +180,36 @@ mod tests {
         assert!(!p.binds(inside, 1e-6));
     }
 
+    /// After limiting, every row holds exactly in floating point, with the
+    /// rows' arithmetic done here rather than by the polygon; the one-shot
+    /// scale 1 / over overshoots some of these directions by an ulp, so the
+    /// nudges are exercised.
+    #[test]
+    fn limited_speeds_meet_every_row_exactly_in_floating_point() {
+        let rows = octagon(0.2 * (PI / 8.0).cos());
+        let p = SpeedPolygon::new(rows.clone()).unwrap();
+        let dot = |r: &[f64; 3], u: &P3| r[0] * u[0] + r[1] * u[1];
+        let mut overshoots = 0;
+        for k in 0..4000 {
+            let t = 0.1 + k as f64 * 0.001_570_8;
+            let s = 0.3 + (k % 17) as f64 * 0.37;
+            let mut u = [s * t.cos(), s * t.sin(), 0.0];
+            let over = rows.iter().map(|r| dot(r, &u) / r[2]).fold(0.0, f64::max);
+            let f = 1.0 / over;
+            let once = [u[0] * f, u[1] * f, 0.0];
+            overshoots += rows.iter().any(|r| dot(r, &once) > r[2]) as usize;
+            p.limit(&mut u);
+            for r in &rows {
+                assert!(dot(r, &u) <= r[2], "{k}: {u:?} breaks {r:?}");
+            }
+            assert!(
+                rows.iter().any(|r| dot(r, &u) >= r[2] * (1.0 - 1e-12)),
+                "{k}: {u:?} stopped short of the boundary"
+            );
+        }
+        assert!(overshoots > 0, "no direction needed a nudge");
+    }
+
     #[test]
     fn limiting_divides_each_row_by_its_own_offset() {
         // Unit facets except the one at pi/4, pulled in to 0.5: (2, 2) meets
