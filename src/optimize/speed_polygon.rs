@@ -166,6 +166,26 @@ mod tests {
         );
     }
 
+    /// Turned off the axes, no facet normal has a zero entry, so every vertex
+    /// comes from the full 2 x 2 determinant: the circumradius stays
+    /// apothem / cos(pi/8) at any rotation.
+    #[test]
+    fn a_turned_octagons_farthest_vertex_is_its_circumradius() {
+        for turn in [0.3, 1.0, 2.2] {
+            let rows: Vec<[f64; 3]> = octagon(0.5)
+                .into_iter()
+                .enumerate()
+                .map(|(k, r)| {
+                    let t = k as f64 * PI / 4.0 + turn;
+                    [t.cos(), t.sin(), r[2]]
+                })
+                .collect();
+            let p = SpeedPolygon::new(rows).unwrap();
+            let want = 0.5 / (PI / 8.0).cos();
+            assert!((p.radius() - want).abs() < 1e-14, "{turn}: {}", p.radius());
+        }
+    }
+
     #[test]
     fn limiting_scales_into_the_polygon_exactly_and_leaves_the_inside_alone() {
         let p = SpeedPolygon::new(octagon(1.0)).unwrap();
