@@ -119,17 +119,8 @@ fn derived<T: JsonSchema>() -> Value {
 #[test]
 fn law_schemas_match_the_law_types() {
     let spec = spec();
-    let mut generator = SchemaGenerator::default();
     let mut problems = Vec::new();
-    let schemas = Law::schemas(&mut generator);
-    let defs = generator.definitions().clone();
-    for (kind, schema) in schemas {
-        // A law's schema is a $ref into the generator's definitions.
-        let mut derived = schema.to_value();
-        if let Some(r) = derived.get("$ref").and_then(|r| r.as_str()) {
-            let key = r.rsplit('/').next().unwrap();
-            derived = defs[key].clone();
-        }
+    for (kind, derived) in inlined(Law::schemas) {
         let name = spec_name(kind);
         let documented = spec_schema(&spec, &name);
         let kinds = &documented["properties"]["kind"];
@@ -258,10 +249,13 @@ fn shared_parameter_schemas_match_their_types() {
     );
 }
 
-/// Each model's parameter schema, inlined from the generator's definitions.
-fn model_schemas() -> Vec<(&'static str, Value)> {
+/// Each kind's parameter schema, by kind, inlined: a derived schema is a
+/// `$ref` into the generator's definitions.
+fn inlined(
+    schemas: fn(&mut SchemaGenerator) -> Vec<(&'static str, schemars::Schema)>,
+) -> Vec<(&'static str, Value)> {
     let mut generator = SchemaGenerator::default();
-    let schemas = Model::schemas(&mut generator);
+    let schemas = schemas(&mut generator);
     let defs = generator.definitions().clone();
     schemas
         .into_iter()
@@ -279,7 +273,7 @@ fn model_schemas() -> Vec<(&'static str, Value)> {
 fn model_schemas_match_the_model_types() {
     let spec = spec();
     let mut problems = Vec::new();
-    for (kind, derived) in model_schemas() {
+    for (kind, derived) in inlined(Model::schemas) {
         let name = format!("{}Model", camel(kind));
         let documented = spec_schema(&spec, &name);
         if documented["properties"]["kind"]["const"].as_str() != Some(kind) {
