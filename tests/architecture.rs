@@ -311,3 +311,80 @@ fn the_circle_reader_sees_grouped_imports() {
         ["team"]
     );
 }
+
+/// The files a plain `mod name;` item reaches from `lib.rs` and `main.rs`.
+/// A module declared inside a macro is compiled but invisible to the tools
+/// that read `mod` items syntactically: rustfmt leaves it unformatted and
+/// cargo-mutants never mutates it.
+fn declared_files() -> BTreeSet<PathBuf> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut reached = BTreeSet::new();
+    let mut stack = vec![src.join("lib.rs"), src.join("main.rs")];
+    while let Some(file) = stack.pop() {
+        if !reached.insert(file.clone()) {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        let owns_dir = matches!(
+            file.file_name().and_then(|n| n.to_str()),
+            Some("mod.rs" | "lib.rs" | "main.rs")
+        );
+        let dir = if owns_dir {
+            file.parent().unwrap().to_path_buf()
+        } else {
+            file.with_extension("")
+        };
+        for line in code(&text) {
+            if let Some(name) = plain_mod(line) {
+                let flat = dir.join(format!("{name}.rs"));
+                let nested = dir.join(&name).join("mod.rs");
+                let child = if flat.exists() { flat } else { nested };
+                assert!(
+                    child.exists(),
+                    "{}: `mod {name};` has no file",
+                    file.display()
+                );
+                stack.push(child);
+            }
+        }
+    }
+    reached
+}
+
+/// `name` when the line is a plain out-of-line module item (`pub mod name;`).
+fn plain_mod(line: &str) -> Option<String> {
+    let mut words = line.split_whitespace().peekable();
+    while words
+        .peek()
+        .is_some_and(|w| *w == "pub" || w.starts_with("pub(") || w.starts_with("#["))
+    {
+        words.next();
+    }
+    (words.next()? == "mod").then_some(())?;
+    let name = words.next()?.strip_suffix(';')?;
+    let plain = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    plain.then(|| name.to_string())
+}
+
+#[test]
+fn every_source_file_is_declared_by_a_plain_mod_item() {
+    let declared = declared_files();
+    let stray: Vec<String> = sources("")
+        .into_iter()
+        .map(|(p, _)| p)
+        .filter(|p| !declared.contains(p))
+        .map(|p| p.display().to_string())
+        .collect();
+    assert!(
+        stray.is_empty(),
+        "files no plain `mod` item reaches (rustfmt and cargo-mutants skip them): {stray:?}"
+    );
+}
+
+#[test]
+fn the_mod_reader_sees_only_plain_items() {
+    assert_eq!(plain_mod("pub mod unicycle;").as_deref(), Some("unicycle"));
+    assert_eq!(plain_mod("pub(crate) mod rows;").as_deref(), Some("rows"));
+    assert_eq!(plain_mod("mod tests {"), None);
+    assert_eq!(plain_mod("$(pub mod $module;)+"), None);
+}

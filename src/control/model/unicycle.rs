@@ -13,8 +13,8 @@ use super::{Body, Dynamics, Mapping, ModelKind, Safe, State};
 use crate::control::P3;
 use crate::deadline::Deadline;
 use crate::optimize::team::Team;
-use crate::optimize::Settings;
 use crate::optimize::unicycle::{self as program, Wheels};
+use crate::optimize::Settings;
 use crate::validate::{positive, Invalids};
 
 /// A differential drive on the wire.
