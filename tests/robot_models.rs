@@ -982,3 +982,70 @@ fn a_double_integrators_gamma_reads_the_same_in_the_model_and_beside_it() {
         );
     }
 }
+
+/// One filter: for every model, a step's filter on the model's inputs is
+/// the safe-velocity endpoint on the same inputs (the step without its
+/// filter gives them), row parameters, obstacles and walls alike.
+#[test]
+fn the_step_filter_and_safe_velocity_are_one_filter_for_every_model() {
+    // The wall x = 0.75 binds for every team (f gamma (0.75 - 0.1 - x) is
+    // below the goal law's pull), and so do the pairs and the obstacle.
+    let obstacles = json!([{"center": [0.45, 0.45], "radius": 0.05}]);
+    let workspace = json!({"min": [-2.0, -2.0], "max": [0.75, 2.0]});
+    let teams = [
+        (
+            json!(null),
+            json!({"positions": [[0.0, 0.0], [0.3, 0.05], [0.2, 0.5]]}),
+        ),
+        (
+            json!({"kind": "unicycle", "projection_distance": 0.05}),
+            json!({"poses": [[0.0, 0.0, 0.2], [0.3, 0.05, 3.0], [0.2, 0.5, -1.0]]}),
+        ),
+        (
+            json!({"kind": "double_integrator", "a_max": 2.0, "gamma": 3.0}),
+            json!({"positions": [[0.0, 0.0], [0.3, 0.05], [0.2, 0.5]],
+                   "velocities": [[0.4, 0.0], [-0.4, 0.1], [0.0, -0.3]]}),
+        ),
+    ];
+    for (model, state) in teams {
+        let mut req = state.clone();
+        req["goal"] = json!([1.0, 0.3]);
+        req["law"] = json!({"kind": "goal", "gain": 1.5});
+        req["obstacles"] = obstacles.clone();
+        if !model.is_null() {
+            req["model"] = model.clone();
+        }
+        let nominal = controls(&step(req.clone()).unwrap());
+        req["filter"] = json!({"safety_distance": 0.2, "barrier": "linear", "gamma": 4.0,
+                               "wall_gain_factor": 0.5, "workspace": workspace});
+        let stepped = controls(&step(req).unwrap());
+        let mut direct = state.clone();
+        direct["nominal"] = json!(nominal);
+        direct["obstacles"] = obstacles.clone();
+        direct["safety_distance"] = json!(0.2);
+        direct["wall_gain_factor"] = json!(0.5);
+        direct["workspace"] = workspace.clone();
+        // A double integrator's rows take the model's gain and alpha; the
+        // step's first-order gamma and barrier do not apply to it.
+        if model.is_null() || model["kind"] == "unicycle" {
+            direct["gamma"] = json!(4.0);
+            direct["barrier"] = json!("linear");
+        }
+        if !model.is_null() {
+            direct["model"] = model.clone();
+        }
+        let filtered = controls(&ok(direct));
+        assert_ne!(
+            stepped, nominal,
+            "{model}: the rows must bind for the check to mean anything"
+        );
+        for (a, b) in stepped.iter().zip(&filtered) {
+            let gap = a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(gap < 1e-9, "{model}: step {a:?} vs safe-velocity {b:?}");
+        }
+    }
+}

@@ -10,27 +10,24 @@
 
 use serde::Deserialize;
 
-use super::common::{optional_positive, positive, rows_of, vector};
+use super::common::{optional_positive, rows_of};
 use super::filter_report::{Report, SafeVelocityResponse};
-use super::graph_input::{edges_of, EdgeWire, MAX_COORD};
+use super::graph_input::{edges_of, EdgeWire};
 use super::model_wire::{prepare, StateRows, Team as Prepared};
 use super::obstacle_wire::{obstacles_of, ObstacleWire};
 use super::row::Row as WireRow;
 use super::ServiceError;
 use crate::config::Config;
-use crate::control::filter::Workspace;
+use crate::control::filter::{Filter, Workspace};
 use crate::control::model::{Body, Model, State};
+use crate::control::{CostScene, Scene, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
-use crate::graph::crowding::Crowding;
 use crate::optimize::decentralized::Mode;
-use crate::optimize::double_integrator as di;
-use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::rows::{self as sv, Barrier, SpeedNorm};
 use crate::optimize::speed_polygon::SpeedPolygon;
-use crate::optimize::team::{Team, P3};
 use crate::optimize::Settings;
-use crate::validate::{check_finite, Invalids};
+use crate::validate::Invalids;
 
 /// The `SafeVelocityRequest` document.
 #[derive(Debug, Clone, Deserialize)]
@@ -101,16 +98,49 @@ fn absent<T>(errs: &mut Invalids, at: &str, v: &Option<T>, model: &Model, instea
     }
 }
 
-/// A validated request, ready to solve: the model, the rows' parameters
-/// and the team's state, the nominal inputs.
-struct Filter {
+/// The request's filter in the one description every endpoint solves; the
+/// gains a request leaves out are the model's, and `polygon` is the speed
+/// polygon once read.
+fn filter_of(req: &SafeVelocityRequest, model: &Model, polygon: Option<SpeedPolygon>) -> Filter {
+    let (gamma, barrier) = model.filter_gains();
+    Filter {
+        safety_distance: req.safety_distance.unwrap_or(sv::DEFAULT_SAFETY_DISTANCE),
+        gamma: req.gamma.unwrap_or(gamma),
+        barrier: req.barrier.unwrap_or(barrier),
+        speed_norm: req.speed_norm,
+        workspace: req.workspace.clone(),
+        min_lambda2: req.min_lambda2,
+        range: req.range,
+        keep_graph_edges: false,
+        wall_gain_factor: req.wall_gain_factor,
+        radii: req.radii.clone(),
+        mode: req.mode,
+        settings: req.settings,
+        vertical_scale: req.vertical_scale,
+        speed_polygon: polygon,
+        keep_edges: edges_of(Some(req.keep_edges.clone())).unwrap_or_default(),
+    }
+}
+
+/// The team's state rows as the request names them.
+fn state_rows(req: &SafeVelocityRequest) -> StateRows<'_> {
+    StateRows {
+        positions: req.positions.as_deref().map(|r| ("/positions", r)),
+        poses: req.poses.as_deref().map(|r| ("/poses", r)),
+        velocities: req.velocities.as_deref().map(|r| ("/velocities", r)),
+    }
+}
+
+/// A validated request, ready to solve.
+struct Parts {
     model: Model,
-    team: Team,
+    filter: Filter,
+    scene: Scene,
     body: Body,
     nominal: Vec<P3>,
 }
 
-fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settings), ServiceError> {
+fn validate(config: &Config, req: SafeVelocityRequest) -> Result<Parts, ServiceError> {
     let mut errs = Invalids::default();
     let model = req.model.clone().unwrap_or_default();
     let layout = model.state();
@@ -121,27 +151,19 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         dim: d,
         model,
         body,
-    } = prepare(
-        &mut errs,
-        Some(&model),
-        StateRows {
-            positions: req.positions.as_deref().map(|r| ("/positions", r)),
-            poses: req.poses.as_deref().map(|r| ("/poses", r)),
-            velocities: req.velocities.as_deref().map(|r| ("/velocities", r)),
-        },
-    );
+    } = prepare(&mut errs, Some(&model), state_rows(&req));
     let n = body.x.len();
     if n > config.max_agents {
+        let at = if layout == State::Poses {
+            "/poses"
+        } else {
+            "/positions"
+        };
         errs.push(
-            if layout == State::Poses {
-                "/poses"
-            } else {
-                "/positions"
-            },
+            at,
             format!("{n} agents exceed the limit of {}", config.max_agents),
         );
     }
-    let input = model.input_width(d);
     // Without a state (n = 0) its own error says enough.
     if req.nominal.len() != n && n > 0 {
         errs.push(
@@ -157,152 +179,65 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<(Filter, Settin
         State::Poses => "[v, omega]".to_string(),
         State::PositionsAndVelocities => format!("a {d}-D acceleration"),
     };
-    let nominal = rows_of(&mut errs, "/nominal", &req.nominal, input, &what);
-    let radii = match (&req.radii, req.safety_distance) {
-        (Some(_), Some(_)) => {
-            errs.push("/radii", "give radii or safety_distance, not both");
-            vec![0.0; n]
-        }
-        (Some(r), None) => {
-            if r.len() != n {
-                errs.push(
-                    "/radii",
-                    format!("has {} entries, expected one per agent ({n})", r.len()),
-                );
-            }
-            for (i, &x) in r.iter().enumerate() {
-                positive(&mut errs, &format!("/radii/{i}"), x);
-            }
-            r.clone()
-        }
-        (None, ds) => {
-            let ds = ds.unwrap_or(sv::DEFAULT_SAFETY_DISTANCE);
-            positive(&mut errs, "/safety_distance", ds);
-            vec![ds / 2.0; n]
-        }
-    };
-    let (gamma_default, barrier_default) = match &model {
-        Model::DoubleIntegrator(m) => {
-            if let (Some(_), Some(_)) = (m.gamma, req.gamma) {
-                errs.push("/model/gamma", "give gamma once: in the model or beside it");
-            }
-            if m.velocity_gain.is_some() {
-                errs.push(
-                    "/model/velocity_gain",
-                    "is the tracking layer of control/step and scenarios; the nominal here is already an acceleration",
-                );
-            }
-            (m.gamma.unwrap_or(di::DEFAULT_GAMMA), di::DEFAULT_BARRIER)
-        }
-        _ => (sv::DEFAULT_GAMMA, Barrier::Cubic),
-    };
-    let gamma = req.gamma.unwrap_or(gamma_default);
-    positive(&mut errs, "/gamma", gamma);
-    let obstacles = obstacles_of(&mut errs, &req.obstacles, d);
-    let workspace = req.workspace.as_ref().map(|w| {
-        let why = format!("the team is {d}-D");
-        let lo = vector(&mut errs, "/workspace/min", &w.min, d, &why);
-        let hi = vector(&mut errs, "/workspace/max", &w.max, d, &why);
-        let widest = 2.0 * radii.iter().copied().fold(0.0, f64::max);
-        for k in 0..d {
-            if hi[k] - lo[k] <= widest {
-                errs.push(
-                    format!("/workspace/max/{k}"),
-                    "the workspace must be wider than the agents",
-                );
-            }
-        }
-        (lo, hi)
-    });
-    positive(&mut errs, "/wall_gain_factor", req.wall_gain_factor);
-    check_finite(
+    let nominal = rows_of(
         &mut errs,
-        || "/vertical_scale".into(),
-        req.vertical_scale,
-        MAX_COORD,
+        "/nominal",
+        &req.nominal,
+        model.input_width(d),
+        &what,
     );
-    if req.vertical_scale < 1.0 {
-        errs.push(
-            "/vertical_scale",
-            format!("must be at least 1, got {}", req.vertical_scale),
-        );
+    if let (Some(_), Some(_)) = (&req.radii, req.safety_distance) {
+        errs.push("/radii", "give radii or safety_distance, not both");
     }
-    let keep = edges_of(Some(req.keep_edges.clone())).unwrap_or_default();
-    for (k, &[i, j]) in keep.iter().enumerate() {
-        if i >= n || j >= n || i == j {
-            errs.push(
-                format!("/keep_edges/{k}"),
-                format!("[{i}, {j}] is not a pair of distinct agents in 0..{n}"),
-            );
-        }
-    }
-    if let Some(r) = req.range {
-        positive(&mut errs, "/range", r);
-    } else if !keep.is_empty() || req.min_lambda2.is_some() {
-        errs.push("/range", "needed by keep_edges and min_lambda2");
-    }
-    if let Some(e) = req.min_lambda2 {
-        check_finite(&mut errs, || "/min_lambda2".into(), e, MAX_COORD);
-        if e < 0.0 {
-            errs.push("/min_lambda2", format!("must be nonnegative, got {e}"));
-        }
-    }
-    req.settings.validate("/settings", &mut errs);
-    let speed_polygon = req.speed_polygon.clone().and_then(|rows| {
+    model.check_direct(&mut errs, "/model", req.gamma);
+    let polygon = req.speed_polygon.clone().and_then(|rows| {
         if layout != State::Positions || d != 2 {
-            errs.push(
-                "/speed_polygon",
-                format!(
-                    "bounds the velocities of single integrators in the plane; this team is {d}-D {}",
-                    model.name()
-                ),
+            let why = format!(
+                "bounds the velocities of single integrators in the plane; this team is {d}-D {}",
+                model.name()
             );
+            errs.push("/speed_polygon", why);
             return None;
         }
         SpeedPolygon::new(rows)
             .map_err(|why| errs.push("/speed_polygon", why))
             .ok()
     });
-    let team = Team {
-        dim: d,
-        positions: body.x.clone(),
-        nominal: nominal.clone(),
-        radii,
-        gamma,
-        barrier: req.barrier.unwrap_or(barrier_default),
-        obstacles,
-        workspace,
-        wall_gain_factor: req.wall_gain_factor,
-        vertical_scale: req.vertical_scale,
-        u_max: req.u_max,
-        speed_norm: req.speed_norm,
-        speed_polygon,
-        speed_bound: None,
-        keep_edges: keep,
-        range: req.range,
-        min_lambda2: req.min_lambda2,
-        mode: req.mode,
-    };
+    let filter = filter_of(&req, &model, polygon);
+    filter.validate("", &mut errs);
+    if req.range.is_none() && filter.needs_range() {
+        errs.push("/range", "needed by keep_edges and min_lambda2");
+    }
+    if let Some(why) = model.refuses(&filter) {
+        let at = if filter.min_lambda2.is_some() {
+            "/min_lambda2"
+        } else {
+            "/keep_edges"
+        };
+        errs.push(at, why);
+    }
     match model.speed_limit() {
         Ok(()) => optional_positive(&mut errs, "/u_max", req.u_max),
         Err(instead) => absent(&mut errs, "/u_max", &req.u_max, &model, instead),
     }
-    if layout == State::PositionsAndVelocities
-        && (!team.keep_edges.is_empty() || team.min_lambda2.is_some())
-    {
-        errs.push(
-            if team.min_lambda2.is_some() { "/min_lambda2" } else { "/keep_edges" },
-            "kept edges and the lambda_2 barrier are first-order rows: filter velocities (a single-integrator or unicycle team), not accelerations",
-        );
+    let scene = Scene {
+        dim: d,
+        obstacles: obstacles_of(&mut errs, &req.obstacles, d),
+        u_max: req.u_max,
+        ..Scene::default()
+    };
+    // Without a state (n = 0) its own error says enough.
+    if n > 0 {
+        filter.require("", &scene, n, &mut errs);
     }
-    let filter = Filter {
+    errs.into_result()?;
+    Ok(Parts {
         model,
-        team,
+        filter,
+        scene,
         body,
         nominal,
-    };
-    errs.into_result()?;
-    Ok((filter, req.settings))
+    })
 }
 
 /// The safe-velocity endpoint without HTTP.
@@ -311,14 +246,16 @@ pub fn safe_velocity_response(
     req: SafeVelocityRequest,
     deadline: &Deadline,
 ) -> Result<SafeVelocityResponse, ServiceError> {
-    let (f, settings) = validate(config, req)?;
-    let d = f.team.dim;
-    let input = f.model.input_width(d);
-    let safe = f
+    let p = validate(config, req)?;
+    let d = p.scene.dim;
+    let points = p.model.points(&p.body);
+    let team = p.filter.team(&p.scene, &points, &p.nominal, p.filter.range);
+    let safe = p
         .model
-        .filter(f.team, &f.body, &f.nominal, &settings, deadline);
+        .filter(team, &p.body, &p.nominal, &p.filter.settings, deadline);
+    let input = p.model.input_width(d);
     let controls = safe.inputs.map(|c| super::row::rows(&c, input));
-    Ok(Report::of_team(f.model.name(), d, controls, safe.objective, safe.outcome).wire())
+    Ok(Report::of_team(p.model.name(), d, controls, safe.objective, safe.outcome).wire())
 }
 
 /// `POST /v1/control/safe-velocity`.
@@ -326,7 +263,8 @@ pub struct SafeVelocity;
 
 impl super::UseCase for SafeVelocity {
     fn cost(config: &Config, req: &SafeVelocityRequest) -> Result<Cost, ServiceError> {
-        let layout = req.model.as_ref().map_or(State::Positions, |m| m.state());
+        let model = req.model.clone().unwrap_or_default();
+        let layout = model.state();
         let Some(state) = (match layout {
             State::Poses => req.poses.as_ref(),
             _ => req.positions.as_ref(),
@@ -337,51 +275,23 @@ impl super::UseCase for SafeVelocity {
             // Validation names the agent limit before anything is built.
             return Ok(Cost::default());
         }
-        let widest = match (&req.radii, req.safety_distance) {
-            (Some(r), _) => {
-                2.0 * r
-                    .iter()
-                    .copied()
-                    .filter(|x| x.is_finite())
-                    .fold(0.0, f64::max)
-            }
-            (None, ds) => ds.unwrap_or(sv::DEFAULT_SAFETY_DISTANCE),
-        };
         // Pruning only under a single integrator's speed limit; the other
-        // models are counted with every pair, an upper bound. A speed
-        // polygon prunes at its farthest vertex, as a disc of that radius.
+        // models are counted with every pair, an upper bound.
+        let first_order = layout == State::Positions;
         let polygon = req
             .speed_polygon
             .clone()
+            .filter(|_| first_order)
             .and_then(|rows| SpeedPolygon::new(rows).ok());
-        let polygon_rows = polygon.as_ref().map_or(0, |p| p.rows().len());
-        let (u_max, speed_norm) = match (req.u_max, polygon) {
-            _ if layout != State::Positions => (None, req.speed_norm),
-            (None, Some(p)) => (Some(p.radius()), SpeedNorm::Euclidean),
-            (u, _) => (u, req.speed_norm),
-        };
-        let shape = QpShape {
-            safety_distance: widest,
-            gamma: req.gamma.unwrap_or(sv::DEFAULT_GAMMA),
-            barrier: req.barrier.unwrap_or_default(),
-            u_max,
-            polygon_rows,
-            speed_norm,
+        let filter = filter_of(req, &model, polygon);
+        let scene = CostScene {
+            dim: state.first().map_or(2, |r| r.entries().len()),
+            range: req.range,
+            u_max: req.u_max.filter(|_| first_order),
             obstacles: req.obstacles.len(),
-            workspace: req.workspace.is_some(),
-            keep_edges: req.keep_edges.len(),
         };
-        let size = QpSize::of(state, &shape);
-        let mut cost = size.cost();
-        if let (Some(_), Some(r)) = (req.min_lambda2, req.range) {
-            let edges = Crowding::of(state, r).pairs;
-            cost = cost.and(crate::spectral::cost::fiedler(
-                state.len(),
-                edges,
-                config.dense_max_nodes,
-            ));
-        }
-        let (pointer, advice) = if u_max.is_none() {
+        let (cost, size) = filter.cost_and_size(state, &scene, config.dense_max_nodes);
+        let (pointer, advice) = if scene.u_max.is_none() && filter.speed_polygon.is_none() {
             (
                 "/u_max",
                 "give u_max so distant pairs can be pruned, or send fewer agents",

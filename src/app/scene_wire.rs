@@ -11,7 +11,7 @@ use super::row::Row;
 use crate::config::Config;
 use crate::control::filter::Filter;
 use crate::control::laws::LawSpec;
-use crate::control::model::{Model, State};
+use crate::control::model::Model;
 use crate::control::period::team_law;
 use crate::control::{Controller, GraphRule, Law, Scene, P3};
 use crate::graph::{Graph, GraphLimits};
@@ -240,15 +240,9 @@ pub fn controller_parts(
     })
 }
 
-/// A model's filter: double integrators have no first-order rows (kept
-/// edges, the lambda_2 barrier), as on the safe-velocity endpoint.
+/// A model's filter: the model says which rows it cannot keep.
 pub fn check_model_filter(errs: &mut Invalids, model: &Model, filter: Option<&Filter>, at: &str) {
-    if let (State::PositionsAndVelocities, Some(f)) = (model.state(), filter) {
-        if f.min_lambda2.is_some() || f.keep_graph_edges {
-            errs.push(
-                at,
-                "kept edges and the lambda_2 barrier are first-order rows: a double-integrator team's filter keeps its pairs, obstacles and walls (nest a lambda2_barrier law to shape its velocities)",
-            );
-        }
+    if let Some(why) = filter.and_then(|f| model.refuses(f)) {
+        errs.push(at, why);
     }
 }

@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use super::{Scene, P3};
 use crate::deadline::Deadline;
 use crate::optimize::decentralized::Mode;
+use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::rows::{self as sv, Barrier, SpeedNorm};
+use crate::optimize::speed_polygon::SpeedPolygon;
 use crate::optimize::team::{Team, TeamOutcome};
 use crate::optimize::Settings;
 use crate::validate::{check_finite, Invalids, MAX_COORD};
@@ -65,10 +67,13 @@ pub fn lift(v: &[f64]) -> P3 {
     std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0))
 }
 
-/// QP parameters; the speed limit and obstacles come from the scene.
-/// Defaults: the Robotarium's D_s = 0.15 m, gamma = 100, cubic barrier;
-/// euclidean speed norm; no workspace; no connectivity rows. A request's
-/// `filter` spells it as it is here.
+/// The one description of the safety filter every endpoint and the
+/// simulator build rows from; the speed limit and obstacles come from the
+/// scene. Defaults: the Robotarium's D_s = 0.15 m, gamma = 100, cubic
+/// barrier; euclidean speed norm; no workspace; no connectivity rows. A
+/// request's `filter` spells it as it is here; `safe-velocity`'s flat form
+/// converts into it and also sets the three fields the step's `filter`
+/// does not spell (`vertical_scale`, `speed_polygon`, `keep_edges`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct Filter {
@@ -104,6 +109,15 @@ pub struct Filter {
     pub mode: Mode,
     /// Solver settings.
     pub settings: Settings,
+    /// c_z >= 1: the pair keep-out is c_z times taller (3-D).
+    #[serde(skip)]
+    pub vertical_scale: f64,
+    /// Per-agent planar speed polygon (single integrators in the plane).
+    #[serde(skip)]
+    pub speed_polygon: Option<SpeedPolygon>,
+    /// Links kept within the range, besides the scene graph's.
+    #[serde(skip)]
+    pub keep_edges: Vec<[usize; 2]>,
 }
 
 impl Default for Filter {
@@ -121,6 +135,9 @@ impl Default for Filter {
             radii: None,
             mode: Mode::Centralized,
             settings: Settings::default(),
+            vertical_scale: 1.0,
+            speed_polygon: None,
+            keep_edges: Vec::new(),
         }
     }
 }
@@ -154,13 +171,32 @@ impl Filter {
         if let Some(w) = &self.workspace {
             w.validate(&format!("{at}/workspace"), self.widest(), errs);
         }
+        check_finite(
+            errs,
+            || format!("{at}/vertical_scale"),
+            self.vertical_scale,
+            MAX_COORD,
+        );
+        if self.vertical_scale < 1.0 {
+            errs.push(
+                format!("{at}/vertical_scale"),
+                format!("must be at least 1, got {}", self.vertical_scale),
+            );
+        }
         self.settings.validate(&format!("{at}/settings"), errs);
     }
 
-    /// The widest agent (m).
+    /// The widest agent (m); non-finite radii, which validation refuses,
+    /// are left out so a price taken before validation stays finite.
     fn widest(&self) -> f64 {
         match &self.radii {
-            Some(r) => 2.0 * r.iter().copied().fold(0.0, f64::max),
+            Some(r) => {
+                2.0 * r
+                    .iter()
+                    .copied()
+                    .filter(|x| x.is_finite())
+                    .fold(0.0, f64::max)
+            }
             None => self.safety_distance,
         }
     }
@@ -185,33 +221,63 @@ impl Filter {
                 );
             }
         }
+        for (k, &[i, j]) in self.keep_edges.iter().enumerate() {
+            if i >= n || j >= n || i == j {
+                errs.push(
+                    format!("{at}/keep_edges/{k}"),
+                    format!("[{i}, {j}] is not a pair of distinct agents in 0..{n}"),
+                );
+            }
+        }
+    }
+
+    /// Has rows on velocities that only a first-order model can keep (kept
+    /// edges, the lambda_2 barrier)?
+    pub fn first_order_rows(&self) -> bool {
+        self.needs_range()
     }
 
     /// Needs a range (kept edges or the lambda_2 barrier)?
     pub fn needs_range(&self) -> bool {
-        self.min_lambda2.is_some() || self.keep_graph_edges
+        self.min_lambda2.is_some() || self.keep_graph_edges || !self.keep_edges.is_empty()
     }
 
     /// What one filtered step costs at `x` (see [`crate::cost`]): the QP,
     /// and the Fiedler vector of the proximity graph for the lambda_2 row.
-    pub fn cost(
+    /// A speed polygon without a `u_max` prunes at its farthest vertex, as
+    /// a disc of that radius.
+    pub fn cost<P: AsRef<[f64]>>(
         &self,
-        x: &[P3],
+        x: &[P],
         scene: &super::CostScene,
         dense_max_nodes: usize,
     ) -> crate::cost::Cost {
-        let shape = crate::optimize::qp_cost::QpShape {
-            safety_distance: self.safety_distance,
+        self.cost_and_size(x, scene, dense_max_nodes).0
+    }
+
+    /// [`Self::cost`] with the QP's size, for a refusal that describes it.
+    pub fn cost_and_size<P: AsRef<[f64]>>(
+        &self,
+        x: &[P],
+        scene: &super::CostScene,
+        dense_max_nodes: usize,
+    ) -> (crate::cost::Cost, QpSize) {
+        let (u_max, speed_norm) = match (scene.u_max, &self.speed_polygon) {
+            (None, Some(p)) => (Some(p.radius()), SpeedNorm::Euclidean),
+            (u, _) => (u, self.speed_norm),
+        };
+        let shape = QpShape {
+            safety_distance: self.widest(),
             gamma: self.gamma,
             barrier: self.barrier,
-            u_max: scene.u_max,
-            speed_norm: self.speed_norm,
-            polygon_rows: 0,
+            u_max,
+            speed_norm,
+            polygon_rows: self.speed_polygon.as_ref().map_or(0, |p| p.rows().len()),
             obstacles: scene.obstacles,
             workspace: self.workspace.is_some(),
-            keep_edges: 0,
+            keep_edges: self.keep_edges.len(),
         };
-        let qp = crate::optimize::qp_cost::QpSize::of(x, &shape);
+        let qp = QpSize::of(x, &shape);
         let mut cost = qp.cost();
         if let (Some(_), Some(r)) = (self.min_lambda2, scene.range) {
             let edges = crate::graph::crowding::Crowding::of(x, r).pairs;
@@ -221,21 +287,22 @@ impl Filter {
                 dense_max_nodes,
             ));
         }
-        cost
+        (cost, qp)
     }
 
     /// The QP instance for nominal `u` at `x`.
     pub fn team(&self, scene: &Scene, x: &[P3], u: &[P3], range: Option<f64>) -> Team {
-        let keep_edges = match (self.keep_graph_edges, range) {
-            (true, Some(r)) => scene
-                .graph_at(x)
-                .edges()
-                .iter()
-                .copied()
-                .filter(|&[i, j]| super::norm2(super::sub(x[i], x[j])) <= r * r)
-                .collect(),
-            _ => Vec::new(),
-        };
+        let mut keep_edges = self.keep_edges.clone();
+        if let (true, Some(r)) = (self.keep_graph_edges, range) {
+            keep_edges.extend(
+                scene
+                    .graph_at(x)
+                    .edges()
+                    .iter()
+                    .copied()
+                    .filter(|&[i, j]| super::norm2(super::sub(x[i], x[j])) <= r * r),
+            );
+        }
         Team {
             dim: scene.dim,
             positions: x.to_vec(),
@@ -249,10 +316,10 @@ impl Filter {
             obstacles: scene.obstacles.clone(),
             workspace: self.workspace.as_ref().map(Workspace::corners),
             wall_gain_factor: self.wall_gain_factor,
-            vertical_scale: 1.0,
+            vertical_scale: self.vertical_scale,
             u_max: scene.u_max,
             speed_norm: self.speed_norm,
-            speed_polygon: None,
+            speed_polygon: self.speed_polygon.clone(),
             speed_bound: None,
             keep_edges,
             range,

@@ -9,9 +9,11 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{Body, Dynamics, Mapping, ModelKind, Safe, State};
+use crate::control::filter::Filter;
 use crate::control::{axpy, scale, sub, P3};
 use crate::deadline::Deadline;
 use crate::optimize::double_integrator::{self as program, DoubleIntegrators, SecondOrder};
+use crate::optimize::rows::Barrier;
 use crate::optimize::team::{limit_norm, Team};
 use crate::optimize::Settings;
 use crate::validate::{positive, Invalids};
@@ -190,11 +192,40 @@ impl Dynamics for DoubleIntegrator {
         })
     }
 
+    fn filter_gains(&self) -> (f64, Barrier) {
+        (
+            self.gamma.unwrap_or(program::DEFAULT_GAMMA),
+            program::DEFAULT_BARRIER,
+        )
+    }
+
+    /// Filtering accelerations directly leaves no tracking layer, and one
+    /// gamma must not be given in two places.
+    fn check_direct(&self, errs: &mut Invalids, at: &str, gamma: Option<f64>) {
+        if let (Some(_), Some(_)) = (self.gamma, gamma) {
+            errs.push(
+                format!("{at}/gamma"),
+                "give gamma once: in the model or beside it",
+            );
+        }
+        if self.velocity_gain.is_some() {
+            errs.push(
+                format!("{at}/velocity_gain"),
+                "is the tracking layer of control/step and scenarios; the nominal here is already an acceleration",
+            );
+        }
+    }
+
+    fn refuses(&self, filter: &Filter) -> Option<&'static str> {
+        filter.first_order_rows().then_some(
+            "kept edges and the lambda_2 barrier are first-order rows: a double-integrator team's filter keeps its pairs, obstacles and walls (filter velocities instead: nest a lambda2_barrier law, or use a single-integrator or unicycle team)",
+        )
+    }
+
     /// The model's own gamma and alpha; the law-level filter's first-order
     /// gain and speed limit do not apply.
     fn own_rows(&self, mut team: Team) -> Team {
-        team.gamma = self.gamma.unwrap_or(program::DEFAULT_GAMMA);
-        team.barrier = program::DEFAULT_BARRIER;
+        (team.gamma, team.barrier) = self.filter_gains();
         team.u_max = None;
         team
     }

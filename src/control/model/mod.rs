@@ -21,8 +21,8 @@
 //!    and `#[serde(deny_unknown_fields)]`, `impl ModelKind` (its wire name)
 //!    and `impl Dynamics` (at least `validate`, `state`, `inputs`,
 //!    `filter`, `advance`).
-//! 2. Add `my_model::MyModel,` to the `models!` list below (which declares
-//!    the module too).
+//! 2. Add `pub mod my_model;` and `my_model::MyModel,` to the `models!`
+//!    list below.
 //! 3. Document its schema `MyModelModel` in `openapi.yaml` and list it in
 //!    `RobotModel`; `tests/spec_types.rs` fails until it is there, with the
 //!    struct's properties, required fields and defaults.
@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 use super::filter::Filter;
 use super::{norm, Scene, P3};
 use crate::deadline::Deadline;
+use crate::optimize::rows::{self as sv, Barrier};
 use crate::optimize::team::{Team, TeamOutcome};
 use crate::optimize::Settings;
 use crate::validate::Invalids;
@@ -156,6 +157,22 @@ pub trait Dynamics {
         settings: &Settings,
         deadline: &Deadline,
     ) -> Safe;
+
+    /// The barrier gain gamma and alpha of the model's filter when a
+    /// request names neither.
+    fn filter_gains(&self) -> (f64, Barrier) {
+        (sv::DEFAULT_GAMMA, Barrier::Cubic)
+    }
+
+    /// Checks the model for filtering its own inputs directly, with the
+    /// request's `gamma` beside the model (`safe-velocity`; pointers below
+    /// `at`, where the model sits).
+    fn check_direct(&self, _errs: &mut Invalids, _at: &str, _gamma: Option<f64>) {}
+
+    /// Why `filter`'s rows do not fit the model, if they do not.
+    fn refuses(&self, _filter: &Filter) -> Option<&'static str> {
+        None
+    }
 
     /// The rows' parameters the model owns rather than the law-level
     /// filter (a double integrator's gamma and alpha).
