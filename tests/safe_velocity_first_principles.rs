@@ -258,3 +258,33 @@ fn agent_approaching_an_obstacle_slows_to_its_margin_r_plus_half_ds() {
         assert!((points(&out["controls"])[0][0] - v).abs() < 1e-7);
     }
 }
+
+/// Pruning drops a pair only when its row cannot bind: under a box limit
+/// u_max an agent's fastest speed is sqrt(d) u_max (the box's corner), so a
+/// linear barrier's pair row 2 (p_i - p_j).(u_i - u_j) >= -gamma (d^2 - D^2)
+/// can bind iff 2 d V > gamma (d^2 - D^2) with V = 2 sqrt(dim) u_max the
+/// fastest closing speed, i.e. below d* = v + sqrt(v^2 + D^2), v = V /
+/// gamma. A pair 3 % inside it is kept, 3 % outside it is pruned.
+#[test]
+fn a_box_limit_prunes_at_the_corner_speed_of_the_box() {
+    let (ds, gamma, u_max) = (0.2_f64, 1.0_f64, 2.0_f64);
+    for dim in [2_usize, 3] {
+        let v = 2.0 * (dim as f64).sqrt() * u_max / gamma;
+        let cutoff = v + (v * v + ds * ds).sqrt();
+        for (factor, kept) in [(0.97, 1), (1.03, 0)] {
+            let d = factor * cutoff;
+            let mut far = vec![0.0; dim];
+            far[0] = d;
+            let r = solve(json!({
+                "positions": [vec![0.0; dim], far],
+                "nominal": [vec![0.0; dim], vec![0.0; dim]],
+                "safety_distance": ds, "gamma": gamma, "barrier": "linear",
+                "u_max": u_max, "speed_norm": "box",
+            }));
+            assert_eq!(
+                r["pairs_considered"], kept,
+                "{dim}-D pair at {factor} x the cutoff {cutoff:.3} m: {r}"
+            );
+        }
+    }
+}
