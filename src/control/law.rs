@@ -1,8 +1,8 @@
 //! [`Controller`]: a validated law in its scene, evaluated at positions.
 
 use super::estimator::{self, EstimatorState};
-use super::laws::{Lambda2Ascent, LinkLaw};
-use super::{ascent, saturate, ControlError, Event, GraphRule, Law, LawState, Scene, P3};
+use super::laws::{EstimatorLaw, LinkLaw};
+use super::{saturate, ControlError, Event, GraphRule, Law, LawState, Scene, P3};
 use crate::deadline::Deadline;
 use crate::optimize::lambda2_subspace::Method;
 use crate::optimize::team::TeamOutcome;
@@ -167,7 +167,7 @@ impl Controller {
         found
     }
 
-    fn ascent_law(&self) -> Option<&Lambda2Ascent> {
+    fn estimator_law(&self) -> Option<&dyn EstimatorLaw> {
         let mut found = None;
         self.law.visit(&mut |l| {
             if let Some(a) = l.behaviour().estimator() {
@@ -208,7 +208,7 @@ impl Controller {
             },
             None => state.links = None,
         }
-        match self.ascent_law() {
+        match self.estimator_law() {
             Some(_) => match &state.estimator {
                 Some(e)
                     if [&e.y, &e.z1, &e.w1, &e.z2, &e.w2]
@@ -282,18 +282,15 @@ impl Controller {
     /// A bound on the estimator's fastest rate (1/s) at x, so integrators
     /// can pick a stable explicit step; None without an estimator.
     pub fn estimator_rate(&self, x: &[P3], state: &LawState) -> Option<f64> {
-        let (a, est) = (self.ascent_law()?, state.estimator.as_ref()?);
-        let range = self.range(a.range);
-        let g = ascent::gaussian_graph(x, range, a.sigma(range));
+        let (a, est) = (self.estimator_law()?, state.estimator.as_ref()?);
+        let g = a.estimator_graph(self, x);
         Some(estimator::stiffness(&g, &a.gains(), est))
     }
 
     /// lambda_2 of the graph the estimator runs on (lambda2_ascent), to
     /// compare with the agents' estimates.
     pub fn estimator_truth(&self, x: &[P3], deadline: &Deadline) -> Option<f64> {
-        let a = self.ascent_law()?;
-        let range = self.range(a.range);
-        let g = ascent::gaussian_graph(x, range, a.sigma(range));
+        let g = self.estimator_law()?.estimator_graph(self, x);
         super::lambda2_of(&g, deadline).ok()
     }
 
@@ -361,9 +358,8 @@ impl Controller {
             .evaluate(x, &state, deadline)
             .map_err(StepError::Control)?;
         self.rigidity_warning(x, &mut eval.diagnostics);
-        if let (Some(a), Some(est)) = (self.ascent_law(), state.estimator.as_mut()) {
-            let range = self.range(a.range);
-            let g = ascent::gaussian_graph(x, range, a.sigma(range));
+        if let (Some(a), Some(est)) = (self.estimator_law(), state.estimator.as_mut()) {
+            let g = a.estimator_graph(self, x);
             advance_estimator(&g, &a.gains(), est, dt).map_err(|e| StepError::Dt(e.to_string()))?;
         }
         let (edges, directed) = self.edges(x, &state);

@@ -21,18 +21,19 @@
 //! the lambda_2 barrier), [`kim_mesbahi`] (SDP on the step) and [`ascent`]
 //! (supergradient ascent on the distributed estimate of [`estimator`]).
 
-pub mod ascent;
 pub mod estimator;
 pub mod filter;
 pub mod hybrid;
-pub mod kim_mesbahi;
 mod law;
 pub mod laws;
+// The law-only algorithms live in their laws; these paths stay public.
+pub use laws::{ascent, kim_mesbahi, tension};
+pub use potential::PotentialVariant;
+pub use task::Falloff;
 pub mod model;
 pub mod period;
 pub mod potential;
 pub mod task;
-pub mod tension;
 
 use crate::deadline::Deadline;
 use crate::graph::builders::{proximity, ProximityWeight};
@@ -120,48 +121,6 @@ pub fn disk_graph(x: &[P3], radius: f64, weight: ProximityWeight) -> Graph {
     let pts: Vec<Vec<f64>> = x.iter().map(|p| p.to_vec()).collect();
     proximity(&pts, radius, weight, usize::MAX)
         .unwrap_or_else(|_| Graph::from_parts_unchecked(x.len(), Vec::new(), Vec::new(), false))
-}
-
-/// Obstacle repulsion strength profile.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-    schemars::JsonSchema,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Falloff {
-    #[default]
-    /// (x - q) / ||x - q||: unit push.
-    Inverse,
-    /// (x - q) / ||x - q||^2: push growing as 1/d near the obstacle.
-    InverseSquare,
-}
-
-/// Which potential Zavlanos & Pappas (2007) put on connectivity.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-    schemars::JsonSchema,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum PotentialVariant {
-    #[default]
-    /// 1 / det(P^T L P): the product of the nonzero eigenvalues.
-    Determinant,
-    /// 1 / lambda_2.
-    Lambda2,
 }
 
 /// State that travels with the request and response (the service keeps none).

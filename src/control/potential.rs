@@ -13,12 +13,33 @@
 //! gain suits the problem set's 4-6 agents; larger teams need a gain sized
 //! to their typical det (or the lambda_2 variant).
 
-use super::{axpy, disk_graph, norm2, sub, ControlError, PotentialVariant, P3};
+use super::{axpy, disk_graph, norm2, sub, ControlError, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::matrices::laplacian;
 use crate::spectral::gradient::lambda2_position_gradient;
 use crate::spectral::zero_tolerance;
+
+/// Which potential Zavlanos & Pappas (2007) put on connectivity.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum PotentialVariant {
+    #[default]
+    /// 1 / det(P^T L P): the product of the nonzero eigenvalues.
+    Determinant,
+    /// 1 / lambda_2.
+    Lambda2,
+}
 
 /// phi and grad phi at x; `Err` when the graph is disconnected (phi = inf).
 pub fn value_and_gradient(

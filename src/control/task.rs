@@ -8,8 +8,29 @@
 //! m/s; 1/d^2: `gain / d` m/s at distance d).
 
 use super::laws::GoalMode;
-use super::{axpy, norm2, sub, Falloff, Obstacle, P3};
+use super::{axpy, norm2, sub, Obstacle, P3};
 use crate::graph::Graph;
+
+/// Obstacle repulsion strength profile.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Falloff {
+    #[default]
+    /// (x - q) / ||x - q||: unit push.
+    Inverse,
+    /// (x - q) / ||x - q||^2: push growing as 1/d near the obstacle.
+    InverseSquare,
+}
 
 /// u_i -= k sum_{(i,j)} w_ij (x_i - x_j); undirected edges act both ways,
 /// directed (i, j) only on i (i uses j).

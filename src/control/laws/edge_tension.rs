@@ -6,9 +6,12 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, positive, Behaviour, LawKind, LinkLaw};
-use crate::control::{tension, ControlError, Controller, Eval, Event, LawState, Scene, P3};
+use crate::control::{ControlError, Controller, Eval, Event, LawState, Scene, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
+
+// The tension potential and its gradient are this law's alone.
+pub mod tension;
 
 /// Edge-tension rendezvous or formation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]

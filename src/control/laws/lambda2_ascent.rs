@@ -6,13 +6,19 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::{nonnegative, positive, positive_opt, Behaviour, CostScene, Law, LawKind};
+use super::{
+    nonnegative, positive, positive_opt, Behaviour, CostScene, EstimatorLaw, Law, LawKind,
+};
 use crate::config::Config;
 use crate::control::estimator::{self, Gains};
-use crate::control::{ascent, ControlError, Controller, Eval, LawState, P3};
+use crate::control::{ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
+use crate::graph::Graph;
 use crate::validate::Invalids;
+
+// The estimator-driven ascent is this law's alone.
+pub mod ascent;
 
 /// Ascent parameters: estimator gains (1/s), range, Gaussian width, threshold, gain.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -83,6 +89,17 @@ impl Lambda2Ascent {
     }
 }
 
+impl EstimatorLaw for Lambda2Ascent {
+    fn estimator_graph(&self, cx: &Controller, x: &[P3]) -> Graph {
+        let range = cx.range(self.range);
+        ascent::gaussian_graph(x, range, self.sigma(range))
+    }
+
+    fn gains(&self) -> Gains {
+        Lambda2Ascent::gains(self)
+    }
+}
+
 impl LawKind for Lambda2Ascent {
     const KIND: &'static str = "lambda2_ascent";
 }
@@ -119,7 +136,7 @@ impl Behaviour for Lambda2Ascent {
 
     optional_nominal!();
 
-    fn estimator(&self) -> Option<&Lambda2Ascent> {
+    fn estimator(&self) -> Option<&dyn EstimatorLaw> {
         Some(self)
     }
 

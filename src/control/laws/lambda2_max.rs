@@ -8,11 +8,14 @@ use serde::{Deserialize, Serialize};
 
 use super::{positive, positive_opt, Behaviour, CostScene, LawKind};
 use crate::config::Config;
-use crate::control::{axpy, kim_mesbahi, ControlError, Controller, Eval, LawState, P3};
+use crate::control::{axpy, ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::optimize::Settings;
 use crate::validate::Invalids;
+
+// The Kim & Mesbahi step SDP is this law's alone.
+pub mod kim_mesbahi;
 
 /// The lambda_2-maximising step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -103,6 +103,10 @@ mod hybrid_links;
 mod lambda2_ascent;
 mod lambda2_barrier;
 mod lambda2_max;
+
+pub use edge_tension::tension;
+pub use lambda2_ascent::ascent;
+pub use lambda2_max::kim_mesbahi;
 mod obstacle_repulsion;
 mod sum;
 mod tangent_cone;
@@ -112,6 +116,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use super::estimator::Gains;
 use super::{ControlError, Controller, Eval, Event, LawState, Scene, P3};
 use crate::config::Config;
 use crate::cost::Cost;
@@ -187,7 +192,7 @@ pub trait Behaviour {
     }
 
     /// The law that owns the estimator state (`lambda2_ascent`).
-    fn estimator(&self) -> Option<&Lambda2Ascent> {
+    fn estimator(&self) -> Option<&dyn EstimatorLaw> {
         None
     }
 
@@ -221,6 +226,15 @@ pub trait LinkLaw {
     fn initial_links(&self, cx: &Controller, x: &[P3]) -> Vec<[usize; 2]>;
     /// The discrete update at x: links added, deleted, refused or lost.
     fn update_links(&self, cx: &Controller, x: &[P3], links: &mut Vec<[usize; 2]>) -> Vec<Event>;
+}
+
+/// A law whose continuous state is the distributed lambda_2 estimator
+/// ([`crate::control::estimator`]), integrated with the positions.
+pub trait EstimatorLaw {
+    /// The weighted graph the estimator runs on at x.
+    fn estimator_graph(&self, cx: &Controller, x: &[P3]) -> Graph;
+    /// The estimator's gains.
+    fn gains(&self) -> Gains;
 }
 
 /// A law that visits every agent-obstacle pair once per evaluation.

@@ -1,5 +1,5 @@
 //! Distributed supergradient ascent of lambda_2 (DeGennaro & Jadbabaie 2006)
-//! on the estimate of [`super::estimator`], as in the Sabattini et al. line
+//! on the estimate of [`crate::control::estimator`], as in the Sabattini et al. line
 //! of work built on Yang et al. (2010).
 //!
 //! Links weigh a_ij = exp(-||x_ij||^2 / (2 sigma^2)) within the range R (0
@@ -12,9 +12,9 @@
 //! below 1e-3 is clamped to 1e-3 (csch^2 = 1e6) so an estimate at or under eps
 //! gives the strongest push, not a NaN.
 
-use super::estimator::EstimatorState;
-use super::laws::Lambda2Ascent;
-use super::{axpy, disk_graph, norm2, sub, P3};
+use super::Lambda2Ascent;
+use crate::control::estimator::EstimatorState;
+use crate::control::{axpy, disk_graph, norm2, sub, P3};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
 

@@ -17,8 +17,8 @@
 
 use clarabel::solver::SupportedConeT;
 
-use super::laws::Lambda2Max;
-use super::{disk_graph, norm2, sub, P3};
+use super::Lambda2Max;
+use crate::control::{disk_graph, norm2, sub, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
 use crate::graph::ordering;

@@ -13,8 +13,8 @@
 //! The paper's guarantee is for continuous time; a sampled step can
 //! overshoot Delta. Such a link is dropped and reported as [`Event::Lost`].
 
-use super::laws::EdgeTension;
-use super::{axpy, disk_graph, norm2, pair, sub, Event, P3};
+use super::EdgeTension;
+use crate::control::{axpy, disk_graph, norm2, pair, sub, Event, P3};
 use crate::graph::builders::ProximityWeight;
 
 /// e_ij and Delta_ij for one link (offsets: the target shape, if any).
