@@ -67,13 +67,14 @@ pub fn lift(v: &[f64]) -> P3 {
     std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0))
 }
 
-/// The one description of the safety filter every endpoint and the
-/// simulator build rows from; the speed limit and obstacles come from the
-/// scene. Defaults: the Robotarium's D_s = 0.15 m, gamma = 100, cubic
-/// barrier; euclidean speed norm; no workspace; no connectivity rows. A
-/// request's `filter` spells it as it is here; `safe-velocity`'s flat form
-/// converts into it and also sets the three fields the step's `filter`
-/// does not spell (`vertical_scale`, `speed_polygon`, `keep_edges`).
+// The one description of the safety filter: every endpoint and the
+// simulator build their rows from it. `safe-velocity`'s flat form converts
+// into it and also sets the three fields the step's `filter` does not spell
+// (`vertical_scale`, `speed_polygon`, `keep_edges`).
+/// QP parameters; the speed limit and obstacles come from the scene.
+/// Defaults: the Robotarium's D_s = 0.15 m, gamma = 100, cubic barrier;
+/// euclidean speed norm; no workspace; no connectivity rows. A request's
+/// `filter` spells it as it is here.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct Filter {
