@@ -444,6 +444,16 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
             &|p| json!({"scenario": scenario(20, 0.05 * p as f64), "sample_every": 1}),
         ),
     ));
+    // One agent: the per-sample constants (time, lambda_2, the distance)
+    // are most of what a trajectory keeps.
+    f.push((
+        "/v1/simulate",
+        "one agent, periods".into(),
+        grow(
+            &[100, 1000, 10000, 100000],
+            &|p| json!({"scenario": scenario(1, 0.05 * p as f64), "sample_every": 1}),
+        ),
+    ));
     // A unicycle's heading and a double integrator's velocity are kept
     // with every sample besides its position.
     for model in [
