@@ -353,3 +353,31 @@ fn the_model_wire_reads_each_documented_form() {
         );
     }
 }
+
+/// The router's POST endpoints and the spec's POST paths are the same set:
+/// a new use case is served and documented, or this fails naming it.
+#[test]
+fn every_post_endpoint_is_documented_and_every_documented_post_is_served() {
+    let spec = spec();
+    let documented: BTreeSet<String> = spec["paths"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .filter(|(_, ops)| ops.get("post").is_some())
+        .map(|(p, _)| p.clone())
+        .collect();
+    let served: BTreeSet<String> = connctl::app::endpoints()
+        .iter()
+        .map(|e| e.path.to_string())
+        .collect();
+    assert_eq!(
+        served.difference(&documented).collect::<Vec<_>>(),
+        Vec::<&String>::new(),
+        "served but not in openapi.yaml's paths"
+    );
+    assert_eq!(
+        documented.difference(&served).collect::<Vec<_>>(),
+        Vec::<&String>::new(),
+        "in openapi.yaml's paths but not served"
+    );
+}
