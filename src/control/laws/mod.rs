@@ -24,7 +24,7 @@
 //!                      _: &mut Eval, _: &Deadline) -> Result<bool, ControlError> { .. }
 //!    }
 //!    ```
-//! 2. Add `my_law::MyLaw,` to the `laws!` list below.
+//! 2. Add `mod my_law;` and `my_law::MyLaw,` to the `laws!` list below.
 //!
 //! Requests can then name it (`"my_law"` or `{"kind": "my_law", ...}`), and
 //! `tests/spec_types.rs` asks for its schema in `openapi.yaml` (with the same
