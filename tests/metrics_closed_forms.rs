@@ -129,3 +129,25 @@ fn a_converged_estimator_adds_no_error() {
     assert!(short > 0.1 * lambda2 * dt, "{short}");
     assert!((long - short).abs() < 1e-6, "{short} then {long}");
 }
+
+#[test]
+fn a_saturated_double_integrator_spends_a_max_squared_per_second() {
+    // Far from its goal the tracking layer's demand k_v (k (g - x) - v) is
+    // far above a_max, so every period applies |a| = a_max exactly and the
+    // effort sum_m |a_m|^2 dt is a_max^2 T; nothing filters it, so it moved
+    // nothing. Two agents, one bound each.
+    let (a0, a1, dt, steps) = (0.5_f64, 0.2_f64, 0.05, 40usize);
+    let m = simulate(json!({
+        "model": {"kind": "double_integrator", "a_max": [a0, a1]},
+        "initial": {"kind": "explicit", "positions": [[0, 0], [0, 5]],
+                    "velocities": [[0, 0], [0, 0]]},
+        "goal": [1000, 0], "law": {"kind": "goal", "gain": 1.0},
+        "dt": dt, "horizon": dt * steps as f64,
+    }));
+    let effort = (a0 * a0 + a1 * a1) * dt * steps as f64;
+    assert!(
+        (f(&m["control_effort"]) - effort).abs() < 1e-9 * effort,
+        "{m}"
+    );
+    assert_eq!(m["periods"], steps);
+}
