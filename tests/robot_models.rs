@@ -664,6 +664,20 @@ fn bad_model_input_names_the_field() {
             json!({"model": {"kind": "double_integrator", "a_max": 1, "gamma": 3}, "gamma": 3, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
             vec!["/model/gamma"],
         ),
+        // Poles belong to the ECBF, and are rates (1/s), so positive; a
+        // double integrator's speed is bounded by its v_max, not u_max.
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1, "poles": [2, 2]}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/poles"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1, "barrier": "ecbf", "poles": [0, -1]}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]]}),
+            vec!["/model/poles/0", "/model/poles/1"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]], "u_max": 1}),
+            vec!["/u_max"],
+        ),
         (
             json!({"positions": [[0, 0, 0]], "nominal": [[0, 0, 0]], "obstacles": [{"center": [1, 1], "radius": 0.1}]}),
             vec!["/obstacles/0/center"],
