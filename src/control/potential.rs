@@ -13,6 +13,9 @@
 //! gain suits the problem set's 4-6 agents; larger teams need a gain sized
 //! to their typical det (or the lambda_2 variant).
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use super::{axpy, disk_graph, norm2, sub, ControlError, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
@@ -21,17 +24,7 @@ use crate::spectral::gradient::lambda2_position_gradient;
 use crate::spectral::zero_tolerance;
 
 /// Which potential Zavlanos & Pappas (2007) put on connectivity.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-    schemars::JsonSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PotentialVariant {
     #[default]

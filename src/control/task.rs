@@ -7,22 +7,15 @@
 //! lengths), and m/s for obstacle repulsion (1/d falloff: a push of `gain`
 //! m/s; 1/d^2: `gain / d` m/s at distance d).
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use super::laws::GoalMode;
 use super::{axpy, norm2, sub, Obstacle, P3};
 use crate::graph::Graph;
 
 /// Obstacle repulsion strength profile.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-    schemars::JsonSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Falloff {
     #[default]
