@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 use super::filter::Filter;
 use super::{norm, Scene, P3};
 use crate::deadline::Deadline;
-use crate::optimize::rows::{self as sv, Barrier};
+use crate::optimize::rows::Barrier;
 use crate::optimize::team::{Team, TeamOutcome};
 use crate::optimize::Settings;
 use crate::validate::Invalids;
@@ -161,7 +161,9 @@ pub trait Dynamics {
     /// The barrier gain gamma and alpha of the model's filter when a
     /// request names neither.
     fn filter_gains(&self) -> (f64, Barrier) {
-        (sv::DEFAULT_GAMMA, Barrier::Cubic)
+        // The filter's own defaults, declared once in `Filter::default`.
+        let d = Filter::default();
+        (d.gamma, d.barrier)
     }
 
     /// Checks the model for filtering its own inputs directly, with the
