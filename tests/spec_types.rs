@@ -1,5 +1,6 @@
 //! The hand-written contract against the Rust types: every law's schema in
-//! `openapi.yaml`, and the shared parameter schemas, must list the same
+//! `openapi.yaml`, the shared parameter schemas, and the sections of the
+//! step's state and report, must list the same
 //! properties, the same required fields and the same defaults as the types
 //! that read them (whose schemas schemars derives from the serde attributes
 //! and `Default` impls, where each default is declared once).
@@ -10,12 +11,14 @@
 
 use std::collections::BTreeSet;
 
+use connctl::app::control::{DiagnosticsWire, StateWire};
 use connctl::app::obstacle_wire::ObstacleWire;
 use connctl::control::filter::Filter;
 use connctl::control::filter::Workspace;
 use connctl::control::laws::Law;
 use connctl::control::model::{unicycle::Wheel, Model, MODEL_KINDS};
 use connctl::optimize::Settings;
+use schemars::generate::SchemaSettings;
 use schemars::{JsonSchema, SchemaGenerator};
 use serde_json::Value;
 
@@ -245,6 +248,72 @@ fn shared_parameter_schemas_match_their_types() {
     assert!(
         problems.is_empty(),
         "openapi.yaml drifted from the types:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The schema of a type as serde writes it (every field without
+/// `skip_serializing_if` is present, so required) or reads it.
+fn derived_as<T: JsonSchema>(settings: SchemaSettings) -> Value {
+    settings
+        .into_generator()
+        .into_root_schema_for::<T>()
+        .to_value()
+}
+
+/// A property's object schema: the non-null branch of an optional, its
+/// `$ref` followed into the root's definitions.
+fn section<'a>(root: &'a Value, prop: &'a Value) -> &'a Value {
+    let branch = ["anyOf", "oneOf"]
+        .iter()
+        .find_map(|k| prop[k].as_array())
+        .and_then(|a| a.iter().find(|b| b["type"] != "null"))
+        .unwrap_or(prop);
+    match branch["$ref"].as_str() {
+        Some(r) => &root["$defs"][r.rsplit('/').next().unwrap()],
+        None => branch,
+    }
+}
+
+#[test]
+fn step_state_and_report_sections_match_their_types() {
+    let spec = spec();
+    let mut problems = Vec::new();
+    let report = derived_as::<DiagnosticsWire>(SchemaSettings::default().for_serialize());
+    let documented = &spec_schema(&spec, "StepResponse")["properties"]["diagnostics"];
+    compare(
+        "StepResponse.diagnostics",
+        documented,
+        &report,
+        &mut problems,
+    );
+    let state = derived_as::<StateWire>(SchemaSettings::default().for_deserialize());
+    let documented_state = spec_schema(&spec, "LawState");
+    compare("LawState", documented_state, &state, &mut problems);
+    let sections = [
+        ("diagnostics", documented, &report, "sdp"),
+        ("diagnostics", documented, &report, "estimator"),
+        ("diagnostics", documented, &report, "failure"),
+        ("LawState", documented_state, &state, "estimator"),
+    ];
+    for (owner, spec_owner, root, name) in sections {
+        let derived = section(root, &root["properties"][name]);
+        if derived["properties"]
+            .as_object()
+            .is_none_or(|p| p.is_empty())
+        {
+            problems.push(format!("{owner}.{name}: the type derives no properties"));
+        }
+        compare(
+            &format!("{owner}.{name}"),
+            &spec_owner["properties"][name],
+            derived,
+            &mut problems,
+        );
+    }
+    assert!(
+        problems.is_empty(),
+        "openapi.yaml drifted from the step's state and report types:\n{}",
         problems.join("\n")
     );
 }

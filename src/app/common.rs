@@ -1,20 +1,15 @@
 //! The small vocabulary every use case speaks: positive and finite values,
-//! per-agent rows and vectors at their pointers, solve times, a failed
-//! solve. It imports no use case, so use cases stay siblings.
+//! per-agent rows and vectors at their pointers, a failed solve. It imports no use case, so use cases stay siblings.
 
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::graph_input::MAX_COORD;
 use super::row::Entries;
 use crate::optimize::team::P3;
-use crate::optimize::RunInfo;
 use crate::validate::{check_finite, Invalids};
 
 pub(crate) use crate::validate::positive;
-
-pub(crate) fn micros(info: &RunInfo) -> u64 {
-    info.solve_time.as_micros().min(u128::from(u64::MAX)) as u64
-}
 
 pub(crate) fn optional_positive(errs: &mut Invalids, at: &str, v: Option<f64>) {
     if let Some(x) = v {
@@ -77,7 +72,7 @@ fn checked(
 }
 
 /// The solve that produced no control.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct FailureWire {
     /// The law that ran it.
     pub law: &'static str,

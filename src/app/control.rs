@@ -1,9 +1,10 @@
 //! `POST /v1/control/step`: one control step of any law, stateless on the
 //! server (the law's state travels in the request and response).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::common::{micros, FailureWire};
+use super::common::FailureWire;
 use super::filter_report::{team_wire, SafeVelocityResponse};
 use super::model_wire::{mapping_wire, prepare, MappingWire, StateRows, Team};
 use super::obstacle_wire::ObstacleWire;
@@ -14,7 +15,7 @@ use super::ServiceError;
 use crate::config::Config;
 use crate::control::estimator::EstimatorState;
 use crate::control::filter::Filter;
-use crate::control::laws::{CostScene, LawSpec};
+use crate::control::laws::{CostScene, EstimatorReport, LawSpec, SdpReport};
 use crate::control::model::Model;
 use crate::control::period::{period, Drive};
 use crate::control::StepError;
@@ -22,27 +23,12 @@ use crate::control::{ControlError, Controller, Event, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::Graph;
-use crate::optimize::lambda2_subspace::Method;
 use crate::validate::{check_finite, Invalids};
 
-/// The estimator's variables on the wire.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct EstimatorWire {
-    /// Fiedler-vector estimate.
-    pub y: Vec<f64>,
-    /// PI estimate of Ave(y).
-    pub z1: Vec<f64>,
-    /// Integral state of the Ave(y) consensus.
-    pub w1: Vec<f64>,
-    /// PI estimate of Ave(y^2).
-    pub z2: Vec<f64>,
-    /// Integral state of the Ave(y^2) consensus.
-    pub w2: Vec<f64>,
-}
-
-/// A law's state as the server hands it out: send it back unchanged.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A law's state as the server hands it out: send it back unchanged. Each
+/// section belongs to the law that writes it (`links`: the link laws,
+/// `estimator`: `lambda2_ascent`), and is that law's own type.
+#[derive(Debug, Clone, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StateWire {
     /// The link set (sorted pairs i < j).
@@ -50,7 +36,7 @@ pub struct StateWire {
     pub links: Option<Vec<[usize; 2]>>,
     /// The estimator's variables.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub estimator: Option<EstimatorWire>,
+    pub estimator: Option<EstimatorState>,
     /// FNV-1a 64 of the contents: catches edits and corruption (not a
     /// security feature: any replica must be able to verify it).
     pub digest: String,
@@ -61,26 +47,14 @@ impl StateWire {
     pub fn from_state(s: &LawState) -> Self {
         Self {
             links: s.links.clone(),
-            estimator: s.estimator.as_ref().map(|e| EstimatorWire {
-                y: e.y.clone(),
-                z1: e.z1.clone(),
-                w1: e.w1.clone(),
-                z2: e.z2.clone(),
-                w2: e.w2.clone(),
-            }),
+            estimator: s.estimator.clone(),
             digest: s.digest(),
         }
     }
 
     /// Checks the digest and values (sizes are checked against the law later).
     pub fn into_state(self, errs: &mut Invalids) -> LawState {
-        let estimator = self.estimator.map(|e| EstimatorState {
-            y: e.y,
-            z1: e.z1,
-            w1: e.w1,
-            z2: e.z2,
-            w2: e.w2,
-        });
+        let estimator = self.estimator;
         if let Some(e) = &estimator {
             for (k, v) in e.to_vec().iter().enumerate() {
                 check_finite(errs, || format!("/state/estimator/{k}"), *v, 1e12);
@@ -139,44 +113,21 @@ fn default_dt() -> f64 {
     0.05
 }
 
-/// The Kim & Mesbahi SDP's outcome.
-#[derive(Debug, Clone, Serialize)]
-pub struct SdpWire {
-    /// How the SDP ended.
-    pub status: &'static str,
-    /// Interior-point iterations.
-    pub iterations: u32,
-    /// Solve time (us).
-    pub solve_time_us: u64,
-    /// The SDP's t: lambda_2 of the linearised Laplacian at the step.
-    pub lambda2_linearized: Option<f64>,
-    /// Which program answered: `subspace` (the certified relaxation) or
-    /// `interior_point` (the full SDP).
-    pub method: &'static str,
-    /// The subspace's order when `method` is `subspace`.
-    pub subspace_order: Option<usize>,
-}
-
-/// The estimator's report (lambda2_ascent).
-#[derive(Debug, Clone, Serialize)]
-pub struct EstimatorDiagWire {
-    /// Each agent's lambda_2 estimate.
-    pub lambda2_estimates: Vec<f64>,
-    /// lambda_2 of the graph the estimator runs on.
-    pub lambda2_true: Option<f64>,
-    /// Largest |estimate - truth|.
-    pub max_error: Option<f64>,
-}
-
-/// What a step reports besides the controls.
-#[derive(Debug, Clone, Serialize)]
+/// What a step reports besides the controls. Each section belongs to what
+/// writes it and is its type: `qp` the filter (or `lambda2_barrier`), `sdp`
+/// `lambda2_max`, `estimator` `lambda2_ascent`, `potential`
+/// `connectivity_potential`, `projected` `tangent_cone`, `saturated` the
+/// speed limit, `suggested_edges` `formation_distance`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct DiagnosticsWire {
-    /// The last safe-velocity QP solved.
+    /// The last safe-velocity QP solved (the spec's `SafeVelocityResponse`,
+    /// which has its own checks).
+    #[schemars(with = "Option<serde_json::Value>")]
     pub qp: Option<SafeVelocityResponse>,
     /// The Kim & Mesbahi SDP.
-    pub sdp: Option<SdpWire>,
+    pub sdp: Option<SdpReport>,
     /// The estimator's report.
-    pub estimator: Option<EstimatorDiagWire>,
+    pub estimator: Option<EstimatorReport>,
     /// The connectivity potential's value.
     pub potential: Option<f64>,
     /// Agents whose control the tangent cone projected.
@@ -371,14 +322,9 @@ pub fn step_response(
     };
     let eval = step.eval;
     let d = eval.diagnostics;
-    let estimator = d.lambda2_estimates.map(|est| {
-        let truth = input.controller.estimator_truth(x, deadline);
-        EstimatorDiagWire {
-            max_error: truth.map(|t| est.iter().fold(0.0, |a: f64, e| a.max((e - t).abs()))),
-            lambda2_estimates: est,
-            lambda2_true: truth,
-        }
-    });
+    let estimator = d
+        .lambda2_estimates
+        .map(|est| EstimatorReport::new(est, input.controller.estimator_truth(x, deadline)));
     let velocities = p.velocities;
     let input_width = model.input_width(dim);
     // The model's own filter, when it ran, else the law's.
@@ -411,17 +357,7 @@ pub fn step_response(
         lambda2: lambda2.filter(|v: &f64| v.is_finite()),
         diagnostics: DiagnosticsWire {
             qp,
-            sdp: d.sdp.map(|(info, t, method)| SdpWire {
-                status: info.status.name(),
-                iterations: info.iterations,
-                solve_time_us: micros(&info),
-                lambda2_linearized: t.filter(|v| v.is_finite()),
-                method: method.name(),
-                subspace_order: match method {
-                    Method::Subspace { order, .. } => Some(order),
-                    Method::InteriorPoint => None,
-                },
-            }),
+            sdp: d.sdp.as_ref().map(SdpReport::new),
             estimator,
             potential: d.potential.filter(|v| v.is_finite()),
             projected: d.projected,

@@ -4,7 +4,6 @@
 
 use serde::Serialize;
 
-use super::common::micros;
 use super::row::Row as WireRow;
 use crate::optimize::rows::{Limit, Row};
 use crate::optimize::team::{TeamOutcome, P3};
@@ -154,7 +153,7 @@ impl Report {
             controls,
             objective: self.objective.filter(|x| x.is_finite()),
             iterations: self.info.iterations,
-            solve_time_us: micros(&self.info),
+            solve_time_us: self.info.solve_time_us(),
             active_constraints: self.active.into_iter().map(row_wire).collect(),
             slacks: self
                 .slacks

@@ -21,13 +21,11 @@
 //! the lambda_2 barrier), [`kim_mesbahi`] (SDP on the step) and [`ascent`]
 //! (supergradient ascent on the distributed estimate of [`estimator`]).
 
-pub mod estimator;
 pub mod filter;
-pub mod hybrid;
 mod law;
 pub mod laws;
 // The law-only algorithms live in their laws; these paths stay public.
-pub use laws::{ascent, kim_mesbahi, tension};
+pub use laws::{ascent, estimator, hybrid, kim_mesbahi, tension};
 pub use potential::PotentialVariant;
 pub use task::Falloff;
 pub mod model;

@@ -194,6 +194,11 @@ pub struct RunInfo {
 }
 
 impl RunInfo {
+    /// The solve time in whole microseconds, as the API reports it.
+    pub fn solve_time_us(&self) -> u64 {
+        self.solve_time.as_micros().min(u128::from(u64::MAX)) as u64
+    }
+
     /// A run that never started (clarabel rejected the problem data).
     pub(crate) fn not_started() -> Self {
         Self {

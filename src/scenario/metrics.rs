@@ -9,6 +9,7 @@
 //! evaluated at the same positions (laws without a nominal report none).
 
 use super::Scenario;
+use crate::control::laws::EstimatorReport;
 use crate::control::{disk_graph, norm2, sub, Controller, Law, P3};
 use crate::deadline::Deadline;
 use crate::graph::builders::ProximityWeight;
@@ -272,8 +273,8 @@ impl<'a> Accumulator<'a> {
             }
         }
         if let Some(est) = &d.lambda2_estimates {
-            if let Some(truth) = self.ctrl.estimator_truth(x, deadline) {
-                let e = est.iter().fold(0.0_f64, |a, v| a.max((v - truth).abs()));
+            let truth = self.ctrl.estimator_truth(x, deadline);
+            if let Some(e) = EstimatorReport::worst_error(est, truth) {
                 self.estimator_errors.push(e);
             }
         }

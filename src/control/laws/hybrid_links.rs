@@ -7,9 +7,12 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::{nonnegative, positive_opt, Behaviour, Law, LawKind, LinkLaw};
-use crate::control::{hybrid, ControlError, Controller, Eval, Event, LawState, P3};
+use crate::control::{ControlError, Controller, Eval, Event, LawState, P3};
 use crate::deadline::Deadline;
 use crate::validate::Invalids;
+
+// The link rounds and their potentials are this law's alone.
+pub mod hybrid;
 
 /// Hybrid link control.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -10,15 +10,16 @@ use super::{
     nonnegative, positive, positive_opt, Behaviour, CostScene, EstimatorLaw, Law, LawKind,
 };
 use crate::config::Config;
-use crate::control::estimator::{self, Gains};
 use crate::control::{ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
 use crate::graph::Graph;
 use crate::validate::Invalids;
+use estimator::Gains;
 
-// The estimator-driven ascent is this law's alone.
+// The estimator and the ascent on it are this law's alone.
 pub mod ascent;
+pub mod estimator;
 
 /// Ascent parameters: estimator gains (1/s), range, Gaussian width, threshold, gain.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -166,5 +167,33 @@ impl Behaviour for Lambda2Ascent {
         eval.d_estimator = Some(estimator::derivative(&g, &gains, est));
         eval.diagnostics.lambda2_estimates = Some(est.lambda2_estimates(&gains));
         Ok(false)
+    }
+}
+
+/// The law's section of the step's report: each agent's estimate against
+/// lambda_2 of the graph the estimator runs on.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct EstimatorReport {
+    /// Each agent's lambda_2 estimate.
+    pub lambda2_estimates: Vec<f64>,
+    /// lambda_2 of the graph the estimator runs on.
+    pub lambda2_true: Option<f64>,
+    /// Largest |estimate - truth|.
+    pub max_error: Option<f64>,
+}
+
+impl EstimatorReport {
+    /// The estimates against the truth, when the truth could be computed.
+    pub fn new(lambda2_estimates: Vec<f64>, lambda2_true: Option<f64>) -> Self {
+        Self {
+            max_error: Self::worst_error(&lambda2_estimates, lambda2_true),
+            lambda2_estimates,
+            lambda2_true,
+        }
+    }
+
+    /// Largest |estimate - truth| (the report's `max_error`).
+    pub fn worst_error(estimates: &[f64], truth: Option<f64>) -> Option<f64> {
+        truth.map(|t| estimates.iter().fold(0.0_f64, |a, e| a.max((e - t).abs())))
     }
 }

@@ -11,7 +11,8 @@ use crate::config::Config;
 use crate::control::{axpy, ControlError, Controller, Eval, LawState, P3};
 use crate::cost::Cost;
 use crate::deadline::Deadline;
-use crate::optimize::Settings;
+use crate::optimize::lambda2_subspace::Method;
+use crate::optimize::{RunInfo, Settings};
 use crate::validate::Invalids;
 
 // The Kim & Mesbahi step SDP is this law's alone.
@@ -99,5 +100,41 @@ impl Behaviour for Lambda2Max {
         }
         eval.diagnostics.sdp = Some((step.info, step.lambda2_linearized, step.method));
         Ok(false)
+    }
+}
+
+/// The law's section of the step's report: how the SDP ended, its t, and
+/// which program answered.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SdpReport {
+    /// How the SDP ended.
+    pub status: &'static str,
+    /// Interior-point iterations, summed over the subspace rounds.
+    pub iterations: u32,
+    /// Solve time (us).
+    pub solve_time_us: u64,
+    /// The SDP's t: lambda_2 of the linearised Laplacian at the step.
+    pub lambda2_linearized: Option<f64>,
+    /// `subspace` (the certified relaxation) or `interior_point` (the full SDP).
+    pub method: &'static str,
+    /// The subspace's order when `method` is `subspace`.
+    pub subspace_order: Option<usize>,
+}
+
+impl SdpReport {
+    /// The report of one solve: its run, its t and its method, as
+    /// [`Eval`]'s diagnostics hold them (a t that is not finite is absent).
+    pub fn new(&(info, t, method): &(RunInfo, Option<f64>, Method)) -> Self {
+        Self {
+            status: info.status.name(),
+            iterations: info.iterations,
+            solve_time_us: info.solve_time_us(),
+            lambda2_linearized: t.filter(|v| v.is_finite()),
+            method: method.name(),
+            subspace_order: match method {
+                Method::Subspace { order, .. } => Some(order),
+                Method::InteriorPoint => None,
+            },
+        }
     }
 }

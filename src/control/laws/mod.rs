@@ -105,8 +105,9 @@ mod lambda2_barrier;
 mod lambda2_max;
 
 pub use edge_tension::tension;
-pub use lambda2_ascent::ascent;
-pub use lambda2_max::kim_mesbahi;
+pub use hybrid_links::hybrid;
+pub use lambda2_ascent::{ascent, estimator, EstimatorReport};
+pub use lambda2_max::{kim_mesbahi, SdpReport};
 mod obstacle_repulsion;
 mod sum;
 mod tangent_cone;

@@ -17,7 +17,7 @@
 //! The link set is the law's state (sorted pairs i < j). Without a state, the
 //! initial links are all pairs closer than R.
 
-use super::{axpy, disk_graph, norm2, pair, sub, Event, P3};
+use crate::control::{axpy, disk_graph, norm2, pair, sub, Event, P3};
 use crate::graph::builders::ProximityWeight;
 use crate::graph::Graph;
 

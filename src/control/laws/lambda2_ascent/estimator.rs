@@ -13,6 +13,9 @@
 //! k1 > k2 lambda_2, k3 > k2 lambda_2 and lambda_2 is simple (Yang et al.,
 //! Theorem 2); the default gains hold for lambda_2 < 10.
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use crate::graph::Graph;
 
 /// Gains (1/s): defaults k1 = 10, k2 = 1, k3 = 20, gamma = 25, kP = 50, kI = 200.
@@ -45,8 +48,10 @@ impl Default for Gains {
     }
 }
 
-/// The estimator's variables, one entry per agent each.
-#[derive(Debug, Clone, PartialEq)]
+/// The estimator's variables, one entry per agent each: the law's section
+/// of the step's `state` (its own wire form, as a law's parameters are).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct EstimatorState {
     /// The Fiedler-vector estimate, one entry per agent.
     pub y: Vec<f64>,
