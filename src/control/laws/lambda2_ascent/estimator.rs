@@ -36,15 +36,9 @@ pub struct Gains {
 }
 
 impl Default for Gains {
+    /// The law's documented defaults, declared once in [`super::Lambda2Ascent`].
     fn default() -> Self {
-        Self {
-            k1: 10.0,
-            k2: 1.0,
-            k3: 20.0,
-            gamma: 25.0,
-            kp: 50.0,
-            ki: 200.0,
-        }
+        super::Lambda2Ascent::default().gains()
     }
 }
 
