@@ -678,6 +678,16 @@ fn bad_model_input_names_the_field() {
             json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0]], "velocities": [[0, 0]], "nominal": [[0, 0]], "u_max": 1}),
             vec!["/u_max"],
         ),
+        // Kept edges and the lambda_2 barrier are rows on velocities, which a
+        // double integrator does not choose: refused, at the field that asks.
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0], [1, 0]], "velocities": [[0, 0], [0, 0]], "nominal": [[0, 0], [0, 0]], "range": 2, "min_lambda2": 0.1}),
+            vec!["/min_lambda2"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0], [1, 0]], "velocities": [[0, 0], [0, 0]], "nominal": [[0, 0], [0, 0]], "range": 2, "keep_edges": [[0, 1]]}),
+            vec!["/keep_edges"],
+        ),
         (
             json!({"positions": [[0, 0, 0]], "nominal": [[0, 0, 0]], "obstacles": [{"center": [1, 1], "radius": 0.1}]}),
             vec!["/obstacles/0/center"],
@@ -903,6 +913,10 @@ fn a_step_with_a_model_names_the_missing_state() {
         (
             json!({"model": {"kind": "double_integrator", "a_max": -1, "velocity_gain": 0}, "positions": [[0, 0]], "velocities": [[0, 0]], "law": "consensus"}),
             vec!["/model/a_max", "/model/velocity_gain"],
+        ),
+        (
+            json!({"model": {"kind": "double_integrator", "a_max": 1}, "positions": [[0, 0], [1, 0]], "velocities": [[0, 0], [0, 0]], "law": "consensus", "filter": {"min_lambda2": 0.1, "range": 2}}),
+            vec!["/filter"],
         ),
     ] {
         let mut got = pointers(step(body.clone()).unwrap_err());
