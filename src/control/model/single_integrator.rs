@@ -54,3 +54,25 @@ impl Dynamics for SingleIntegrator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn held_velocities_move_each_agent_by_u_dt() {
+        // dp/dt = u with u held: p(t + dt) = p(t) + u dt, exactly.
+        let mut body = Body {
+            x: vec![[1.0, 2.0, 0.0], [-0.5, 0.25, 3.0]],
+            v: Vec::new(),
+        };
+        let u = [[0.5, -1.0, 0.0], [2.0, 0.0, -4.0]];
+        SingleIntegrator {}.advance(&mut body, &u, 0.2);
+        let want = [[1.1, 1.8, 0.0], [-0.1, 0.25, 2.2]];
+        for (p, w) in body.x.iter().zip(want) {
+            for k in 0..3 {
+                assert!((p[k] - w[k]).abs() < 1e-15, "{p:?} against {w:?}");
+            }
+        }
+    }
+}
