@@ -1,7 +1,8 @@
 //! Scenario metrics against values known in closed form: a single agent's
 //! goal effort and time to goal, a receding pair's one link break and its
 //! time disconnected, one collision, and the invasiveness of a tangent cone
-//! that stops an agent dead. Each would move if a metric's definition (the
+//! that stops an agent dead, and each model's effort in its own metric.
+//! Each would move if a metric's definition (the
 //! docs of `scenario::metrics::Metrics`) or its scale changed.
 
 use connctl::app::handle;
@@ -150,4 +151,58 @@ fn a_saturated_double_integrator_spends_a_max_squared_per_second() {
         "{m}"
     );
     assert_eq!(m["periods"], steps);
+}
+
+#[test]
+fn a_unicycle_teams_effort_is_the_projection_points_speed_squared() {
+    // A unicycle's effort is measured as its projection point's speed,
+    // v^2 + l^2 omega^2, over what it applied: rebuilt here from the
+    // trajectory's [v, omega] of every period. Two robots turn towards a
+    // goal off their headings, so both terms are non-zero.
+    let (l, dt, steps) = (0.1_f64, 0.05, 40usize);
+    let body = json!({"scenario": {
+        "model": {"kind": "unicycle", "projection_distance": l, "v_max": 0.3, "omega_max": 2.0},
+        "initial": {"kind": "explicit", "poses": [[0, 0, 0], [0, 2, 1.2]]},
+        "goal": [3, 1], "law": {"kind": "goal", "gain": 1.0},
+        "dt": dt, "horizon": dt * steps as f64,
+    }, "sample_every": 1});
+    let deadline = Deadline::after(std::time::Duration::from_secs(30));
+    let out = handle(
+        "/v1/simulate",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .unwrap()
+    .expect("a 200");
+    assert_eq!(out["ending"], "completed", "{out}");
+    let traj = &out["trajectory"];
+    let (mut effort, mut turned, mut periods) = (0.0, 0.0_f64, 0);
+    for (t, controls) in traj["t"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(traj["controls"].as_array().unwrap())
+    {
+        if f(t) > dt * (steps as f64 - 0.5) {
+            break;
+        }
+        periods += 1;
+        for u in controls.as_array().unwrap() {
+            let (v, w) = (f(&u[0]), f(&u[1]));
+            effort += (v * v + l * l * w * w) * dt;
+            turned = turned.max(w.abs());
+        }
+    }
+    assert_eq!(periods, steps);
+    assert!(
+        turned > 0.5,
+        "the robots must turn: largest |omega| {turned}"
+    );
+    let m = &out["metrics"];
+    assert!(
+        (f(&m["control_effort"]) - effort).abs() < 1e-9 * effort,
+        "{} against {effort}",
+        m["control_effort"]
+    );
 }
