@@ -11,8 +11,12 @@ use connctl::deadline::Deadline;
 use serde_json::{json, Value};
 
 fn simulate(scenario: Value) -> Value {
+    run(json!({"scenario": scenario}))["metrics"].clone()
+}
+
+/// A `/v1/simulate` answer that completed.
+fn run(body: Value) -> Value {
     let deadline = Deadline::after(std::time::Duration::from_secs(30));
-    let body = json!({"scenario": scenario});
     let out = handle(
         "/v1/simulate",
         body.to_string().as_bytes(),
@@ -22,7 +26,7 @@ fn simulate(scenario: Value) -> Value {
     .unwrap()
     .expect("a 200");
     assert_eq!(out["ending"], "completed", "{out}");
-    out["metrics"].clone()
+    out
 }
 
 fn f(v: &Value) -> f64 {
@@ -166,16 +170,7 @@ fn a_unicycle_teams_effort_is_the_projection_points_speed_squared() {
         "goal": [3, 1], "law": {"kind": "goal", "gain": 1.0},
         "dt": dt, "horizon": dt * steps as f64,
     }, "sample_every": 1});
-    let deadline = Deadline::after(std::time::Duration::from_secs(30));
-    let out = handle(
-        "/v1/simulate",
-        body.to_string().as_bytes(),
-        &Config::default(),
-        &deadline,
-    )
-    .unwrap()
-    .expect("a 200");
-    assert_eq!(out["ending"], "completed", "{out}");
+    let out = run(body);
     let traj = &out["trajectory"];
     let (mut effort, mut turned, mut periods) = (0.0, 0.0_f64, 0);
     for (t, controls) in traj["t"]
