@@ -1,5 +1,6 @@
 //! The small vocabulary every use case speaks: positive and finite values,
-//! per-agent rows and vectors at their pointers, a failed solve. It imports no use case, so use cases stay siblings.
+//! per-agent rows and vectors at their pointers, a failed solve. It imports
+//! no use case, so use cases stay siblings.
 
 use schemars::JsonSchema;
 use serde::Serialize;
