@@ -51,7 +51,13 @@ async fn edge_weights_of_k5_are_uniform() {
 #[tokio::test]
 async fn convex_program_rejections_name_the_field() {
     let s = Server::start().await;
-    let cases: [(&str, &str, &[&str]); 11] = [
+    let cases: [(&str, &str, &[&str]); 12] = [
+        // No agents: the state's own error, not one per-agent error per filter field.
+        (
+            "/v1/control/safe-velocity",
+            r#"{"positions": [], "nominal": [], "radii": [0.5], "keep_edges": [[0, 1]], "range": 1}"#,
+            &["/positions"],
+        ),
         (
             "/v1/control/safe-velocity",
             r#"{"positions": [[0, 0]], "nominal": []}"#,
