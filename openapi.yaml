@@ -323,6 +323,66 @@ paths:
         '403': {$ref: '#/components/responses/Forbidden'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '504': {$ref: '#/components/responses/Timeout'}
+  /v1/control/session:
+    get:
+      operationId: controlSession
+      summary: A control session over one WebSocket (RFC 6455); the same answers as control/step, faster.
+      description: |
+        Upgrades to a WebSocket whose frames are JSON text, one message each,
+        every message with a `type`. The client sends one `open`
+        (`SessionOpen`), then a `tick` per control period (`SessionTick`),
+        and may end with `close` (`SessionClose`); the server answers
+        `opened` (`SessionOpened`), one `controls` per tick
+        (`SessionControls`) or an `error` (`SessionError`), and `closed`
+        (`SessionClosed`) before it closes the socket.
+
+        Each tick's answer is the answer of `POST /v1/control/step` for the
+        open request with the tick's rows (and `obstacles`, `goal` when the
+        tick moves them) and the `state` of the previous tick: the server
+        keeps the validated scene and the law's state, so a tick carries only
+        what changes. `send_state` says when the state comes back (`every`
+        tick, `on_close`, `never`); with it, a client resumes on any replica
+        by opening there with `state`.
+
+        A bad tick is an `error` with the RFC 9457 problem (its pointers name
+        the fields of the step request the tick completes: `/positions/3`,
+        `/seq`) and the session goes on; a refused tick does not use up its
+        `seq`. Over a full solve budget a tick's error has status 503 and
+        `retry_after_ms`. Ticks are answered in order, one at a time.
+
+        Close codes: 1000 after the client's `close`; 1001 when the server
+        shuts down (after the drain, and after `closed`); 1003 for a binary
+        frame; 1007 for text that is not a message (not JSON, no known
+        `type`); 1008 for a tick before `open`, a second `open`, or the idle
+        timeout; 1009 for a message over the size limit. The close reason
+        says why. The limits are in `GET /version` (`max_sessions`,
+        `session_idle_ms`, `session_max_message_bytes`, `tick_timeout_ms`,
+        `session_send_timeout_ms`).
+
+        An example exchange is in `api/examples/session_exchange.json`.
+      responses:
+        '101':
+          description: Switching protocols; the session's messages follow.
+        '400':
+          description: Not a WebSocket upgrade request (a header it needs is missing or wrong).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '426':
+          description: The connection cannot be upgraded (HTTP/2 without extended CONNECT, or a proxy that strips the upgrade).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '503':
+          description: The server holds its maximum of sessions, or is shutting down; retry after `Retry-After` seconds.
+          headers:
+            Retry-After:
+              schema: {type: integer, minimum: 0}
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
   /v1/simulate:
     post:
       operationId: simulate
@@ -758,7 +818,8 @@ components:
           type: object
           required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_agents, sdp_max_nodes, max_sim_steps, max_body_bytes,
                      max_body_in_flight_bytes, max_connections, solve_workers, max_pending, request_timeout_ms, body_timeout_ms, drain_delay_ms, drain_timeout_ms,
-                     max_request_memory_bytes, memory_budget_bytes, max_step_ms]
+                     max_request_memory_bytes, memory_budget_bytes, max_step_ms, max_sessions, session_idle_ms, session_max_message_bytes,
+                     tick_timeout_ms, session_send_timeout_ms]
           properties:
             max_nodes: {type: integer, minimum: 1}
             max_edges: {type: integer, minimum: 0}
@@ -780,6 +841,11 @@ components:
             max_request_memory_bytes: {type: integer, minimum: 0, description: "Estimated peak memory of one request's work; a request above it is a 422 naming the field to change."}
             memory_budget_bytes: {type: integer, minimum: 0, description: Estimated memory of all admitted requests together; a request that does not fit waits, then gets a 503.}
             max_step_ms: {type: integer, minimum: 0, description: Estimated length of the longest step that cannot poll its deadline (one factorisation, one dense eigensolve); above it a request is a 422.}
+            max_sessions: {type: integer, minimum: 0, description: Control sessions open at once; past it an upgrade is a 503.}
+            session_idle_ms: {type: integer, minimum: 0, description: How long a session may stay silent before it is closed with 1008.}
+            session_max_message_bytes: {type: integer, minimum: 1, description: Largest message a session reads; a larger one closes it with 1009.}
+            tick_timeout_ms: {type: integer, minimum: 0, description: Time budget of one tick, passed into the solvers.}
+            session_send_timeout_ms: {type: integer, minimum: 0, description: How long an answer may wait for a client to read it before the session is dropped.}
           additionalProperties: false
       additionalProperties: false
     Node:
@@ -1581,65 +1647,151 @@ components:
         status: {type: string, description: '`ok`, or the failed solve''s status.'}
         controls: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}, description: 'The model''s inputs: velocities (n x d), [v, omega] or accelerations (n x d).'}
         model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
-        mapping:
-          type: ['object', 'null']
-          required: [kind]
-          properties:
-            kind: {type: string, enum: [near_identity, velocity_tracking]}
-            projection_distance: {type: number}
-            velocity_gain: {type: number}
-          additionalProperties: false
+        mapping: {$ref: '#/components/schemas/StepMapping'}
         velocities: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}, description: 'The law''s velocities before the mapping (other models than single integrators).'}
         edges: {type: array, items: {$ref: '#/components/schemas/Edge'}, description: The graph the law used.}
         directed: {type: boolean}
         lambda2: {type: ['number', 'null'], description: lambda_2 of `edges` with unit weights (null when directed).}
-        diagnostics:
-          type: object
-          required: [qp, sdp, estimator, potential, projected, saturated, warnings, suggested_edges, failure]
-          properties:
-            qp: {oneOf: [{type: 'null'}, {$ref: '#/components/schemas/SafeVelocityResponse'}]}
-            sdp:
-              type: ['object', 'null']
-              required: [status, iterations, solve_time_us, lambda2_linearized, method, subspace_order]
-              properties:
-                status: {$ref: '#/components/schemas/SolveStatus'}
-                iterations: {type: integer, minimum: 0, description: 'Interior-point iterations, summed over the subspace rounds.'}
-                solve_time_us: {type: integer, minimum: 0}
-                lambda2_linearized: {type: ['number', 'null'], description: 'lambda_2 of the linearised Laplacian at the step, from an eigendecomposition of it.'}
-                method:
-                  type: string
-                  enum: [subspace, interior_point]
-                  description: >-
-                    Which program answered. `subspace`: the SDP's block restricted to a few
-                    eigenvectors (a relaxation), solved in rounds until the relaxation's bound and
-                    the true lambda_2 at its step agree to the solver tolerance, so the step solves
-                    the full SDP. `interior_point`: the full SDP, when the rounds did not close
-                    the gap.
-                subspace_order: {type: ['integer', 'null'], minimum: 1, description: 'Eigenvectors in the subspace at the end (method subspace).'}
-              additionalProperties: false
-            estimator:
-              type: ['object', 'null']
-              required: [lambda2_estimates, lambda2_true, max_error]
-              properties:
-                lambda2_estimates: {type: array, items: {type: number}}
-                lambda2_true: {type: ['number', 'null']}
-                max_error: {type: ['number', 'null']}
-              additionalProperties: false
-            potential: {type: ['number', 'null']}
-            projected: {type: integer, minimum: 0}
-            saturated: {type: integer, minimum: 0}
-            warnings: {type: array, items: {type: string}}
-            suggested_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
-            failure:
-              type: ['object', 'null']
-              required: [law, status]
-              properties:
-                law: {type: string}
-                status: {type: string}
-              additionalProperties: false
-          additionalProperties: false
+        diagnostics: {$ref: '#/components/schemas/StepDiagnostics'}
         events: {type: array, items: {$ref: '#/components/schemas/StepEvent'}}
         state: {$ref: '#/components/schemas/LawState'}
+      additionalProperties: false
+    SessionOpen:
+      type: object
+      description: 'The first message of a session: the scene, once.'
+      required: [type, request]
+      properties:
+        type: {const: open}
+        request:
+          allOf: [{$ref: '#/components/schemas/StepRequest'}]
+          description: 'A control/step request whose rows (`positions`, or `poses`, `velocities`) are the team at open: they fix its size and dimension, and each tick replaces them. Its own `state` must be absent (the state to resume from goes beside it).'
+        state:
+          allOf: [{$ref: '#/components/schemas/LawState'}]
+          description: The state to resume from, as an earlier answer (from any replica) returned it.
+        send_state: {type: string, enum: [every, on_close, never], default: every, description: 'When the state comes back: with every tick''s controls, once in `closed`, or never.'}
+      additionalProperties: false
+    SessionTick:
+      type: object
+      description: One control period's rows.
+      required: [type, seq]
+      properties:
+        type: {const: tick}
+        seq: {type: integer, minimum: 0, description: 'The client''s number for the tick; each must exceed the last one answered.'}
+        positions: {type: array, items: {$ref: '#/components/schemas/Vec'}}
+        poses: {type: array, items: {$ref: '#/components/schemas/Vec'}, description: 'Unicycles: [x, y, theta].'}
+        velocities: {type: array, items: {$ref: '#/components/schemas/Vec'}, description: Double integrators.}
+        obstacles: {type: array, items: {$ref: '#/components/schemas/StepObstacle'}, description: 'The obstacles now, when they move (replace the open request''s).'}
+        goal: {description: 'The goal now, when it moves (as the step request''s `goal`).'}
+      additionalProperties: false
+    SessionClose:
+      type: object
+      required: [type]
+      properties:
+        type: {const: close}
+      additionalProperties: false
+    SessionOpened:
+      type: object
+      required: [type, session, n, dim, model]
+      properties:
+        type: {const: opened}
+        session: {type: string, description: The session's id (for logs).}
+        n: {type: integer, minimum: 1}
+        dim: {type: integer, enum: [2, 3]}
+        model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
+      additionalProperties: false
+    SessionControls:
+      type: object
+      description: 'One tick''s answer: the fields of `StepResponse` (`state` only when `send_state` asks for it), its `seq`, and the server''s time for it.'
+      required: [type, seq, server_us, status, controls, model, mapping, velocities, edges, directed, lambda2, diagnostics, events]
+      properties:
+        type: {const: controls}
+        seq: {type: integer, minimum: 0}
+        server_us: {type: integer, minimum: 0, description: Microseconds from the tick's arrival to its answer.}
+        status: {type: string}
+        controls: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}}
+        model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
+        mapping: {$ref: '#/components/schemas/StepMapping'}
+        velocities: {type: ['array', 'null'], items: {$ref: '#/components/schemas/VecOut'}}
+        edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
+        directed: {type: boolean}
+        lambda2: {type: ['number', 'null']}
+        diagnostics: {$ref: '#/components/schemas/StepDiagnostics'}
+        events: {type: array, items: {$ref: '#/components/schemas/StepEvent'}}
+        state: {$ref: '#/components/schemas/LawState'}
+      additionalProperties: false
+    SessionError:
+      type: object
+      description: A message the session could not answer; the session goes on.
+      required: [type, problem]
+      properties:
+        type: {const: error}
+        seq: {type: integer, minimum: 0, description: The tick's seq, when it could be read.}
+        problem: {$ref: '#/components/schemas/Problem'}
+        retry_after_ms: {type: integer, minimum: 0, description: With status 503 (a full solve budget), when to send the tick again.}
+      additionalProperties: false
+    SessionClosed:
+      type: object
+      description: The last message before the server closes the socket.
+      required: [type, ticks]
+      properties:
+        type: {const: closed}
+        ticks: {type: integer, minimum: 0, description: Ticks answered with controls.}
+        state: {$ref: '#/components/schemas/LawState'}
+      additionalProperties: false
+    StepMapping:
+      description: How the law's velocities became the model's inputs (null for single integrators).
+      type: ['object', 'null']
+      required: [kind]
+      properties:
+        kind: {type: string, enum: [near_identity, velocity_tracking]}
+        projection_distance: {type: number}
+        velocity_gain: {type: number}
+      additionalProperties: false
+    StepDiagnostics:
+      description: The step's report, one section per law or filter that ran.
+      type: object
+      required: [qp, sdp, estimator, potential, projected, saturated, warnings, suggested_edges, failure]
+      properties:
+        qp: {oneOf: [{type: 'null'}, {$ref: '#/components/schemas/SafeVelocityResponse'}]}
+        sdp:
+          type: ['object', 'null']
+          required: [status, iterations, solve_time_us, lambda2_linearized, method, subspace_order]
+          properties:
+            status: {$ref: '#/components/schemas/SolveStatus'}
+            iterations: {type: integer, minimum: 0, description: 'Interior-point iterations, summed over the subspace rounds.'}
+            solve_time_us: {type: integer, minimum: 0}
+            lambda2_linearized: {type: ['number', 'null'], description: 'lambda_2 of the linearised Laplacian at the step, from an eigendecomposition of it.'}
+            method:
+              type: string
+              enum: [subspace, interior_point]
+              description: >-
+                Which program answered. `subspace`: the SDP's block restricted to a few
+                eigenvectors (a relaxation), solved in rounds until the relaxation's bound and
+                the true lambda_2 at its step agree to the solver tolerance, so the step solves
+                the full SDP. `interior_point`: the full SDP, when the rounds did not close
+                the gap.
+            subspace_order: {type: ['integer', 'null'], minimum: 1, description: 'Eigenvectors in the subspace at the end (method subspace).'}
+          additionalProperties: false
+        estimator:
+          type: ['object', 'null']
+          required: [lambda2_estimates, lambda2_true, max_error]
+          properties:
+            lambda2_estimates: {type: array, items: {type: number}}
+            lambda2_true: {type: ['number', 'null']}
+            max_error: {type: ['number', 'null']}
+          additionalProperties: false
+        potential: {type: ['number', 'null']}
+        projected: {type: integer, minimum: 0}
+        saturated: {type: integer, minimum: 0}
+        warnings: {type: array, items: {type: string}}
+        suggested_edges: {type: array, items: {$ref: '#/components/schemas/Edge'}}
+        failure:
+          type: ['object', 'null']
+          required: [law, status]
+          properties:
+            law: {type: string}
+            status: {type: string}
+          additionalProperties: false
       additionalProperties: false
     Initial:
       description: Initial positions, explicit or generated; their width (2 or 3) is the team's dimension. Generated unicycle starts face +x; double integrators start at rest unless `velocities` are given.

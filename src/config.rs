@@ -56,6 +56,22 @@ pub struct Config {
     /// exits anyway (logging what it abandoned). Default 20 s
     /// (`CONNCTL_DRAIN_TIMEOUT_MS`).
     pub drain_timeout: Duration,
+    /// Control sessions open at once; past it an upgrade gets a 503.
+    /// Default 256 (`CONNCTL_MAX_SESSIONS`).
+    pub max_sessions: usize,
+    /// How long a session may stay silent before it is closed (1008).
+    /// Default 60 s (`CONNCTL_SESSION_IDLE_MS`).
+    pub session_idle: Duration,
+    /// Largest message a session reads; a larger one closes it (1009).
+    /// Default 1 MiB (`CONNCTL_SESSION_MAX_MESSAGE_BYTES`).
+    pub session_max_message: usize,
+    /// Time budget of one tick, passed into the solvers as the request
+    /// timeout is. Default 10 s (`CONNCTL_TICK_TIMEOUT_MS`).
+    pub tick_timeout: Duration,
+    /// How long a session's answer may wait for its client to read it: a
+    /// client that stops reading is disconnected, not buffered for. Default
+    /// 5 s (`CONNCTL_SESSION_SEND_TIMEOUT_MS`).
+    pub session_send_timeout: Duration,
     /// Estimated peak memory of one request's work; above it a request is a
     /// 422 naming the field to change. Default 512 MiB
     /// (`CONNCTL_MAX_REQUEST_MEMORY_MB`).
@@ -103,6 +119,11 @@ impl Default for Config {
             body_timeout: Duration::from_secs(10),
             drain_delay: Duration::ZERO,
             drain_timeout: Duration::from_secs(20),
+            max_sessions: 256,
+            session_idle: Duration::from_secs(60),
+            session_max_message: 1 << 20,
+            tick_timeout: Duration::from_secs(10),
+            session_send_timeout: Duration::from_secs(5),
             max_request_memory: 512 << 20,
             memory_budget: 768 << 20,
             max_step: Duration::from_millis(700),
@@ -205,6 +226,21 @@ impl Config {
         }
         if let Some(v) = var::<u64>("CONNCTL_DRAIN_TIMEOUT_MS")? {
             c.drain_timeout = Duration::from_millis(v);
+        }
+        if let Some(v) = var("CONNCTL_MAX_SESSIONS")? {
+            c.max_sessions = v;
+        }
+        if let Some(v) = var::<u64>("CONNCTL_SESSION_IDLE_MS")? {
+            c.session_idle = Duration::from_millis(v);
+        }
+        if let Some(v) = var("CONNCTL_SESSION_MAX_MESSAGE_BYTES")? {
+            c.session_max_message = v;
+        }
+        if let Some(v) = var::<u64>("CONNCTL_TICK_TIMEOUT_MS")? {
+            c.tick_timeout = Duration::from_millis(v);
+        }
+        if let Some(v) = var::<u64>("CONNCTL_SESSION_SEND_TIMEOUT_MS")? {
+            c.session_send_timeout = Duration::from_millis(v);
         }
         if let Some(v) = var::<u64>("CONNCTL_MAX_REQUEST_MEMORY_MB")? {
             c.max_request_memory = v << 20;

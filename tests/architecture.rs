@@ -73,6 +73,7 @@ const USE_CASES: &[(&str, &[&str])] = &[
     ("optimize", &[]),
     ("safe_velocity", &[]),
     ("control", &[]),
+    ("control_session", &["control", "decode"]),
     ("simulate", &["scenario_wire", "run_price"]),
     ("scenario_wire", &["run_price"]),
     ("run_price", &["scenario_wire"]),

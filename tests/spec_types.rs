@@ -280,13 +280,8 @@ fn step_state_and_report_sections_match_their_types() {
     let spec = spec();
     let mut problems = Vec::new();
     let report = derived_as::<DiagnosticsWire>(SchemaSettings::default().for_serialize());
-    let documented = &spec_schema(&spec, "StepResponse")["properties"]["diagnostics"];
-    compare(
-        "StepResponse.diagnostics",
-        documented,
-        &report,
-        &mut problems,
-    );
+    let documented = spec_schema(&spec, "StepDiagnostics");
+    compare("StepDiagnostics", documented, &report, &mut problems);
     let state = derived_as::<StateWire>(SchemaSettings::default().for_deserialize());
     let documented_state = spec_schema(&spec, "LawState");
     compare("LawState", documented_state, &state, &mut problems);

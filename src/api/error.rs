@@ -45,6 +45,10 @@ pub enum ApiError {
     /// 503: the solve budget is full (sent with Retry-After).
     #[error("the solve budget is full; retry shortly")]
     Overloaded,
+    /// 503: every control session the server holds is taken (sent with
+    /// Retry-After).
+    #[error("the server holds its maximum of {0} control sessions; retry shortly or close one")]
+    TooManySessions(usize),
     /// 504: the time budget (ms) ran out.
     #[error("the request exceeded its time budget of {0} ms")]
     Timeout(u128),
@@ -88,7 +92,7 @@ impl ApiError {
             Self::Forbidden => StatusCode::FORBIDDEN,
             Self::MisdirectedHost(_) => StatusCode::MISDIRECTED_REQUEST,
             Self::Invalid(_) => StatusCode::UNPROCESSABLE_ENTITY,
-            Self::Overloaded => StatusCode::SERVICE_UNAVAILABLE,
+            Self::Overloaded | Self::TooManySessions(_) => StatusCode::SERVICE_UNAVAILABLE,
             Self::Timeout(_) => StatusCode::GATEWAY_TIMEOUT,
             Self::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
@@ -197,7 +201,7 @@ impl Problem {
 impl IntoResponse for ApiError {
     fn into_response(self) -> axum::response::Response {
         let mut headers = axum::http::HeaderMap::new();
-        if matches!(self, Self::Overloaded) {
+        if matches!(self, Self::Overloaded | Self::TooManySessions(_)) {
             headers.insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
         }
         if matches!(self, Self::Unauthorized(_)) {

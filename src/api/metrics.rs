@@ -40,6 +40,16 @@ pub struct Metrics {
     pending: Gauge<i64, std::sync::atomic::AtomicI64>,
     busy: Gauge<i64, std::sync::atomic::AtomicI64>,
     running: Gauge<i64, std::sync::atomic::AtomicI64>,
+    sessions: Gauge<i64, std::sync::atomic::AtomicI64>,
+    ticks: Family<TickLabels, prometheus_client::metrics::counter::Counter>,
+}
+
+/// Labels of the session tick counter.
+#[derive(Debug, Clone, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct TickLabels {
+    /// `controls`, `error` (a bad tick) or `overloaded` (the solve budget
+    /// was full): a closed set.
+    pub outcome: &'static str,
 }
 
 impl Default for Metrics {
@@ -76,7 +86,20 @@ impl Default for Metrics {
             "Requests between parsing and their answer",
             running.clone(),
         );
+        let (sessions, ticks) = (Gauge::default(), Family::default());
+        registry.register(
+            "sessions_open",
+            "Control sessions open now",
+            sessions.clone(),
+        );
+        registry.register(
+            "session_ticks",
+            "Control session ticks answered, by outcome",
+            ticks.clone(),
+        );
         Self {
+            sessions,
+            ticks,
             registry,
             requests,
             latency,
@@ -94,10 +117,18 @@ impl Metrics {
         self.pending.set(state.budget.pending() as i64);
         self.busy.set(state.budget.busy_workers() as i64);
         self.running.set(state.in_flight.count() as i64);
+        self.sessions.set(state.sessions.open() as i64);
         let mut out = String::new();
         prometheus_client::encoding::text::encode(&mut out, &self.registry)
             .expect("writing to a String cannot fail");
         out
+    }
+}
+
+impl Metrics {
+    /// Counts one tick answered with `outcome` (see [`TickLabels`]).
+    pub fn tick(&self, outcome: &'static str) {
+        self.ticks.get_or_create(&TickLabels { outcome }).inc();
     }
 }
 

@@ -7,6 +7,7 @@
 //!   [`crate::app::decode`]);
 //! - [`budget`]: the global solve budget (503 + Retry-After) and time budget (504);
 //! - [`events`]: progress as server-sent events for the use cases that run periods;
+//! - [`session`]: `GET /v1/control/session`, the control session's WebSocket;
 //! - [`ops`]: health, readiness, version, metrics, the OpenAPI document;
 //! - [`metrics`]: Prometheus instrumentation;
 //! - [`catalog`]: the shipped scenarios and the laws, by name;
@@ -25,6 +26,7 @@ pub mod extract;
 pub mod listener;
 pub mod metrics;
 pub mod ops;
+pub mod session;
 pub mod ui;
 
 use std::future::Future;
@@ -63,6 +65,8 @@ pub struct AppState {
     pub hosts: Option<Arc<Vec<String>>>,
     /// Request body bytes being read and parsed, across all requests.
     pub body_budget: extract::BodyBudget,
+    /// The control sessions open now.
+    pub sessions: Arc<session::Sessions>,
 }
 
 impl AppState {
@@ -80,6 +84,7 @@ impl AppState {
             metrics: Arc::new(metrics::Metrics::default()),
             ready: Arc::new(AtomicBool::new(true)),
             in_flight: Arc::new(budget::InFlight::default()),
+            sessions: Arc::new(session::Sessions::default()),
         }
     }
 }
@@ -167,6 +172,7 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/scenarios", get(catalog::scenarios))
         .route("/v1/scenarios/{key}", get(catalog::scenario))
         .route("/v1/laws", get(catalog::laws))
+        .route(session::PATH, get(session::upgrade))
         .route("/", get(ui::root))
         .route("/ui", get(ui::index))
         .route("/ui/{file}", get(ui::file))
@@ -221,6 +227,8 @@ pub async fn serve(
     let state = AppState::new(config);
     let ready = state.ready.clone();
     let in_flight = state.in_flight.clone();
+    let sessions = state.sessions.clone();
+    let closing = sessions.clone();
     let (drain, drain_timeout) = (state.config.drain_delay, state.config.drain_timeout);
     let app = router(state);
     let stopping = Arc::new(tokio::sync::Notify::new());
@@ -232,8 +240,17 @@ pub async fn serve(
         ready.store(false, Ordering::Release);
         tracing::info!("shutting down: readiness is false, draining");
         tokio::time::sleep(drain).await;
+        // Sessions end with their `closed` message and 1001, once the
+        // balancers have stopped sending new ones.
+        closing.close_all();
         signalled.notify_one();
     });
+    // An upgraded connection is no longer the server's to wait for.
+    let server = async move {
+        let r = server.await;
+        session::drain(&sessions, drain_timeout).await;
+        r
+    };
     let give_up = async {
         stopping.notified().await;
         tokio::time::sleep(drain_timeout).await;

@@ -54,6 +54,11 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
             "max_request_memory_bytes": c.max_request_memory,
             "memory_budget_bytes": c.memory_budget,
             "max_step_ms": c.max_step.as_millis() as u64,
+            "max_sessions": c.max_sessions,
+            "session_idle_ms": c.session_idle.as_millis() as u64,
+            "session_max_message_bytes": c.session_max_message,
+            "tick_timeout_ms": c.tick_timeout.as_millis() as u64,
+            "session_send_timeout_ms": c.session_send_timeout.as_millis() as u64,
         }
     }))
 }

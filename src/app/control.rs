@@ -193,8 +193,10 @@ pub struct StepResponse {
     pub diagnostics: DiagnosticsWire,
     /// The discrete update's link events.
     pub events: Vec<EventWire>,
-    /// The state to send back with the next step.
-    pub state: StateWire,
+    /// The state to send back with the next step (always sent by
+    /// `control/step`; a session sends it when its client asked).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub state: Option<StateWire>,
 }
 
 /// Validated step input.
@@ -211,7 +213,11 @@ pub struct StepInput {
     pub dt: f64,
 }
 
-fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceError> {
+fn step_input(
+    config: &Config,
+    req: StepRequest,
+    resume: Option<LawState>,
+) -> Result<StepInput, ServiceError> {
     let mut errs = Invalids::default();
     check_finite(&mut errs, || "/dt".into(), req.dt, 1e6);
     if req.dt <= 0.0 {
@@ -225,10 +231,14 @@ fn step_input(config: &Config, req: StepRequest) -> Result<StepInput, ServiceErr
         // The model's state is wrong: the law has nothing to run on.
         return Err(ServiceError::Invalid(errs));
     }
-    let state = req
-        .state
-        .map(|s| s.into_state(&mut errs))
-        .unwrap_or_default();
+    // A session's state never left the server: its digest holds by construction.
+    let state = match resume {
+        Some(state) => state,
+        None => req
+            .state
+            .map(|s| s.into_state(&mut errs))
+            .unwrap_or_default(),
+    };
     let scene = SceneWire {
         goal: req.goal,
         formation: req.formation,
@@ -290,7 +300,29 @@ pub fn step_response(
     req: StepRequest,
     deadline: &Deadline,
 ) -> Result<StepResponse, ServiceError> {
-    let input = step_input(config, req)?;
+    step_from(config, req, None, deadline).map(|(res, _)| res)
+}
+
+/// Validates a step request as [`step_response`] would, without running
+/// it: the team's size, dimension and model name.
+pub fn validate_step(
+    config: &Config,
+    req: StepRequest,
+) -> Result<(usize, usize, &'static str), ServiceError> {
+    let input = step_input(config, req, None)?;
+    let team = &input.team;
+    Ok((team.body.x.len(), team.dim, team.model.name()))
+}
+
+/// One step from `resume` (instead of the request's `state`, which is then
+/// ignored): the answer and the law's new state.
+pub fn step_from(
+    config: &Config,
+    req: StepRequest,
+    resume: Option<LawState>,
+    deadline: &Deadline,
+) -> Result<(StepResponse, LawState), ServiceError> {
+    let input = step_input(config, req, resume)?;
     let (model, dim) = (&input.team.model, input.team.dim);
     let p = period(
         &input.controller,
@@ -343,7 +375,7 @@ pub fn step_response(
         .failure
         .or_else(|| controls.is_none().then_some(("law", "numerical_error")));
     let moved = model.mapping().is_some();
-    Ok(StepResponse {
+    let res = StepResponse {
         status: failure.map_or("ok", |f| f.1),
         model: model.name(),
         mapping: mapping_wire(model),
@@ -367,8 +399,9 @@ pub fn step_response(
             failure: failure.map(|(law, status)| FailureWire { law, status }),
         },
         events: step.events.iter().map(EventWire::from).collect(),
-        state: StateWire::from_state(&step.state),
-    })
+        state: Some(StateWire::from_state(&step.state)),
+    };
+    Ok((res, step.state))
 }
 
 /// The most agents a step may have to run inline.
@@ -382,7 +415,10 @@ pub const INLINE_AGENTS: usize = 32;
 /// eigensolve of order n (at most 10 n^3), and a distance formation's
 /// rigidity warning (a pebble game and a greedy augmentation over the
 /// non-edges) at most 100 n^3. `None` for everything else.
-fn inline_work(req: &StepRequest) -> Option<f64> {
+///
+/// `links` is the size of the link set the step starts from (the request's
+/// `state`, or a session's).
+pub fn inline_work(req: &StepRequest, links: usize) -> Option<f64> {
     let rows = |r: &Option<Vec<Row>>| r.as_ref().map_or(0, Vec::len);
     let n = rows(&req.positions)
         .max(rows(&req.poses))
@@ -395,11 +431,6 @@ fn inline_work(req: &StepRequest) -> Option<f64> {
         .graph
         .as_ref()
         .and_then(|g| g.edges.as_ref())
-        .map_or(0, Vec::len);
-    let links = req
-        .state
-        .as_ref()
-        .and_then(|s| s.links.as_ref())
         .map_or(0, Vec::len);
     let given = (edges + links + rows(&req.formation)) as f64;
     let n = n as f64;
@@ -417,7 +448,12 @@ pub struct Step;
 
 impl super::UseCase for Step {
     fn inline_work(_: &Config, req: &StepRequest) -> Option<f64> {
-        inline_work(req)
+        let links = req
+            .state
+            .as_ref()
+            .and_then(|s| s.links.as_ref())
+            .map_or(0, Vec::len);
+        inline_work(req, links)
     }
 
     fn cost(config: &Config, req: &StepRequest) -> Result<Cost, ServiceError> {

@@ -21,7 +21,8 @@
 //! - [`graph`]: `laplacian` and `spectrum`; [`rigidity`]: `rigidity`;
 //! - [`safe_velocity`]: the safety filter of every robot model;
 //! - [`optimize`]: `edge-weights`, `add-edges`;
-//! - [`control`]: the `control/step` endpoint;
+//! - [`control`]: the `control/step` endpoint; [`control_session`]: the same
+//!   step as a long-lived session (its state kept between ticks);
 //! - [`simulate`]: `simulate`, `compare`, with its parts [`scenario_wire`]
 //!   (scenario documents) and [`run_price`] (a run's price);
 //! - [`catalog`]: the shipped scenarios and the laws, by name;
@@ -30,6 +31,7 @@
 pub mod catalog;
 pub mod common;
 pub mod control;
+pub mod control_session;
 pub mod decode;
 pub mod filter_report;
 pub mod graph;
