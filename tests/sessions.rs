@@ -272,6 +272,9 @@ async fn run_both(
         send(ws, &Value::Object(tick)).await;
         let reference = stateless(req).unwrap_or_else(|e| panic!("tick {k}: {e}"));
         let answer = recv(ws).await;
+        if k == 0 || k % 50 == 0 {
+            common::assert_valid("SessionControls", &answer);
+        }
         assert_same_step(k, &answer, &reference);
         assert_eq!(answer["state"], reference["state"], "tick {k}");
         state = reference["state"].clone();
@@ -371,7 +374,7 @@ async fn every_law_ticks_through_a_session_as_through_the_stateless_step() {
         };
         let mut ran = false;
         for name in SCENARIOS {
-            if equivalent(&s, &scenario_doc(name), Some(&law), 100).await {
+            if equivalent(&s, &scenario_doc(name), Some(&law), 200).await {
                 ran = true;
                 break;
             }
@@ -451,6 +454,7 @@ async fn a_bad_tick_gets_an_error_with_pointers_and_the_session_goes_on() {
     assert_eq!(e["seq"], 1);
     assert_eq!(e["problem"]["status"], 422);
     assert_eq!(e["problem"]["errors"][0]["pointer"], "/positions", "{e}");
+    common::assert_valid("SessionError", &e);
     // A value the step refuses, with the step's own pointer.
     let mut bad = rows.clone();
     bad.positions.as_mut().unwrap()[2][1] = 1e300;
@@ -613,6 +617,7 @@ async fn a_tick_over_a_full_solve_budget_is_a_503_error_with_a_retry_hint_not_a_
     assert_eq!(e["seq"], 1);
     assert_eq!(e["problem"]["status"], 503);
     assert!(e["retry_after_ms"].as_u64().is_some_and(|ms| ms > 0), "{e}");
+    common::assert_valid("SessionError", &e);
     assert_eq!(held.await.unwrap(), 200);
     send(&mut ws, &tick(1, &rows)).await;
     assert_eq!(recv(&mut ws).await["type"], "controls");
@@ -685,6 +690,7 @@ async fn shutdown_closes_sessions_with_1001_after_their_closed_message() {
     let closed = recv(&mut ws).await;
     assert_eq!(closed["type"], "closed", "{closed}");
     assert_eq!(closed["ticks"], 1);
+    common::assert_valid("SessionClosed", &closed);
     assert_eq!(closed["state"], c["state"]);
     let (code, reason) = close_code(&mut ws).await;
     assert_eq!(code, 1001);
@@ -717,4 +723,104 @@ async fn the_upgrade_needs_a_token_as_every_endpoint_does() {
     let (mut ws, _) = tokio_tungstenite::connect_async(req).await.unwrap();
     let (scene, rows) = consensus_scene(3);
     assert_eq!(open(&mut ws, &scene, &rows, None).await["type"], "opened");
+}
+
+const EXCHANGE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/api/examples/session_exchange.json"
+);
+
+/// The example exchange's client messages: four GRITS-bot-sized agents
+/// under `hybrid_links`, two ticks, a bad tick, a third tick, close.
+fn exchange_sends() -> Vec<Value> {
+    let open = json!({"type": "open", "send_state": "every", "request": {
+        "law": {"kind": "hybrid_links", "nominal": {"kind": "goal", "mode": "all"}},
+        "goal": [[1.0, 0.0], [1.0, 0.4], [0.0, 0.4], [0.0, 0.0]],
+        "graph": {"communication_radius": 0.6},
+        "filter": {"safety_distance": 0.15},
+        "u_max": 0.2,
+        "dt": 0.033,
+        "positions": [[0.0, 0.0], [0.4, 0.0], [0.4, 0.4], [0.0, 0.4]]
+    }});
+    let tick = |seq: u64, x: f64| {
+        json!({"type": "tick", "seq": seq,
+        "positions": [[x, 0.0], [0.4 + x, 0.0], [0.4 - x, 0.4], [0.0, 0.4 - x]]})
+    };
+    vec![
+        open,
+        tick(1, 0.0),
+        tick(2, 0.005),
+        json!({"type": "tick", "seq": 3, "positions": [[0.0, 0.0], [0.4, 0.0], [0.4, 0.4]]}),
+        tick(3, 0.01),
+        json!({"type": "close"}),
+    ]
+}
+
+/// The schema of a server message, by its type.
+fn message_schema(msg: &Value) -> String {
+    let kind = msg["type"].as_str().unwrap_or_else(|| panic!("{msg}"));
+    let mut c = kind.chars();
+    format!("Session{}{}", c.next().unwrap().to_uppercase(), c.as_str())
+}
+
+/// Plays `sends`, each answered by one message; returns the pairs.
+async fn play(s: &Server, sends: &[Value]) -> Vec<(Value, Value)> {
+    let mut ws = connect(s).await;
+    let mut out = Vec::new();
+    for m in sends {
+        send(&mut ws, m).await;
+        out.push((m.clone(), recv(&mut ws).await));
+    }
+    assert_eq!(close_code(&mut ws).await.0, 1000);
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_shipped_exchange_replays_and_every_message_has_its_schema() {
+    let s = Server::start().await;
+    let sends = exchange_sends();
+    let pairs = play(&s, &sends).await;
+    let shipped: Value = if std::env::var_os("CONNCTL_WRITE_EXCHANGE").is_some() {
+        let v = json!({
+            "description": "A whole control session: open, two ticks, a bad tick (the session goes on), a third tick, close. Each entry is a client message and the server's answer to it.",
+            "exchange": pairs.iter().map(|(c, s)| json!({"client": c, "server": s})).collect::<Vec<_>>(),
+        });
+        std::fs::write(EXCHANGE, serde_json::to_string_pretty(&v).unwrap() + "\n").unwrap();
+        v
+    } else {
+        serde_json::from_str(&std::fs::read_to_string(EXCHANGE).unwrap()).unwrap()
+    };
+    let shipped = shipped["exchange"].as_array().unwrap();
+    assert_eq!(shipped.len(), pairs.len());
+    let mut state = Value::Null;
+    let mut scene = Map::new();
+    for (k, ((sent, got), doc)) in pairs.iter().zip(shipped).enumerate() {
+        assert_eq!(&doc["client"], sent, "entry {k}: the client message");
+        for m in [got, &doc["server"]] {
+            common::assert_valid(&message_schema(m), m);
+            assert_eq!(m["type"], doc["server"]["type"], "entry {k}");
+            assert_eq!(m["seq"], doc["server"]["seq"], "entry {k}");
+        }
+        common::assert_valid(&message_schema(sent), sent);
+        match sent["type"].as_str().unwrap() {
+            "open" => scene = sent["request"].as_object().unwrap().clone(),
+            "tick" if got["type"] == "controls" => {
+                // The shipped answer is the stateless step's, as the live one is.
+                let mut req = scene.clone();
+                req.insert("positions".into(), sent["positions"].clone());
+                if !state.is_null() {
+                    req.insert("state".into(), state.clone());
+                }
+                let reference = stateless(req).unwrap();
+                assert_same_step(sent["seq"].as_u64().unwrap() as usize, got, &reference);
+                assert_same_step(
+                    sent["seq"].as_u64().unwrap() as usize,
+                    &doc["server"],
+                    &reference,
+                );
+                state = reference["state"].clone();
+            }
+            _ => {}
+        }
+    }
 }
