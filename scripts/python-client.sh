@@ -10,7 +10,7 @@ BIN="$ROOT/target/release/connctl"
 # robotarium-python-simulator (rps) is the Robotarium's own simulator, from
 # PyPI: the drop-in certificates run inside it; cvxopt and matplotlib are
 # what it imports.
-PINS=(numpy==2.4.6 orjson==3.13.0 pytest==9.0.2 mypy==2.4.1 scipy==1.17.1 ir-sim==2.10.2
+PINS=(numpy==2.4.6 orjson==3.13.0 websockets==16.0 pytest==9.0.2 mypy==2.4.1 scipy==1.17.1 ir-sim==2.10.2
       robotarium-python-simulator==0.0.0 cvxopt==1.3.3 matplotlib==3.11.2)
 
 rm -rf "$VENV"

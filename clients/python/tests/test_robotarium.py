@@ -253,5 +253,9 @@ def test_a_robotarium_script_runs_in_the_robotariums_simulator_with_only_the_imp
     filtered = run("connctl")
     assert "collision" not in filtered["errors"] and "boundary" not in filtered["errors"], filtered
     assert filtered["farthest_from_goal"] < 0.05, filtered
+    # The whole controller through one control session: the same checks.
+    session = run("session")
+    assert "collision" not in session["errors"] and "boundary" not in session["errors"], session
+    assert session["farthest_from_goal"] < 0.05, session
     # The same crossing unfiltered collides: the check can fail.
     assert run("none")["errors"].get("collision", 0) > 0

@@ -10,6 +10,7 @@ Robotarium simulator.
 """
 
 from .client import Client, Stepper, layout
+from .session import Session, SessionClosed
 from .errors import ConnctlError, ConnctlTimeout, FieldError, OverloadedError, ProblemError, SolveError, Unreachable
 from .results import (
     AddEdges,
@@ -25,6 +26,6 @@ from .results import (
 
 __all__ = [
     "AddEdges", "Client", "Comparison", "ConnctlError", "ConnctlTimeout", "EdgeWeights", "FieldError",
-    "Laplacian", "OverloadedError", "ProblemError", "Rigidity", "SafeVelocity", "Simulation", "SolveError",
-    "Spectrum", "Step", "Stepper", "Unreachable", "layout",
+    "Laplacian", "OverloadedError", "ProblemError", "Rigidity", "SafeVelocity", "Session", "SessionClosed",
+    "Simulation", "SolveError", "Spectrum", "Step", "Stepper", "Unreachable", "layout",
 ]

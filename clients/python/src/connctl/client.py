@@ -24,6 +24,7 @@ import numpy as np
 from . import results as res
 from ._http import Transport
 from .errors import SolveError
+from .session import Session
 
 ArrayLike = Union[np.ndarray, Sequence[Sequence[float]]]
 T = TypeVar("T")
@@ -229,6 +230,12 @@ class Client:
     def stepper(self, law: Any, **scene: Any) -> "Stepper":
         """A :class:`Stepper` for ``law`` in ``scene`` (goal, graph, filter, model, ...)."""
         return Stepper(self, law, **scene)
+
+    def session(self, law: Any, **scene: Any) -> Session:
+        """A :class:`~connctl.session.Session` for ``law`` in ``scene``: the
+        same steps as :meth:`stepper`, over one WebSocket, with the scene sent
+        once and the law's state kept on the server (use it with ``with``)."""
+        return Session(self._t.base_url, law, timeout=self._t.timeout, **scene)
 
     # -- runs and optimization ----------------------------------------------
 

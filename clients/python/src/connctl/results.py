@@ -73,7 +73,7 @@ class Step:
     lambda2: Optional[float]
     diagnostics: Json
     events: list[Json]
-    state: Json
+    state: Optional[Json]
     raw: Json = field(repr=False)
 
     @classmethod
@@ -81,7 +81,9 @@ class Step:
         return cls(
             status=r["status"], controls=rows(r["controls"]), velocities=rows(r["velocities"]),
             model=r["model"], mapping=r["mapping"], edges=_edges(r["edges"]), directed=r["directed"],
-            lambda2=r["lambda2"], diagnostics=r["diagnostics"], events=r["events"], state=r["state"], raw=r,
+            lambda2=r["lambda2"], diagnostics=r["diagnostics"], events=r["events"],
+            # A session sends the state only when its client asked for it.
+            state=r.get("state"), raw=r,
         )
 
     @property
