@@ -201,3 +201,92 @@ def test_tokens_hold_over_tls_at_the_balancer() -> None:
         assert_not_served_in_plain_http(r.port)
     finally:
         r.stop()
+
+
+def swap_poses(k: int) -> np.ndarray:
+    """examples/scenarios/unicycle_swap.json's start, each heading turned by k mrad."""
+    doc = json.loads((ROOT / "examples" / "scenarios" / "unicycle_swap.json").read_text())
+    x = np.array(doc["initial"]["poses"])
+    x[:, 2] += 1e-3 * k
+    return x
+
+
+def drive(p: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
+    """One Euler step of unicycles under [v, omega]."""
+    out = p.copy()
+    out[:, 0] += dt * u[:, 0] * np.cos(p[:, 2])
+    out[:, 1] += dt * u[:, 0] * np.sin(p[:, 2])
+    out[:, 2] += dt * u[:, 1]
+    return out
+
+
+def test_sessions_through_the_balancer_survive_a_killed_and_a_drained_replica(three: Replicas) -> None:
+    # Control sessions over WebSockets through HAProxy: replica 1 is
+    # SIGKILLed at a third of the run, replica 2 SIGTERMed (its sessions
+    # closed with 1001 after the drain) at two thirds. Each session opens
+    # again through the balancer from its last state; its trajectory equals
+    # the stateless steps' against the surviving replica alone. The scene is
+    # the Robotarium crossing under hybrid_links, whose kept links change the
+    # controls: a session resumed without its state, or a tick lost or run
+    # twice, would drive a different crossing.
+    loops, steps = 6, 240
+    doc = json.loads((ROOT / "examples" / "scenarios" / "unicycle_swap.json").read_text())
+    law = {"kind": "hybrid_links", "nominal": {"kind": "goal", "mode": "all"}}
+    scene = {k: doc[k] for k in ("model", "goal", "filter", "graph", "dt")}
+    dt = doc["dt"]
+    results: dict[int, np.ndarray] = {}
+    reopened = [0] * loops
+    progress = [0] * loops
+    errors: list[BaseException] = []
+
+    def loop(k: int) -> None:
+        try:
+            with Client(three.url) as c, c.session(law, **scene) as s:
+                s.retries = 20
+                x = swap_poses(k)
+                out = [x]
+                for i in range(steps):
+                    r = s.tick(poses=x)
+                    assert r.controls is not None
+                    x = drive(x, r.controls, dt)
+                    out.append(x)
+                    progress[k] = i
+                    # A simulator ticking at about 200 Hz: the last third
+                    # outlasts the drained replica's 300 ms drain delay.
+                    time.sleep(0.005)
+                results[k] = np.array(out)
+                reopened[k] = s.reopened
+        except BaseException as e:  # reported by the main thread
+            errors.append(e)
+            progress[k] = steps
+
+    threads = [threading.Thread(target=loop, args=(k,)) for k in range(loops)]
+    for t in threads:
+        t.start()
+    while min(progress) < steps // 3:
+        time.sleep(0.01)
+    os.kill(three.pid(1), signal.SIGKILL)
+    while min(progress) < 2 * steps // 3:
+        time.sleep(0.01)
+    os.kill(three.pid(2), signal.SIGTERM)
+    for t in threads:
+        t.join(timeout=120)
+    assert not errors, errors
+    assert len(results) == loops, "a session loop did not finish"
+    with Client(f"http://127.0.0.1:{three.ports[2]}") as one:
+        for k in range(loops):
+            st = one.stepper(law, **scene)
+            x = swap_poses(k)
+            ref = [x]
+            for _ in range(steps):
+                u = st(poses=x).controls
+                assert u is not None
+                x = drive(x, u, dt)
+                ref.append(x)
+            assert np.array_equal(results[k], np.array(ref)), k
+    # Round robin put sessions on both replicas that went away.
+    assert sum(reopened) >= 3, reopened
+    REPORT.parent.mkdir(parents=True, exist_ok=True)
+    with open(REPORT, "a") as f:
+        f.write(f"session failover: {loops} sessions x {steps} ticks, replica 1 SIGKILLed at 1/3, replica 2 "
+                f"SIGTERMed at 2/3: 0 ticks lost or repeated, {sum(reopened)} sessions reopened\n")

@@ -94,7 +94,11 @@ class Session:
         try:
             ws = connect(self.url, open_timeout=self.timeout, close_timeout=self.timeout, max_size=None)
         except InvalidStatus as e:
-            body = orjson.loads(e.response.body or b"{}")
+            # A balancer's own 502/503 page is not a problem document.
+            try:
+                body = orjson.loads(e.response.body or b"{}")
+            except orjson.JSONDecodeError:
+                body = {"detail": (e.response.body or b"").decode(errors="replace")[:200]}
             raise ProblemError.from_body(e.response.status_code, body) from None
         except OSError as e:
             raise Unreachable(f"no connection to {self.url}: {e}") from None
@@ -117,15 +121,34 @@ class Session:
         for attempt in range(self.retries + 1):
             try:
                 if self._ws is None:
-                    self._open({k: v for k, v in rows.items() if k in ("positions", "poses", "velocities")})
+                    try:
+                        self._open({k: v for k, v in rows.items() if k in ("positions", "poses", "velocities")})
+                    except (Unreachable, ProblemError) as e:
+                        # No replica yet (a balancer still marking the dead one
+                        # down, or a full server): wait and open again.
+                        busy = isinstance(e, Unreachable) or e.status in (502, 503, 504)
+                        if not (self.resume and busy) or attempt == self.retries:
+                            raise
+                        time.sleep(min(0.05 * 2 ** attempt, 2.0))
+                        continue
                 assert self._ws is not None
-                self._ws.send(msg)
-                answer = orjson.loads(self._ws.recv(timeout=self.timeout))
+                ws = self._ws
+                ws.send(msg)
+                answer = orjson.loads(ws.recv(timeout=self.timeout))
             except ConnectionClosed as e:
                 self._ws = None
                 if not self.resume or attempt == self.retries:
                     frame = e.rcvd
                     raise SessionClosed(frame.code if frame else None, frame.reason if frame else str(e)) from None
+                self.reopened += 1
+                continue
+            if answer["type"] == "closed":
+                # The server ended the session (it shuts down: 1001 follows)
+                # before answering: the tick is sent again, elsewhere.
+                self._ws = None
+                ws.close()
+                if not self.resume or attempt == self.retries:
+                    raise SessionClosed(1001, "the server closed the session")
                 self.reopened += 1
                 continue
             if answer["type"] == "controls":
