@@ -12,8 +12,9 @@ C=${LOAD_CONNECTIONS:-32}
 BIN=./target/release/connctl
 command -v hey >/dev/null || { echo "hey is missing: apt-get install hey" >&2; exit 1; }
 [ -x "$BIN" ] || { echo "build first: cargo build --release" >&2; exit 1; }
-[ -x ./target/release/examples/echo_baseline ] && [ -x ./target/release/examples/overhead ] ||
-  cargo build --release --example echo_baseline --example overhead
+[ -x ./target/release/examples/echo_baseline ] && [ -x ./target/release/examples/overhead ] &&
+  [ -x ./target/release/examples/session_ticks ] ||
+  cargo build --release --example echo_baseline --example overhead --example session_ticks
 WORK=$(mktemp -d)
 source scripts/loopback-server.sh
 trap 'stop_servers; kill $(jobs -p) 2>/dev/null || true; rm -rf "$WORK"' EXIT
@@ -117,6 +118,19 @@ if [ -f "$L2MAX" ]; then
   echo "| control/step lambda2_max, n = 50 | 1 | $p50 | $p99 | $rps |"
 fi
 kill "$PID" "$ECHO_PID"; wait "$PID" "$ECHO_PID" 2>/dev/null || true
+
+echo
+echo "## Control sessions against control/step (the same closed loop, same run)"
+echo
+echo "\`examples/session_ticks.rs\`: a closed loop paced at 100 Hz, first over \`POST /v1/control/step\`"
+echo "on one keep-alive connection (the state sent back each step), then the same states as ticks of"
+echo "one session; each latency runs from encoding the request to decoding the answer, client"
+echo "included. The two roads' controls are compared tick by tick. Then 64 sessions at once."
+echo
+start_server
+SESSION_TICKS=${SESSION_TICKS:-10000}
+./target/release/examples/session_ticks "$URL" "$SESSION_TICKS" 100 64
+kill "$PID"; wait "$PID" 2>/dev/null || true
 
 echo
 echo "## Overload (solve budget 1 worker, 2 pending; 2000 dense 1500-node spectra, 64 connections)"

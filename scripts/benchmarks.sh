@@ -11,7 +11,7 @@ if [ ! -x "$PEERS_VENV/bin/python" ] || [ benches/peers/requirements.txt -nt "$P
   "$PEERS_VENV/bin/pip" install --quiet --disable-pip-version-check -r benches/peers/requirements.txt
   touch "$PEERS_VENV/.installed"
 fi
-cargo build --release --locked --features workloads --example peers --example echo_baseline --example overhead --example lambda2_steps
+cargo build --release --locked --features workloads --example peers --example echo_baseline --example overhead --example lambda2_steps --example session_ticks
 OUT=target/peers
 mkdir -p "$OUT"
 ./target/release/examples/peers "$OUT"
