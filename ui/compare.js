@@ -5,6 +5,7 @@ import { h } from "./dom.js";
 import { call, callWithProgress, showProblem, clearProblem, busy, ProblemError } from "./api.js";
 import { lineChart } from "./chart.js";
 import { playback } from "./playback.js";
+import { watchLive } from "./live.js";
 import { metricsTable } from "./table.js";
 
 const $ = (id) => document.getElementById(id);
@@ -158,6 +159,30 @@ async function run() {
   }
 }
 
+/** The scenario run here through a control session, drawn tick by tick. */
+async function live() {
+  const err = $("compare-error");
+  clearProblem(err);
+  $("watch-live").disabled = true;
+  try {
+    let scenario;
+    try {
+      scenario = JSON.parse($("scenario-json").value);
+    } catch (e) {
+      throw localProblem("The scenario is not JSON", e.message, "/scenario");
+    }
+    const [picked] = selectedLaws();
+    const law = picked ?? null;
+    $("live").hidden = false;
+    const name = law === null ? "the scenario's law" : kindOf(law);
+    await watchLive($("live-panel"), scenario, law, name, (text) => { $("live-status").textContent = text; });
+  } catch (e) {
+    showProblem(err, e);
+  } finally {
+    $("watch-live").disabled = false;
+  }
+}
+
 function togglePlay() {
   const button = $("play"), slider = $("time-slider");
   if (button.dataset.timer) {
@@ -182,6 +207,7 @@ function togglePlay() {
 export async function initCompare(query) {
   $("compare-form").addEventListener("submit", (ev) => { ev.preventDefault(); run(); });
   $("play").addEventListener("click", togglePlay);
+  $("watch-live").addEventListener("click", live);
   $("scenario-select").addEventListener("change", async (ev) => {
     if (!ev.target.value) { scenarioKey = null; return; }
     try { await loadScenario(ev.target.value); } catch (e) { showProblem($("compare-error"), e); }

@@ -42,6 +42,7 @@ assets!(
     "chart.js" => "text/javascript; charset=utf-8",
     "compare.js" => "text/javascript; charset=utf-8",
     "playback.js" => "text/javascript; charset=utf-8",
+    "live.js" => "text/javascript; charset=utf-8",
     "table.js" => "text/javascript; charset=utf-8",
     "graph.js" => "text/javascript; charset=utf-8",
 );

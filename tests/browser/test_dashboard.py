@@ -507,3 +507,40 @@ def test_a_running_comparison_shows_how_far_it_has_got(page):
     page.wait_for_selector("#compare-results:not([hidden])", timeout=60_000)
     assert page.locator("#compare-bar").is_hidden()
     assert page.locator("#compare-error").is_hidden()
+
+
+def test_watching_live_through_a_session_draws_the_closed_loop_of_the_stateless_steps(page, api):
+    # The page is the simulator: it opens a session, applies each tick's
+    # controls for dt and draws the team. Its final positions must be those
+    # of the same closed loop run here through POST /v1/control/step, the
+    # state sent back each step.
+    scenario = api.get("/v1/scenarios/formation_obstacles")
+    scenario["horizon"] = 1.0
+    page.goto(f"{page.base}/ui?scenario=formation_obstacles")
+    # The page's CSP forbids evaluated strings: poll the field from here.
+    for _ in range(400):
+        if "formation" in page.input_value("#scenario-json"):
+            break
+        page.wait_for_timeout(25)
+    page.fill("#scenario-json", json.dumps(scenario))
+    page.click("#watch-live")
+    page.wait_for_selector("#live-panel[data-final]", timeout=60_000)
+    assert page.locator("#compare-error").is_hidden()
+    ticks = round(scenario["horizon"] / scenario["dt"])
+    assert page.get_attribute("#live-panel", "data-ticks") == str(ticks)
+    shown = np.array(json.loads(page.get_attribute("#live-panel", "data-final")))
+    x = np.array(scenario["initial"]["positions"], dtype=float)
+    state = None
+    for _ in range(ticks):
+        req = {k: scenario[k] for k in ("law", "goal", "formation", "graph", "u_max", "obstacles", "dt") if k in scenario}
+        req["positions"] = x.tolist()
+        if state is not None:
+            req["state"] = state
+        r = api.post("/v1/control/step", req)
+        state = r["state"]
+        x = x + scenario["dt"] * np.array(r["controls"])
+    assert np.allclose(shown, x, rtol=0, atol=1e-9), (shown, x)
+    assert np.linalg.norm(x - np.array(scenario["initial"]["positions"])) > 0.1, "the team moved"
+    assert page.locator("#live-panel circle.robot").count() == len(x)
+    assert "ticks through session" in page.inner_text("#live-status")
+    shot(page, "live-session")
