@@ -64,7 +64,7 @@ def test_a_lost_connection_resumes_from_the_last_state_losing_and_repeating_no_s
             if k in (10, 25):
                 # The server (or its replica) vanishes between two ticks.
                 assert s._ws is not None
-                s._ws.socket.close()
+                s._ws._sock.close()
             r = s.tick(positions=x)
             assert r.controls is not None
             np.testing.assert_allclose(r.controls, want, rtol=0, atol=1e-12, err_msg=f"tick {k}")

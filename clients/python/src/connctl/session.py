@@ -19,8 +19,8 @@ step is lost or repeated. A tick over a full solve budget is retried after
 the server's ``retry_after_ms``, as ``Client`` retries a 503.
 
 Why the ``websockets`` package: it is the reference WebSocket library of
-Python (RFC 6455 and 7692, a sync client without an event loop), and its
-client costs tens of microseconds per message, far below a solve.
+Python (RFC 6455), and its sans-I/O protocol runs on one blocking socket
+here (``_ws``), without the reader thread of its sync client.
 """
 
 from __future__ import annotations
@@ -32,10 +32,10 @@ from urllib.parse import urlsplit
 
 import orjson
 from websockets.exceptions import ConnectionClosed, InvalidStatus
-from websockets.sync.client import ClientConnection, connect
 
 from . import results as res
 from ._http import encode
+from ._ws import Connection
 from .errors import ConnctlError, OverloadedError, ProblemError, Unreachable
 
 PATH = "/v1/control/session"
@@ -82,7 +82,7 @@ class Session:
         self.ticks = 0
         self.reopened = 0
         self.opened: Optional[dict[str, Any]] = None
-        self._ws: Optional[ClientConnection] = None
+        self._ws: Optional[Connection] = None
 
     def __enter__(self) -> "Session":
         return self
@@ -92,7 +92,7 @@ class Session:
 
     def _open(self, rows: dict[str, Any]) -> None:
         try:
-            ws = connect(self.url, open_timeout=self.timeout, close_timeout=self.timeout, max_size=None)
+            ws = Connection(self.url, self.timeout)
         except InvalidStatus as e:
             # A balancer's own 502/503 page is not a problem document.
             try:
@@ -106,7 +106,7 @@ class Session:
         if self.state is not None:
             msg["state"] = self.state
         ws.send(encode(msg).decode())
-        answer = orjson.loads(ws.recv(timeout=self.timeout))
+        answer = orjson.loads(ws.recv())
         if answer.get("type") == "error":
             ws.close()
             raise ProblemError.from_body(answer["problem"]["status"], answer["problem"])
@@ -134,7 +134,7 @@ class Session:
                 assert self._ws is not None
                 ws = self._ws
                 ws.send(msg)
-                answer = orjson.loads(ws.recv(timeout=self.timeout))
+                answer = orjson.loads(ws.recv())
             except ConnectionClosed as e:
                 self._ws = None
                 if not self.resume or attempt == self.retries:
@@ -173,7 +173,7 @@ class Session:
             return None
         try:
             ws.send('{"type":"close"}')
-            closed: dict[str, Any] = orjson.loads(ws.recv(timeout=self.timeout))
+            closed: dict[str, Any] = orjson.loads(ws.recv())
             if "state" in closed:
                 self.state = closed["state"]
             return closed
