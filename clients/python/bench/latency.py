@@ -7,8 +7,9 @@ and the CPU time of the calling thread (the client's own work alone).
 
 Starts nothing: point it at a running server (``make run``). Prints p50 and
 p99 of the server's time, the wall time and the client's overhead for
-``control/step`` (a filtered consensus) and ``safe-velocity`` at N = 10, 20
-and 50.
+``control/step`` (a filtered consensus), the same step as a session tick
+(the server's time from the tick's ``server_us``) and ``safe-velocity`` at
+N = 10, 20 and 50.
 """
 
 from __future__ import annotations
@@ -31,18 +32,18 @@ def team(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return x, u
 
 
-def measure(call, k: int, c: Client) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Wall time, the server's time and the client thread's CPU time per call (ms)."""
+def measure(call, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Wall time, the server's time (what ``call`` returns) and the client
+    thread's CPU time per call (ms)."""
     for _ in range(50):
         call()
     wall, server, cpu = np.empty(k), np.empty(k), np.empty(k)
     for i in range(k):
         c0 = time.thread_time_ns()
         t0 = time.perf_counter_ns()
-        call()
+        server[i] = call()
         wall[i] = (time.perf_counter_ns() - t0) / 1e6
         cpu[i] = (time.thread_time_ns() - c0) / 1e6
-        server[i] = c.last_server_ms or 0.0
     return wall, server, cpu
 
 
@@ -56,17 +57,27 @@ def main() -> None:
     with Client(a.base_url) as c:
         for n in (10, 20, 50):
             x, u = team(n, n)
+            scene = dict(graph={"communication_radius": 0.6}, filter={"safety_distance": 0.15}, u_max=0.2)
+            session = c.session("consensus", **scene)
+
+            def timed(call):
+                def run() -> float:
+                    call()
+                    return c.last_server_ms or 0.0
+                return run
+
             cases = {
-                "control/step": lambda: c.step(law="consensus", positions=x, graph={"communication_radius": 0.6},
-                                               filter={"safety_distance": 0.15}, u_max=0.2),
-                "safe-velocity": lambda: c.safe_velocity(positions=x, nominal=u, u_max=0.2),
+                "control/step": timed(lambda: c.step(law="consensus", positions=x, **scene)),
+                "session tick": lambda: session.tick(positions=x).raw["server_us"] / 1e3,
+                "safe-velocity": timed(lambda: c.safe_velocity(positions=x, nominal=u, u_max=0.2)),
             }
             for name, call in cases.items():
-                wall, server, cpu = measure(call, a.calls, c)
+                wall, server, cpu = measure(call, a.calls)
                 over = wall - server
                 rows.append((name, n, np.percentile(server, 50), np.percentile(wall, 50),
                              np.percentile(over, 50), np.percentile(over, 99),
                              np.percentile(cpu, 50), np.percentile(cpu, 99)))
+            session.close()
     if a.markdown:
         print("| call | N | server p50 (ms) | wall p50 (ms) | wall - server p50 / p99 (ms) | client CPU p50 / p99 (ms) |")
         print("| --- | --- | --- | --- | --- | --- |")
