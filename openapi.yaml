@@ -694,7 +694,7 @@ paths:
           required: true
           schema:
             type: string
-            enum: [index.html, app.css, main.js, api.js, dom.js, chart.js, compare.js, playback.js, table.js, graph.js]
+            enum: [index.html, app.css, main.js, api.js, dom.js, chart.js, compare.js, playback.js, live.js, table.js, graph.js]
       responses:
         '200':
           description: The file.

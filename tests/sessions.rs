@@ -824,3 +824,29 @@ async fn the_shipped_exchange_replays_and_every_message_has_its_schema() {
         }
     }
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_open_request_that_can_never_fit_is_refused_by_its_price_before_it_is_validated() {
+    // The step's own admission: 1 MiB of request memory cannot hold a
+    // filtered team of 400 with every pair's row.
+    let s = Server::with_config(Config {
+        max_request_memory: 1 << 20,
+        memory_budget: 1 << 20,
+        ..Config::default()
+    })
+    .await;
+    let (mut scene, rows) = consensus_scene(400);
+    scene.insert("filter".into(), json!({"safety_distance": 0.1}));
+    let mut ws = connect(&s).await;
+    let e = open(&mut ws, &scene, &rows, None).await;
+    assert_eq!(e["type"], "error", "{e}");
+    assert_eq!(e["problem"]["status"], 422, "{e}");
+    let pointer = e["problem"]["errors"][0]["pointer"].as_str().unwrap();
+    assert!(pointer.starts_with("/request/"), "{e}");
+    // The same request through control/step is refused at the same field.
+    let mut req = scene.clone();
+    rows.insert(&mut req);
+    let r = s.post("/v1/control/step", &Value::Object(req)).await;
+    assert_eq!(r.status, 422, "{}", r.text);
+    assert_eq!(format!("/request{}", r.pointers()[0]), pointer);
+}

@@ -247,12 +247,12 @@ impl Connection {
                 }
                 (Ok(ClientMessage::Open(msg)), None) => {
                     let id = format!("s{}", self.slot.id);
-                    match ControlSession::open(&self.state.config, *msg, id) {
+                    match open(&self.state, *msg, id).await {
                         Ok((s, opened)) => {
                             *session = Some(s);
                             encode(&opened)
                         }
-                        Err(e) => error_text(None, &e.into()),
+                        Err(e) => error_text(None, &e),
                     }
                 }
                 (Ok(ClientMessage::Tick(_)), None) => {
@@ -277,6 +277,30 @@ impl Connection {
             _ => Err(()),
         }
     }
+}
+
+/// Opens a session as a step is admitted: priced first (a 422 when it can
+/// never fit), validated on the async thread only when the step's inline
+/// bound holds, else under the solve budget at the step's price.
+async fn open(
+    state: &AppState,
+    msg: crate::app::control_session::OpenMessage,
+    id: String,
+) -> Result<(ControlSession, crate::app::control_session::Opened), ApiError> {
+    let config = state.config.clone();
+    let cost = ControlSession::open_cost(&config, &msg)?;
+    let inline = cost.is_trivial()
+        && ControlSession::open_inline_work(&msg).is_some_and(|w| w <= crate::cost::INLINE_WORK);
+    if inline {
+        return Ok(ControlSession::open(&config, msg, id)?);
+    }
+    let run = move |_: Deadline| ControlSession::open(&config, msg, id).map_err(ApiError::from);
+    let budget = state.config.tick_timeout;
+    state
+        .budget
+        .run(budget, cost, run)
+        .await
+        .map(|(out, _held)| out)
 }
 
 /// One tick under the solve budget (inline when it is microseconds of

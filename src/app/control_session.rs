@@ -241,6 +241,27 @@ impl ControlSession {
         Ok((session, opened))
     }
 
+    /// What opening costs: the price of the open request's step (a 422
+    /// under `/request` when it can never fit), as a step is priced before
+    /// it is validated.
+    pub fn open_cost(
+        config: &Config,
+        msg: &OpenMessage,
+    ) -> Result<crate::cost::Cost, ServiceError> {
+        <super::control::Step as super::UseCase>::cost(config, &msg.request).map_err(under_request)
+    }
+
+    /// The open request's bound on scalar operations when it is small
+    /// enough to validate inline (see [`super::UseCase::inline_work`]).
+    pub fn open_inline_work(msg: &OpenMessage) -> Option<f64> {
+        let links = msg
+            .state
+            .as_ref()
+            .and_then(|s| s.links.as_ref())
+            .map_or(0, Vec::len);
+        super::control::inline_work(&msg.request, links)
+    }
+
     /// The step request a tick completes, or why the tick cannot run (its
     /// `seq` not above the last one, or rows for another team).
     pub fn tick(&self, msg: TickMessage) -> Result<Tick, ServiceError> {
