@@ -57,7 +57,9 @@ pub struct Config {
     /// (`CONNCTL_DRAIN_TIMEOUT_MS`).
     pub drain_timeout: Duration,
     /// Control sessions open at once; past it an upgrade gets a 503.
-    /// Default 256 (`CONNCTL_MAX_SESSIONS`).
+    /// Default 64 (`CONNCTL_MAX_SESSIONS`): each holds its open request (at
+    /// most `session_max_message` of JSON, parsed) and one message being
+    /// read, so the default sessions hold at most a few hundred MiB.
     pub max_sessions: usize,
     /// How long a session may stay silent before it is closed (1008).
     /// Default 60 s (`CONNCTL_SESSION_IDLE_MS`).
@@ -119,7 +121,7 @@ impl Default for Config {
             body_timeout: Duration::from_secs(10),
             drain_delay: Duration::ZERO,
             drain_timeout: Duration::from_secs(20),
-            max_sessions: 256,
+            max_sessions: 64,
             session_idle: Duration::from_secs(60),
             session_max_message: 1 << 20,
             tick_timeout: Duration::from_secs(10),

@@ -234,7 +234,24 @@ impl Connection {
                 Message::Close(_) => return End::Gone,
             };
             let arrived = Instant::now();
-            let answer = match (read_message(text.as_bytes()), session.as_mut()) {
+            // Parsing counts against the body budget, as a request body's
+            // does: many sessions' large messages are not parsed at once.
+            let parsing = self
+                .state
+                .body_budget
+                .take(Some(text.len() as u64), Duration::from_secs(1))
+                .await;
+            let Ok(parsing) = parsing else {
+                self.state.metrics.tick("overloaded");
+                let answer = error_text(None, &ApiError::Overloaded);
+                if self.send(Message::Text(answer.into())).await.is_err() {
+                    return End::Gone;
+                }
+                continue;
+            };
+            let read = read_message(text.as_bytes());
+            drop((parsing, text));
+            let answer = match (read, session.as_mut()) {
                 (Err(Unreadable::NotAMessage(why)), _) => {
                     return End::Close(code::INVALID_PAYLOAD, why);
                 }
