@@ -8,21 +8,17 @@
 //! Single integrators are not in this identity by design: a server-side
 //! run flows their law inside the period (RK4), a step holds it.
 
+#[path = "common/mod.rs"]
+mod common;
+
+use common::{scenario_doc, step_fields};
 use connctl::app::control::{step_response, StepRequest};
 use connctl::app::scenario_wire::ScenarioWire;
 use connctl::config::Config;
 use connctl::deadline::Deadline;
 use connctl::scenario::{self, Outcome};
 use connctl::sim::Ending;
-use serde_json::{json, Map, Value};
-
-fn scenario_doc(name: &str) -> Value {
-    let path = format!(
-        "{}/examples/scenarios/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use serde_json::{json, Value};
 
 fn run(doc: &Value) -> Outcome {
     let wire: ScenarioWire = serde_json::from_value(doc.clone()).expect("a scenario document");
@@ -38,27 +34,6 @@ fn run(doc: &Value) -> Outcome {
     .unwrap();
     assert_eq!(out.ending, Ending::Completed, "{:?}", out.ending);
     out
-}
-
-/// The fields a step shares with the scenario (the world and the team's
-/// set-up), without the state rows.
-fn step_base(doc: &Value) -> Map<String, Value> {
-    let mut m = Map::new();
-    for k in [
-        "model",
-        "law",
-        "goal",
-        "formation",
-        "graph",
-        "u_max",
-        "filter",
-        "dt",
-    ] {
-        if let Some(v) = doc.get(k) {
-            m.insert(k.into(), v.clone());
-        }
-    }
-    m
 }
 
 /// The obstacles after `k` periods, moved as the simulator moves them.
@@ -96,7 +71,7 @@ fn ticks_agree_with_the_run(doc: Value) -> usize {
     let mut state = Value::Null;
     let mut checked = 0;
     for k in 0..traj.t.len() - 1 {
-        let mut req = step_base(&doc);
+        let mut req = step_fields(&doc, &[]);
         let x = &traj.positions[k];
         if unicycle {
             let poses: Vec<[f64; 3]> = x

@@ -12,7 +12,7 @@ mod common;
 
 use std::time::Duration;
 
-use common::Server;
+use common::{scenario_doc, Server};
 use connctl::app::control::{step_response, StepRequest};
 use connctl::config::Config;
 use connctl::deadline::Deadline;
@@ -77,14 +77,6 @@ async fn close_code(ws: &mut Ws) -> (u16, String) {
         }
         assert!(m.get("broken").is_none(), "no close frame: {m}");
     }
-}
-
-fn scenario_doc(name: &str) -> Value {
-    let path = format!(
-        "{}/examples/scenarios/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 /// A team's rows, advanced by the controls each tick (any deterministic
@@ -158,24 +150,10 @@ impl Rows {
     }
 }
 
-/// The scene of a step request: the scenario's fields without the rows.
+/// The scene of a step request: the scenario's fields without the rows,
+/// `law` instead of its own when given.
 fn scene(doc: &Value, law: Option<&Value>) -> Map<String, Value> {
-    let mut m = Map::new();
-    for k in [
-        "model",
-        "law",
-        "goal",
-        "formation",
-        "graph",
-        "u_max",
-        "filter",
-        "dt",
-        "obstacles",
-    ] {
-        if let Some(v) = doc.get(k) {
-            m.insert(k.into(), v.clone());
-        }
-    }
+    let mut m = common::step_fields(doc, &["obstacles"]);
     if let Some(law) = law {
         m.insert("law".into(), law.clone());
     }

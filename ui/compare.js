@@ -80,6 +80,15 @@ function setLaws(laws) {
   return extra; // unknown kinds and repeats: sent as they are, the server judges them
 }
 
+/** The scenario in the text box, or a problem saying it is not JSON. */
+function scenarioJson() {
+  try {
+    return JSON.parse($("scenario-json").value);
+  } catch (e) {
+    throw localProblem("The scenario is not JSON", e.message, "/scenario");
+  }
+}
+
 function syncUrl(laws, scenario) {
   const q = new URLSearchParams({ view: "compare" });
   const edited = laws.some((l) => typeof l !== "string");
@@ -127,12 +136,7 @@ async function run() {
   const stop = busy($("compare-progress"), "running on the server");
   $("run-compare").disabled = true;
   try {
-    let scenario;
-    try {
-      scenario = JSON.parse($("scenario-json").value);
-    } catch (e) {
-      throw localProblem("The scenario is not JSON", e.message, "/scenario");
-    }
+    const scenario = scenarioJson();
     const laws = selectedLaws();
     if (!laws.length) throw localProblem("No law picked", "pick at least one law to compare", "/laws");
     syncUrl(laws, scenario);
@@ -165,12 +169,7 @@ async function live() {
   clearProblem(err);
   $("watch-live").disabled = true;
   try {
-    let scenario;
-    try {
-      scenario = JSON.parse($("scenario-json").value);
-    } catch (e) {
-      throw localProblem("The scenario is not JSON", e.message, "/scenario");
-    }
+    const scenario = scenarioJson();
     const [picked] = selectedLaws();
     const law = picked ?? null;
     $("live").hidden = false;

@@ -68,6 +68,22 @@ def requests_served(port: int) -> float:
                if line.startswith("connctl_http_requests_total") and "/v1/control/step" in line)
 
 
+def kill_and_drain_during(three: Replicas, loop: Any, loops: int, progress: list[int], steps: int) -> None:
+    """Runs `loop(k)` for every k in threads; SIGKILLs replica 1 once every
+    loop is a third through, SIGTERMs replica 2 at two thirds, and joins."""
+    threads = [threading.Thread(target=loop, args=(k,)) for k in range(loops)]
+    for t in threads:
+        t.start()
+    while min(progress) < steps // 3:
+        time.sleep(0.01)
+    os.kill(three.pid(1), signal.SIGKILL)
+    while min(progress) < 2 * steps // 3:
+        time.sleep(0.01)
+    os.kill(three.pid(2), signal.SIGTERM)
+    for t in threads:
+        t.join(timeout=120)
+
+
 def test_a_stateful_law_gives_the_same_trajectory_through_three_replicas(three: Replicas) -> None:
     for name, spec in LAWS.items():
         law = spec.pop("law") if "law" in spec else None
@@ -106,17 +122,7 @@ def test_a_killed_and_a_drained_replica_lose_no_step(three: Replicas) -> None:
             results[k] = np.array(out)
             retries[k] = c.retried
 
-    threads = [threading.Thread(target=loop, args=(k,)) for k in range(loops)]
-    for t in threads:
-        t.start()
-    while min(progress) < steps // 3:
-        time.sleep(0.01)
-    os.kill(three.pid(1), signal.SIGKILL)
-    while min(progress) < 2 * steps // 3:
-        time.sleep(0.01)
-    os.kill(three.pid(2), signal.SIGTERM)
-    for t in threads:
-        t.join(timeout=120)
+    kill_and_drain_during(three, loop, loops, progress, steps)
     assert len(results) == loops, "a simulator loop did not finish"
     # Nothing lost or duplicated: each run equals the same run against the
     # surviving replica alone.
@@ -260,17 +266,7 @@ def test_sessions_through_the_balancer_survive_a_killed_and_a_drained_replica(th
             errors.append(e)
             progress[k] = steps
 
-    threads = [threading.Thread(target=loop, args=(k,)) for k in range(loops)]
-    for t in threads:
-        t.start()
-    while min(progress) < steps // 3:
-        time.sleep(0.01)
-    os.kill(three.pid(1), signal.SIGKILL)
-    while min(progress) < 2 * steps // 3:
-        time.sleep(0.01)
-    os.kill(three.pid(2), signal.SIGTERM)
-    for t in threads:
-        t.join(timeout=120)
+    kill_and_drain_during(three, loop, loops, progress, steps)
     assert not errors, errors
     assert len(results) == loops, "a session loop did not finish"
     with Client(f"http://127.0.0.1:{three.ports[2]}") as one:

@@ -205,6 +205,35 @@ pub fn assert_valid(name: &str, value: &Value) {
     );
 }
 
+/// A shipped scenario document (`examples/scenarios/{name}.json`).
+pub fn scenario_doc(name: &str) -> Value {
+    let path = format!(
+        "{}/examples/scenarios/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The fields a step request shares with a scenario document (the world
+/// and the team's set-up), without the state rows, and the `also` fields.
+pub fn step_fields(doc: &Value, also: &[&str]) -> serde_json::Map<String, Value> {
+    let shared = [
+        "model",
+        "law",
+        "goal",
+        "formation",
+        "graph",
+        "u_max",
+        "filter",
+        "dt",
+    ];
+    shared
+        .iter()
+        .chain(also)
+        .filter_map(|k| doc.get(*k).map(|v| (k.to_string(), v.clone())))
+        .collect()
+}
+
 pub fn assert_close(a: f64, b: f64, tol: f64) {
     assert!((a - b).abs() <= tol, "{a} != {b} (tol {tol})");
 }
