@@ -41,6 +41,45 @@ async fn a_crowd_without_a_speed_limit_is_a_422_at_u_max_and_fits_with_one() {
 }
 
 #[tokio::test]
+async fn a_crowd_over_the_price_with_a_speed_limit_is_a_422_at_positions() {
+    // 64 MiB per request: a crowd that would fit one with every pair pruned
+    // by distance does not, and u_max is already there to give: the advice
+    // is the team (fewer or less crowded agents), whichever limit it sent.
+    let s = Server::with_config(Config {
+        max_request_memory: 64 << 20,
+        ..Config::default()
+    })
+    .await;
+    let x = grid(3000, 0.05);
+    let nominal = vec![[0.1, 0.0]; 3000];
+    let octagon: Vec<[f64; 3]> = (0..8)
+        .map(|k| {
+            let t = k as f64 * std::f64::consts::FRAC_PI_4;
+            [t.cos(), t.sin(), 0.2]
+        })
+        .collect();
+    for (limit, body) in [
+        (
+            "u_max",
+            json!({"positions": x, "nominal": nominal, "u_max": 0.2}),
+        ),
+        (
+            "speed_polygon",
+            json!({"positions": x, "nominal": nominal, "speed_polygon": octagon}),
+        ),
+    ] {
+        let r = s.post("/v1/control/safe-velocity", &body).await;
+        r.assert_problem(422);
+        assert_eq!(r.pointers(), ["/positions"], "{limit}: {}", r.text);
+        let detail = r.json["errors"][0]["detail"].as_str().unwrap();
+        assert!(
+            detail.contains("fewer or less crowded"),
+            "{limit}: {detail}"
+        );
+    }
+}
+
+#[tokio::test]
 async fn dense_matrices_of_a_complete_graph_are_a_422_at_edges() {
     let s = Server::start().await;
     let n = 600;
