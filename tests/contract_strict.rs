@@ -170,3 +170,27 @@ fn every_vertex_lies_in_a_rigid_component() {
     assert_eq!(r["rigid"], json!(true));
     assert_eq!(r["rigid_components"], json!([[0]]));
 }
+
+#[test]
+fn a_workspace_must_be_wider_than_its_widest_agent_on_every_axis() {
+    // Agents 0.3 m across (safety_distance), or 0.4 m (radii 0.2): a box
+    // 0.35 m wide in x holds the first and not the second; 0.25 m neither.
+    let x = json!([[0.1, 0.2], [0.2, 0.8]]);
+    let body = |max_x: f64, width: Value| {
+        let mut b = json!({"positions": x, "nominal": [[0, 0], [0, 0]],
+            "workspace": {"min": [0.0, 0.0], "max": [max_x, 1.0]}});
+        for (k, v) in width.as_object().unwrap() {
+            b[k] = v.clone();
+        }
+        b
+    };
+    let by_distance = json!({"safety_distance": 0.3});
+    let by_radii = json!({"radii": [0.2, 0.2]});
+    assert!(call(SV, body(0.35, by_distance.clone())).is_ok());
+    for (max_x, width) in [(0.25, by_distance), (0.35, by_radii.clone())] {
+        let (p, d) = refused(SV, body(max_x, width.clone()));
+        assert_eq!(p, "/workspace/max/0", "{width}: {d}");
+        assert!(d.contains("wider than the agents"), "{d}");
+    }
+    assert!(call(SV, body(0.45, by_radii)).is_ok());
+}
