@@ -194,3 +194,48 @@ fn a_workspace_must_be_wider_than_its_widest_agent_on_every_axis() {
     }
     assert!(call(SV, body(0.45, by_radii)).is_ok());
 }
+
+#[test]
+fn the_filter_checks_what_depends_on_the_team_at_each_field() {
+    // Two agents in the plane: one radius each, a 2-D workspace, kept
+    // edges between two distinct agents of the two.
+    let base = || json!({"positions": [[0, 0], [1, 0]], "nominal": [[0, 0], [0, 0]], "range": 2.0});
+    let cases = [
+        ("radii", json!([0.1, 0.1, 0.1]), "/radii", "one per agent"),
+        (
+            "workspace",
+            json!({"min": [-5, -5, -5], "max": [5, 5, 5]}),
+            "/workspace/min",
+            "the team is 2-D",
+        ),
+        (
+            "keep_edges",
+            json!([[0, 5]]),
+            "/keep_edges/0",
+            "distinct agents",
+        ),
+        (
+            "keep_edges",
+            json!([[5, 0]]),
+            "/keep_edges/0",
+            "distinct agents",
+        ),
+        (
+            "keep_edges",
+            json!([[1, 1]]),
+            "/keep_edges/0",
+            "distinct agents",
+        ),
+    ];
+    for (field, value, pointer, says) in cases {
+        let mut body = base();
+        body[field] = value.clone();
+        let (p, d) = refused(SV, body);
+        assert_eq!(p, pointer, "{field} = {value}: {d}");
+        assert!(d.contains(says), "{d}");
+    }
+    let mut fits = base();
+    fits["radii"] = json!([0.1, 0.1]);
+    fits["keep_edges"] = json!([[0, 1]]);
+    assert!(call(SV, fits).is_ok());
+}
