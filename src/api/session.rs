@@ -188,11 +188,8 @@ impl Connection {
         let end = self.serve(&mut session).await;
         if let End::Close(code, reason) = end {
             if let Some(s) = &session {
-                let closed = serde_json::to_string(&s.closed()).ok();
-                if let Some(text) = closed {
-                    // The client may be gone already: nothing to do then.
-                    let _ = self.send(Message::Text(text.into())).await;
-                }
+                // The client may be gone already: nothing to do then.
+                let _ = self.send(Message::Text(encode(&s.closed()).into())).await;
             }
             let frame = CloseFrame {
                 code,
