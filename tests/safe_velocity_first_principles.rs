@@ -288,3 +288,44 @@ fn a_box_limit_prunes_at_the_corner_speed_of_the_box() {
         }
     }
 }
+
+/// One filtered `control/step` of two agents pulled apart by their own
+/// goals, the graph's edge kept: the agents' x-velocities.
+fn kept_graph_edge_step(gap: f64, range: f64, gamma: f64) -> (f64, f64) {
+    let deadline = Deadline::after(std::time::Duration::from_secs(20));
+    let body = json!({
+        "law": {"kind": "goal", "mode": "all", "gain": 1.0},
+        "positions": [[0.0, 0.0], [gap, 0.0]],
+        "goal": [[-5.0, 0.0], [gap + 5.0, 0.0]],
+        "graph": {"edges": [[0, 1]]},
+        "filter": {"range": range, "keep_graph_edges": true, "gamma": gamma, "barrier": "linear"},
+        "dt": 0.05,
+    });
+    let out = handle(
+        "/v1/control/step",
+        body.to_string().as_bytes(),
+        &Config::default(),
+        &deadline,
+    )
+    .unwrap()
+    .expect("a 200");
+    let u = points(&out["controls"]);
+    assert!(u[0][1].abs() < 1e-7 && u[1][1].abs() < 1e-7, "{u:?}");
+    (u[0][0], u[1][0])
+}
+
+#[test]
+fn keep_graph_edges_keeps_the_edges_within_the_range_and_no_other() {
+    // Within the range, the kept edge's row 2 d (u1 - u0) <= gamma (R^2 - d^2)
+    // binds against the goals' pull of 10 m/s apart; by symmetry each agent
+    // gives up half the excess.
+    let (d, r, gamma) = (0.9, 1.0, 1.0);
+    let (u0, u1) = kept_graph_edge_step(d, r, gamma);
+    let apart = gamma * (r * r - d * d) / (2.0 * d);
+    assert!((u1 - u0 - apart).abs() < 1e-6, "{} vs {apart}", u1 - u0);
+    assert!((u0 + u1).abs() < 1e-6, "symmetric: {u0} {u1}");
+    // Beyond the range (even within sqrt 2 R) the edge is not kept: the
+    // goals' pull goes through untouched.
+    let (u0, u1) = kept_graph_edge_step(1.2, r, gamma);
+    assert!((u0 + 5.0).abs() < 1e-6 && (u1 - 5.0).abs() < 1e-6, "{u0} {u1}");
+}
