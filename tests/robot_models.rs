@@ -1077,3 +1077,28 @@ fn the_step_filter_and_safe_velocity_are_one_filter_for_every_model() {
         }
     }
 }
+
+#[test]
+fn a_model_filter_that_finds_no_inputs_says_so_and_sends_none() {
+    // Two double integrators closing on each other; their filter is given
+    // one interior-point iteration, which cannot finish.
+    let body = |max_iter: u32| {
+        json!({
+            "model": {"kind": "double_integrator", "a_max": 1.0},
+            "positions": [[0.0, 0.0], [0.5, 0.0]],
+            "velocities": [[0.5, 0.0], [-0.5, 0.0]],
+            "goal": [[2.0, 0.0], [-2.0, 0.0]],
+            "law": {"kind": "goal", "gain": 1.0},
+            "filter": {"settings": {"max_iter": max_iter}},
+        })
+    };
+    let r = step(body(1)).unwrap();
+    assert_eq!(r["status"], "max_iterations", "{r}");
+    assert!(r["controls"].is_null(), "{r}");
+    assert_eq!(r["diagnostics"]["qp"]["status"], "max_iterations");
+    assert!(r["diagnostics"]["qp"]["controls"].is_null());
+    // Given its iterations, the same filter answers.
+    let r = step(body(200)).unwrap();
+    assert_eq!(r["status"], "ok", "{r}");
+    assert_eq!(controls(&r).len(), 2);
+}

@@ -318,14 +318,17 @@ fn kept_graph_edge_step(gap: f64, range: f64, gamma: f64) -> (f64, f64) {
 fn keep_graph_edges_keeps_the_edges_within_the_range_and_no_other() {
     // Within the range, the kept edge's row 2 d (u1 - u0) <= gamma (R^2 - d^2)
     // binds against the goals' pull of 10 m/s apart; by symmetry each agent
-    // gives up half the excess.
-    let (d, r, gamma) = (0.9, 1.0, 1.0);
+    // gives up half the excess. R = 1.5 tells R^2 from 2 R and from R / R.
+    let (d, r, gamma) = (1.2, 1.5, 1.0);
     let (u0, u1) = kept_graph_edge_step(d, r, gamma);
     let apart = gamma * (r * r - d * d) / (2.0 * d);
     assert!((u1 - u0 - apart).abs() < 1e-6, "{} vs {apart}", u1 - u0);
     assert!((u0 + u1).abs() < 1e-6, "symmetric: {u0} {u1}");
-    // Beyond the range (even within sqrt 2 R) the edge is not kept: the
+    // Beyond the range (d^2 = 2.56 < 2 R = 3) the edge is not kept: the
     // goals' pull goes through untouched.
-    let (u0, u1) = kept_graph_edge_step(1.2, r, gamma);
-    assert!((u0 + 5.0).abs() < 1e-6 && (u1 - 5.0).abs() < 1e-6, "{u0} {u1}");
+    let (u0, u1) = kept_graph_edge_step(1.6, r, gamma);
+    assert!(
+        (u0 + 5.0).abs() < 1e-6 && (u1 - 5.0).abs() < 1e-6,
+        "{u0} {u1}"
+    );
 }
