@@ -1307,7 +1307,7 @@ components:
       additionalProperties: false
     SafeVelocityResponse:
       type: object
-      required: [status, model, dim, controls, objective, iterations, solve_time_us, active_constraints, slacks, pairs_considered, lambda2, mode, statuses]
+      required: [status, model, dim, controls, objective, iterations, method, solve_time_us, active_constraints, slacks, pairs_considered, lambda2, mode, statuses]
       properties:
         status: {$ref: '#/components/schemas/SolveStatus'}
         model: {type: string, enum: [single_integrator, unicycle, double_integrator]}
@@ -1317,7 +1317,18 @@ components:
           description: 'The filtered inputs in the model''s input space: velocities, [v, omega] (within every actuator limit exactly) or accelerations.'
           items: {$ref: '#/components/schemas/VecOut'}
         objective: {type: ['number', 'null'], minimum: 0, description: '||x - nominal||^2 (unicycles: (v - v^)^2 + l^2 (omega - omega^)^2).'}
-        iterations: {type: integer, minimum: 0}
+        iterations: {type: integer, minimum: 0, description: 'Interior-point iterations (clarabel), or rows the active set added and removed.'}
+        method:
+          type: string
+          enum: [clarabel, active_set, enumeration, mixed]
+          description: >-
+            Which method answered: a program with linear rows only (no
+            euclidean speed limit) of at most 160 variables goes to the exact
+            dual active set; clarabel answers the others, every infeasible
+            program (its slack relaxation) and any the active set stops on
+            (work cap); a decentralized agent's small program is solved by
+            enumeration when it can be; `mixed` when a decentralized team's
+            parts differ.
         solve_time_us: {type: integer, minimum: 0}
         active_constraints: {type: array, items: {$ref: '#/components/schemas/Constraint'}}
         slacks:
@@ -1583,6 +1594,15 @@ components:
             z2: {type: array, items: {type: number}}
             w2: {type: array, items: {type: number}}
           additionalProperties: false
+        filter:
+          type: [array, 'null']
+          description: >-
+            The filter's rows active at the last answer (`pair:0:1`,
+            `obstacle:3:0`, `workspace:2:5`, `keep_edge:0:4`, `lambda2`,
+            `speed:7`, `actuator:1:wheel`, `#k` for the k-th row of a label):
+            the next step's warm start. It changes the work of the solve,
+            never its answer.
+          items: {type: string, pattern: '^[a-z_0-9]+(:[a-z_0-9]+)*(#[0-9]+)?$'}
         digest: {type: string, pattern: '^[0-9a-f]{16}$'}
       additionalProperties: false
     StepRequest:

@@ -103,6 +103,69 @@ fn safe_velocity(c: &mut Criterion) {
     group.finish();
 }
 
+/// Issue 32's closed loop: 300 ticks of an antipodal swap (N = 20 on a
+/// 1 m circle, the Robotarium's size; N = 50 on 2.5 m), box speed limits,
+/// each tick's program solved by clarabel cold, the active set cold, and
+/// the active set warm from the previous tick's active rows (targets: the
+/// warm tick >= 5x faster than clarabel's, <= 0.1 ms at N = 50). Times are
+/// per 300 ticks; the iterations per tick are printed once.
+fn warm_filter(c: &mut Criterion) {
+    use connctl::optimize::barrier_qp::{solve_by_clarabel, solve_from};
+    use connctl::workloads::rollout::swap;
+    let mut group = c.benchmark_group("warm_filter_300_ticks");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5));
+    let settings = Settings::default();
+    let never = Deadline::never();
+    for (n, radius) in [(20, 1.0), (50, 2.5)] {
+        let ticks = swap(n, radius, 300);
+        let warm = |t: usize| if t == 0 { &[][..] } else { &ticks[t - 1].1[..] };
+        let (mut cold_it, mut warm_it, mut clar_it, mut worst) = (0u32, 0u32, 0u32, 0.0f64);
+        for (t, (p, _)) in ticks.iter().enumerate() {
+            let a = solve_from(p, &[], &settings, &never);
+            let b = solve_from(p, warm(t), &settings, &never);
+            let r = solve_by_clarabel(p, &settings, &never);
+            cold_it += a.info.iterations;
+            warm_it += b.info.iterations;
+            clar_it += r.info.iterations;
+            for (x, y) in b.x.unwrap().iter().zip(&r.x.unwrap()) {
+                worst = worst.max((x - y).abs());
+            }
+        }
+        let k = ticks.len() as f64;
+        eprintln!(
+            "warm_filter n = {n}: {} ticks; iterations per tick: clarabel {:.1}, active set cold {:.1}, warm {:.2}; max |warm - clarabel| {worst:.1e}",
+            ticks.len(),
+            clar_it as f64 / k,
+            cold_it as f64 / k,
+            warm_it as f64 / k
+        );
+        group.bench_function(BenchmarkId::new("clarabel_cold", n), |b| {
+            b.iter(|| {
+                for (p, _) in &ticks {
+                    black_box(solve_by_clarabel(p, &settings, &never));
+                }
+            })
+        });
+        group.bench_function(BenchmarkId::new("active_set_cold", n), |b| {
+            b.iter(|| {
+                for (p, _) in &ticks {
+                    black_box(solve_from(p, &[], &settings, &never));
+                }
+            })
+        });
+        group.bench_function(BenchmarkId::new("active_set_warm", n), |b| {
+            b.iter(|| {
+                for (t, (p, _)) in ticks.iter().enumerate() {
+                    black_box(solve_from(p, warm(t), &settings, &never));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
 /// The seeded random geometric graph (mean degree 10) with unit budget.
 fn unit_budget_rgg(n: usize) -> edge_weights::Problem {
     let (_, graph) = builders::random_geometric(n, 10.0, 5);
@@ -159,6 +222,7 @@ criterion_group!(
     safe_velocity,
     robot_model_filters,
     edge_weight_sdp,
-    edge_weight_large
+    edge_weight_large,
+    warm_filter
 );
 criterion_main!(benches);

@@ -64,6 +64,7 @@ const VOCABULARY: &[&str] = &[
     "filter_report",
     "period_price",
     "nulls",
+    "warm_wire",
 ];
 
 /// Each use case and the modules that are its own parts.

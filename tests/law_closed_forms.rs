@@ -429,6 +429,7 @@ fn hybrid_links_potential_gradient_and_link_events() {
     let state = LawState {
         links: Some(vec![[0, 1], [0, 2]]),
         estimator: None,
+        filter: None,
     };
     let (u, events, after) = step(law.clone(), Scene::default(), &x, state);
     // Pair 1-2 is within the add radius and not a link: added. Link 0-2 is
@@ -465,6 +466,7 @@ fn hybrid_links_potential_gradient_and_link_events() {
         LawState {
             links: Some(vec![[0, 1], [0, 2]]),
             estimator: None,
+            filter: None,
         },
     );
     assert!(
@@ -659,6 +661,7 @@ fn lambda2_ascent_is_the_csch2_weighted_supergradient_of_the_estimate() {
             z2: z2.clone(),
             w2: vec![0.0; n],
         }),
+        filter: None,
     };
     let law = Lambda2Ascent {
         range: Some(r),

@@ -37,6 +37,10 @@ pub struct StateWire {
     /// The estimator's variables.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub estimator: Option<EstimatorState>,
+    /// The filter's rows active at the last answer ([`super::warm_wire`]):
+    /// the next step's warm start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub filter: Option<Vec<String>>,
     /// FNV-1a 64 of the contents: catches edits and corruption (not a
     /// security feature: any replica must be able to verify it).
     pub digest: String,
@@ -48,6 +52,10 @@ impl StateWire {
         Self {
             links: s.links.clone(),
             estimator: s.estimator.clone(),
+            filter: s
+                .filter
+                .as_ref()
+                .map(|f| f.iter().map(super::warm_wire::name).collect()),
             digest: s.digest(),
         }
     }
@@ -60,9 +68,26 @@ impl StateWire {
                 check_finite(errs, || format!("/state/estimator/{k}"), *v, 1e12);
             }
         }
+        let filter = self.filter.map(|names| {
+            names
+                .iter()
+                .enumerate()
+                .filter_map(|(k, s)| {
+                    let key = super::warm_wire::parse(s);
+                    if key.is_none() {
+                        errs.push(
+                            format!("/state/filter/{k}"),
+                            format!("{s:?} names no filter row (e.g. \"pair:0:1\", \"speed:3#2\")"),
+                        );
+                    }
+                    key
+                })
+                .collect()
+        });
         let state = LawState {
             links: self.links,
             estimator,
+            filter,
         };
         if state.digest() != self.digest {
             errs.push(

@@ -50,8 +50,11 @@ pub struct SafeVelocityResponse {
     pub controls: Option<Vec<WireRow>>,
     /// ||x - nominal||^2 (unicycles: (v - v^)^2 + l^2 (omega - omega^)^2).
     pub objective: Option<f64>,
-    /// Interior-point iterations.
+    /// Interior-point iterations, or the active set's rows added and removed.
     pub iterations: u32,
+    /// Which method answered (`clarabel`, `active_set`, `enumeration`, or
+    /// `mixed` over a decentralized team's parts).
+    pub method: &'static str,
     /// Solve time (us).
     pub solve_time_us: u64,
     /// Rows that hold with equality.
@@ -153,6 +156,7 @@ impl Report {
             controls,
             objective: self.objective.filter(|x| x.is_finite()),
             iterations: self.info.iterations,
+            method: self.info.solver.name(),
             solve_time_us: self.info.solve_time_us(),
             active_constraints: self.active.into_iter().map(row_wire).collect(),
             slacks: self

@@ -48,6 +48,7 @@ pub mod safe_velocity;
 pub mod scenario_wire;
 pub mod scene_wire;
 pub mod simulate;
+pub mod warm_wire;
 
 use std::time::Duration;
 

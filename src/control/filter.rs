@@ -9,9 +9,10 @@ use serde::{Deserialize, Serialize};
 
 use super::{Scene, P3};
 use crate::deadline::Deadline;
+use crate::optimize::barrier_qp::Key;
 use crate::optimize::decentralized::Mode;
 use crate::optimize::qp_cost::{QpShape, QpSize};
-use crate::optimize::rows::{self as sv, Barrier, SpeedNorm};
+use crate::optimize::rows::{self as sv, Barrier, Row, SpeedNorm};
 use crate::optimize::speed_polygon::SpeedPolygon;
 use crate::optimize::team::{Team, TeamOutcome};
 use crate::optimize::Settings;
@@ -322,6 +323,7 @@ impl Filter {
             speed_norm: self.speed_norm,
             speed_polygon: self.speed_polygon.clone(),
             speed_bound: None,
+            warm: Vec::new(),
             keep_edges,
             range,
             min_lambda2: self.min_lambda2,
@@ -329,16 +331,19 @@ impl Filter {
         }
     }
 
-    /// Solves the QP; the outcome carries the status (never a silent zero).
+    /// Solves the QP from the rows `warm` names (the last tick's active
+    /// rows, or none); the outcome carries the status (never a silent zero).
     pub fn apply(
         &self,
         scene: &Scene,
         x: &[P3],
         u: &[P3],
         range: Option<f64>,
+        warm: &[Key<Row>],
         deadline: &Deadline,
     ) -> TeamOutcome {
-        self.team(scene, x, u, range)
-            .solve(&self.settings, deadline)
+        let mut team = self.team(scene, x, u, range);
+        team.warm = warm.to_vec();
+        team.solve(&self.settings, deadline)
     }
 }

@@ -358,6 +358,9 @@ impl Controller {
             .evaluate(x, &state, deadline)
             .map_err(StepError::Control)?;
         self.rigidity_warning(x, &mut eval.diagnostics);
+        if let Some(o) = &eval.diagnostics.qp {
+            state.filter = Some(o.warm.clone());
+        }
         if let (Some(a), Some(est)) = (self.estimator_law(), state.estimator.as_mut()) {
             let g = a.estimator_graph(self, x);
             advance_estimator(&g, &a.gains(), est, dt).map_err(|e| StepError::Dt(e.to_string()))?;

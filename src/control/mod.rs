@@ -128,6 +128,9 @@ pub struct LawState {
     pub links: Option<Vec<[usize; 2]>>,
     /// The Yang et al. estimator of `lambda2_ascent`.
     pub estimator: Option<estimator::EstimatorState>,
+    /// The rows active at the last filter's answer: the next tick's warm
+    /// start (it changes the work, never the answer).
+    pub filter: Option<Vec<crate::optimize::barrier_qp::Key<crate::optimize::rows::Row>>>,
 }
 
 impl LawState {
@@ -154,6 +157,12 @@ impl LawState {
             eat(b"estimator");
             for v in e.to_vec() {
                 eat(&v.to_bits().to_le_bytes());
+            }
+        }
+        if let Some(f) = &self.filter {
+            eat(b"filter");
+            for k in f {
+                eat(format!("{k:?}").as_bytes());
             }
         }
         format!("{h:016x}")

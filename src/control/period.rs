@@ -14,6 +14,8 @@ use super::filter::Filter;
 use super::model::{Body, Model};
 use super::{sub, Controller, Law, LawState, Scene, Step, StepError, P3};
 use crate::deadline::Deadline;
+use crate::optimize::barrier_qp::Key;
+use crate::optimize::rows::Row;
 use crate::optimize::team::TeamOutcome;
 
 /// True when the team's filter wraps its law: single integrators, whose
@@ -63,14 +65,21 @@ impl Drive {
 
     /// The model's inputs for the law's velocities `u` at `body`, through
     /// the model's filter when it has one.
-    pub fn apply(&self, scene: &Scene, body: &Body, u: &[P3], deadline: &Deadline) -> Driven {
+    pub fn apply(
+        &self,
+        scene: &Scene,
+        body: &Body,
+        u: &[P3],
+        warm: &[Key<Row>],
+        deadline: &Deadline,
+    ) -> Driven {
         let unfiltered = self.model.inputs(body, u);
         let Some(f) = &self.filter else {
             return Driven::new(&self.model, Some(unfiltered.clone()), unfiltered, None);
         };
-        let safe = self
-            .model
-            .safe(f, scene, body, &unfiltered, self.range, deadline);
+        let mut team = f.team(scene, &self.model.points(body), &unfiltered, self.range);
+        team.warm = warm.to_vec();
+        let safe = self.model.safe(f, team, body, &unfiltered, deadline);
         Driven::new(&self.model, safe.inputs, unfiltered, Some(safe.outcome))
     }
 }
@@ -159,7 +168,8 @@ pub fn period(
     deadline: &Deadline,
 ) -> Result<Period, StepError> {
     let points = drive.model.points(body);
-    let step = ctrl.step(&points, state, dt, deadline)?;
+    let warm = state.filter.clone().unwrap_or_default();
+    let mut step = ctrl.step(&points, state, dt, deadline)?;
     let velocities = step
         .eval
         .u
@@ -167,7 +177,10 @@ pub fn period(
         .filter(|u| u.iter().flatten().all(|v| v.is_finite()));
     let driven = velocities
         .as_deref()
-        .map(|u| drive.apply(ctrl.scene(), body, u, deadline));
+        .map(|u| drive.apply(ctrl.scene(), body, u, &warm, deadline));
+    if let Some(o) = driven.as_ref().and_then(|d| d.filter.as_ref()) {
+        step.state.filter = Some(o.warm.clone());
+    }
     let filter_failure = driven
         .as_ref()
         .filter(|d| d.refused())

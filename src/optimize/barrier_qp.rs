@@ -11,11 +11,28 @@
 //! A model builds its rows (the label type `L` says what each protects) and
 //! maps the answer back to its own inputs; this file owns the solve, the
 //! relaxation and the reporting of active and relaxed rows.
+//!
+//! Which solver answers (reported as `RunInfo::solver`): a program without
+//! balls goes to the exact dual active set ([`super::active_set`]) when it
+//! has at most [`ACTIVE_SET_COLD_MAX_COLS`] columns, or at most
+//! [`ACTIVE_SET_MAX_COLS`] with a warm start (the rows the caller believes
+//! active); its work is capped at [`active_set_flops`]. A cold start adds
+//! about one row per column, and past 64 columns that is slower than
+//! clarabel (measured: 0.16 against 0.36 ms at 40 columns, 1.57 against
+//! 0.78 ms at 100; `benches/optimize.rs`, `warm_filter`); warm, it is
+//! faster at both. clarabel answers the rest, and every program the active set does not finish
+//! (infeasible: the relaxation is clarabel's; stopped at its cap). Balls
+//! (euclidean speed limits) are cones, which an active set over linear rows
+//! does not hold exactly.
+
+use std::collections::HashMap;
+use std::hash::Hash;
 
 use clarabel::solver::{DefaultSolver, SupportedConeT};
 
+use super::active_set::{self, Outcome};
 use super::csc::Triplets;
-use super::{RunInfo, Settings, SolveStatus};
+use super::{RunInfo, Settings, SolveStatus, Solver};
 use crate::deadline::Deadline;
 
 /// Penalty on a relaxed row's slack (linear part).
@@ -24,6 +41,21 @@ pub const RHO_L1: f64 = 1e4;
 pub const RHO_L2: f64 = 1e2;
 /// A row is reported active when its slack is below this (scaled by 1 + |b|).
 pub const ACTIVE_TOL: f64 = 1e-6;
+/// The most columns the active set takes from a warm start: its factor is
+/// dense, O(cols^2) per row added, so its worst case is bounded by
+/// [`active_set_flops`].
+pub const ACTIVE_SET_MAX_COLS: usize = 160;
+/// The most columns the active set takes from a cold start.
+pub const ACTIVE_SET_COLD_MAX_COLS: usize = 64;
+
+/// The active set's work cap for a program of `cols` columns and `nnz`
+/// row entries: a cold solve of a team's program adds about one row per
+/// column, each costing O(cols^2) for the factor and O(nnz) for the scan;
+/// four times that covers the rows that leave and re-enter.
+pub fn active_set_flops(cols: usize, nnz: usize) -> f64 {
+    let (c, z) = (cols as f64, nnz as f64);
+    4.0 * c * (3.0 * c * c + z + c) + 1e4
+}
 
 /// One linear row `sum a_k x_k <= b`, labelled.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,11 +120,133 @@ pub struct Answer<L> {
     pub active: Vec<L>,
     /// Relaxed barrier rows with their slack.
     pub slacks: Vec<(L, f64)>,
+    /// Rows (barriers, then limits) with a positive multiplier, and it; the
+    /// keys are the warm start of the next solve of a program like this one.
+    pub multipliers: Vec<(Key<L>, f64)>,
+}
+
+/// A row's name across solves: its label and its place among the rows of
+/// that label (a box limit is four rows of one agent's `Speed` label).
+pub type Key<L> = (L, u32);
+
+/// Every row's key, barriers then limits.
+pub fn keys<L: Copy + Eq + Hash>(p: &Program<L>) -> Vec<Key<L>> {
+    let mut seen: HashMap<L, u32> = HashMap::new();
+    p.barriers
+        .iter()
+        .chain(&p.limits)
+        .map(|r| {
+            let k = seen.entry(r.label).or_insert(0);
+            *k += 1;
+            (r.label, *k - 1)
+        })
+        .collect()
 }
 
 /// Solves the program; falls back to the relaxation when the hard problem is
 /// infeasible.
-pub fn solve<L: Copy>(p: &Program<L>, settings: &Settings, deadline: &Deadline) -> Answer<L> {
+pub fn solve<L: Copy + Eq + Hash>(
+    p: &Program<L>,
+    settings: &Settings,
+    deadline: &Deadline,
+) -> Answer<L> {
+    solve_from(p, &[], settings, deadline)
+}
+
+/// [`solve`], the active set starting from the rows keyed `warm` (keys not
+/// in the program are skipped: a stale or foreign start costs time only).
+pub fn solve_from<L: Copy + Eq + Hash>(
+    p: &Program<L>,
+    warm: &[Key<L>],
+    settings: &Settings,
+    deadline: &Deadline,
+) -> Answer<L> {
+    let cols = p.target.len();
+    let fits = if warm.is_empty() {
+        cols <= ACTIVE_SET_COLD_MAX_COLS
+    } else {
+        cols <= ACTIVE_SET_MAX_COLS
+    };
+    if p.balls.is_empty() && fits {
+        if let Some(a) = exact(p, warm, deadline) {
+            return a;
+        }
+    }
+    solve_by_clarabel(p, settings, deadline)
+}
+
+/// The active set's answer, or None when it did not finish with one.
+fn exact<L: Copy + Eq + Hash>(
+    p: &Program<L>,
+    warm: &[Key<L>],
+    deadline: &Deadline,
+) -> Option<Answer<L>> {
+    let began = std::time::Instant::now();
+    let rows: Vec<&Constraint<L>> = p.barriers.iter().chain(&p.limits).collect();
+    let view: Vec<active_set::Row> = rows
+        .iter()
+        .map(|r| active_set::Row { a: &r.a, b: r.b })
+        .collect();
+    let keys = keys(p);
+    let start: Vec<usize> = if warm.is_empty() {
+        Vec::new()
+    } else {
+        let at: HashMap<Key<L>, usize> = keys.iter().enumerate().map(|(j, &k)| (k, j)).collect();
+        warm.iter().filter_map(|k| at.get(k).copied()).collect()
+    };
+    let nnz = rows.iter().map(|r| r.a.len()).sum();
+    let cap = active_set_flops(p.target.len(), nnz);
+    let Outcome::Optimal {
+        x,
+        multipliers,
+        iterations,
+    } = active_set::solve(&p.weights, &p.target, &view, &start, cap, deadline)
+    else {
+        return None;
+    };
+    // clarabel's convention: x^T W x / 2 - (W t)^T x, the constant dropped.
+    let objective = x
+        .iter()
+        .zip(&p.target)
+        .zip(&p.weights)
+        .map(|((x, t), w)| w * (x * x / 2.0 - t * x))
+        .sum::<f64>();
+    let active = rows
+        .iter()
+        .filter(|r| dot(&r.a, &x) >= r.b - ACTIVE_TOL * (1.0 + r.b.abs()))
+        .map(|r| r.label)
+        .collect();
+    Some(Answer {
+        info: RunInfo {
+            status: SolveStatus::Solved,
+            iterations,
+            solve_time: began.elapsed(),
+            objective,
+            objective_dual: objective,
+            solver: Solver::ActiveSet,
+        },
+        active,
+        slacks: Vec::new(),
+        multipliers: multipliers
+            .into_iter()
+            .filter(|&(_, l)| l > 0.0)
+            .map(|(j, l)| (keys[j], l))
+            .collect(),
+        x: Some(x),
+    })
+}
+
+fn dot(a: &[(usize, f64)], x: &[f64]) -> f64 {
+    a.iter().map(|&(c, v)| v * x[c]).sum()
+}
+
+/// The program by clarabel alone, relaxed when infeasible: the reference
+/// the active set is held to, and the road of every program it does not take.
+pub fn solve_by_clarabel<L: Copy + Eq + Hash>(
+    p: &Program<L>,
+    settings: &Settings,
+    deadline: &Deadline,
+) -> Answer<L> {
     let budget = |s: &Settings| s.capped(deadline.remaining());
     let hard = run(p, false, &budget(settings));
     if hard.0.status != SolveStatus::Infeasible {
@@ -108,7 +262,8 @@ pub fn solve<L: Copy>(p: &Program<L>, settings: &Settings, deadline: &Deadline) 
     out
 }
 
-type Run = (RunInfo, Vec<f64>, Vec<f64>);
+/// How the solve ended, x, the cone's slacks and its multipliers.
+type Run = (RunInfo, Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// One clarabel solve; with `relaxed`, a slack per barrier row.
 fn run<L>(p: &Program<L>, relaxed: bool, settings: &Settings) -> Run {
@@ -179,15 +334,20 @@ fn run<L>(p: &Program<L>, relaxed: bool, settings: &Settings) -> Run {
     let end = super::pacing::end_of(began, clarabel.time_limit);
     let mut solver = match DefaultSolver::new(&pm, &q, &am, &b, &cones, clarabel) {
         Ok(s) => s,
-        Err(_) => return (RunInfo::not_started(), Vec::new(), Vec::new()),
+        Err(_) => return (RunInfo::not_started(), Vec::new(), Vec::new(), Vec::new()),
     };
     super::pacing::solve(&mut solver, end);
     let s = &solver.solution;
-    (RunInfo::from_solution(s), s.x.clone(), s.s.clone())
+    (
+        RunInfo::from_solution(s),
+        s.x.clone(),
+        s.s.clone(),
+        s.z.clone(),
+    )
 }
 
-fn finish<L: Copy>(p: &Program<L>, run: Run, relaxed: bool) -> Answer<L> {
-    let (info, x, slack) = run;
+fn finish<L: Copy + Eq + Hash>(p: &Program<L>, run: Run, relaxed: bool) -> Answer<L> {
+    let (info, x, slack, z) = run;
     let cols = p.target.len();
     if !info.status.has_solution() || x.len() < cols || x.iter().any(|v| !v.is_finite()) {
         return Answer {
@@ -195,6 +355,7 @@ fn finish<L: Copy>(p: &Program<L>, run: Run, relaxed: bool) -> Answer<L> {
             info,
             active: Vec::new(),
             slacks: Vec::new(),
+            multipliers: Vec::new(),
         };
     }
     let near = |s: f64, b: f64| s <= ACTIVE_TOL * (1.0 + b.abs());
@@ -225,11 +386,24 @@ fn finish<L: Copy>(p: &Program<L>, run: Run, relaxed: bool) -> Answer<L> {
     } else {
         Vec::new()
     };
+    // The cone's rows in order: barriers, (relaxed) slack signs, limits.
+    let duals = z
+        .get(..k)
+        .unwrap_or(&[])
+        .iter()
+        .chain(z.get(limit_start..).unwrap_or(&[]));
+    let multipliers = keys(p)
+        .into_iter()
+        .zip(duals)
+        .filter(|(_, &y)| y > ACTIVE_TOL)
+        .map(|(key, &y)| (key, y))
+        .collect();
     Answer {
         x: Some(x[..cols].to_vec()),
         info,
         active,
         slacks,
+        multipliers,
     }
 }
 

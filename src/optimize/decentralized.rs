@@ -19,7 +19,7 @@ use std::time::Instant;
 
 use serde::Deserialize;
 
-use super::barrier_qp::{self as qp, Answer, Ball, Constraint, Program};
+use super::barrier_qp::{self as qp, Answer, Ball, Constraint, Key, Program};
 use super::{Settings, SolveStatus};
 use crate::deadline::Deadline;
 
@@ -36,9 +36,11 @@ pub enum Mode {
     Decentralized,
 }
 
-/// Solves `p` as `mode` says: the answer and, decentralized, each agent's status.
-pub fn solve_as<L: Copy + Send + Sync>(
+/// Solves `p` as `mode` says: the answer and, decentralized, each agent's
+/// status. `warm` seeds the centralized active set (the parts are small).
+pub fn solve_as<L: Copy + Eq + std::hash::Hash + Send + Sync>(
     p: &Program<L>,
+    warm: &[Key<L>],
     mode: Mode,
     width: usize,
     weights: &[f64],
@@ -46,7 +48,7 @@ pub fn solve_as<L: Copy + Send + Sync>(
     deadline: &Deadline,
 ) -> (Answer<L>, Option<Vec<SolveStatus>>) {
     match mode {
-        Mode::Centralized => (qp::solve(p, settings, deadline), None),
+        Mode::Centralized => (qp::solve_from(p, warm, settings, deadline), None),
         Mode::Decentralized => {
             let (a, s) = solve(p, width, weights, settings, deadline);
             (a, Some(s))
@@ -147,7 +149,11 @@ fn part<L: Copy>(
 
 /// One agent's program: exactly by enumeration when it is small and
 /// feasible (most are), else by clarabel with the relaxation.
-fn solve_part<L: Copy>(p: &Program<L>, settings: &Settings, deadline: &Deadline) -> Answer<L> {
+fn solve_part<L: Copy + Eq + std::hash::Hash>(
+    p: &Program<L>,
+    settings: &Settings,
+    deadline: &Deadline,
+) -> Answer<L> {
     let start = Instant::now();
     if let Some((x, active)) = super::tiny_qp::solve(p) {
         let objective = x
@@ -164,7 +170,9 @@ fn solve_part<L: Copy>(p: &Program<L>, settings: &Settings, deadline: &Deadline)
                 solve_time: start.elapsed(),
                 objective,
                 objective_dual: objective,
+                solver: super::Solver::Enumeration,
             },
+            multipliers: Vec::new(),
             active,
             slacks: Vec::new(),
         };
@@ -186,7 +194,7 @@ fn rank(s: SolveStatus) -> u8 {
 /// The team's answer from one QP per agent, solved in parallel; `statuses`
 /// holds each agent's status and `info.status` the worst. Controls are
 /// returned only when every agent has one. `weights` has one entry per agent.
-pub fn solve<L: Copy + Send + Sync>(
+pub fn solve<L: Copy + Eq + std::hash::Hash + Send + Sync>(
     p: &Program<L>,
     width: usize,
     weights: &[f64],
@@ -222,8 +230,11 @@ pub fn solve<L: Copy + Send + Sync>(
     let mut info = worst.unwrap_or_else(super::RunInfo::not_started);
     info.iterations = answers.iter().map(|a| a.info.iterations).max().unwrap_or(0);
     info.solve_time = start.elapsed();
+    if answers.iter().any(|a| a.info.solver != info.solver) {
+        info.solver = super::Solver::Mixed;
+    }
     let mut x = Some(Vec::with_capacity(agents * width));
-    let (mut active, mut slacks) = (Vec::new(), Vec::new());
+    let (mut active, mut slacks, mut multipliers) = (Vec::new(), Vec::new(), Vec::new());
     for a in answers {
         match (&mut x, a.x) {
             (Some(all), Some(xi)) => all.extend(xi),
@@ -231,6 +242,7 @@ pub fn solve<L: Copy + Send + Sync>(
         }
         active.extend(a.active);
         slacks.extend(a.slacks);
+        multipliers.extend(a.multipliers);
     }
     (
         Answer {
@@ -238,6 +250,7 @@ pub fn solve<L: Copy + Send + Sync>(
             info,
             active,
             slacks,
+            multipliers,
         },
         statuses,
     )

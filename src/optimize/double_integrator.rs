@@ -307,8 +307,15 @@ impl DoubleIntegrators {
             SecondOrder::Braking => self.a_max.clone(),
             SecondOrder::Ecbf { .. } => vec![1.0; self.a_max.len()],
         };
-        let (ans, statuses) =
-            decentralized::solve_as(&program, self.team.mode, d, &weights, settings, deadline);
+        let (ans, statuses) = decentralized::solve_as(
+            &program,
+            &self.team.warm,
+            self.team.mode,
+            d,
+            &weights,
+            settings,
+            deadline,
+        );
         let controls = ans.x.map(|x| {
             x.chunks(d)
                 .zip(&self.a_max)
@@ -345,6 +352,7 @@ impl DoubleIntegrators {
             pairs_considered,
             lambda2: None,
             statuses,
+            warm: ans.multipliers.iter().map(|&(k, _)| k).collect(),
         }
     }
 }

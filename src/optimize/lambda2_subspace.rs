@@ -400,6 +400,7 @@ fn subspace(
                     solve_time: began.elapsed(),
                     objective: lower,
                     objective_dual: upper,
+                    solver: super::Solver::Clarabel,
                 },
                 x,
                 method: Method::Subspace {

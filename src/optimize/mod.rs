@@ -4,7 +4,8 @@
 //!   barrier-certificate QPs of every robot model (collision, obstacle,
 //!   workspace and connectivity rows, speed limits), one program
 //!   ([`barrier_qp`]) with a slack-relaxed fallback when the hard problem is
-//!   infeasible, in the vocabulary of [`rows`];
+//!   infeasible, in the vocabulary of [`rows`], answered exactly by the
+//!   dual [`active_set`] when it can and by clarabel otherwise;
 //! - [`edge_weights`]: lambda_2-maximising edge weights (Boyd 2006) as an SDP
 //!   on a banded basis of the complement of 1;
 //! - [`add_edges`]: choosing k edges to add (Ghosh & Boyd 2006): SDP
@@ -16,6 +17,7 @@
 //! How a solve ended is data ([`SolveStatus`]), never an error: callers get
 //! the status, iterations and times of every solve they asked for.
 
+pub mod active_set;
 pub mod add_edges;
 pub mod barrier_qp;
 pub mod csc;
@@ -178,12 +180,37 @@ impl SolveStatus {
     }
 }
 
-/// Facts about one clarabel run.
+/// Which method answered a program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// clarabel's interior point.
+    Clarabel,
+    /// The exact dual active set ([`active_set`]).
+    ActiveSet,
+    /// Enumeration of the active sets of a tiny program ([`tiny_qp`]).
+    Enumeration,
+    /// A decentralized team whose parts were answered by different methods.
+    Mixed,
+}
+
+impl Solver {
+    /// The name the API reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Clarabel => "clarabel",
+            Self::ActiveSet => "active_set",
+            Self::Enumeration => "enumeration",
+            Self::Mixed => "mixed",
+        }
+    }
+}
+
+/// Facts about one solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunInfo {
     /// How the solve ended.
     pub status: SolveStatus,
-    /// Interior-point iterations.
+    /// Interior-point iterations, or rows the active set added and removed.
     pub iterations: u32,
     /// Wall-clock solve time.
     pub solve_time: Duration,
@@ -191,6 +218,8 @@ pub struct RunInfo {
     pub objective: f64,
     /// Dual objective value.
     pub objective_dual: f64,
+    /// Which method answered.
+    pub solver: Solver,
 }
 
 impl RunInfo {
@@ -207,6 +236,7 @@ impl RunInfo {
             solve_time: Duration::ZERO,
             objective: f64::NAN,
             objective_dual: f64::NAN,
+            solver: Solver::Clarabel,
         }
     }
 
@@ -218,6 +248,7 @@ impl RunInfo {
             solve_time: Duration::from_secs_f64(s.solve_time.max(0.0)),
             objective: s.obj_val,
             objective_dual: s.obj_val_dual,
+            solver: Solver::Clarabel,
         }
     }
 }

@@ -50,7 +50,7 @@ pub const DEFAULT_SAFETY_DISTANCE: f64 = 0.15;
 pub const DEFAULT_GAMMA: f64 = 100.0;
 
 /// What a constraint row protects.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Row {
     /// Collision avoidance between agents i and j.
     Pair(usize, usize),
@@ -85,7 +85,7 @@ pub enum Row {
 }
 
 /// The actuator limits of the robot models (`docs/dynamics.md` §1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Limit {
     /// |v| <= v_max (unicycle; a double integrator's v_max is a relaxable
     /// `Row::Speed` barrier).

@@ -18,7 +18,7 @@
 //! binds only if gamma alpha(d^2 - D^2) < 2 d v_rel (||S p|| <= ||p~||).
 //! The unicycle filter reuses these rows at its projection points.
 
-use super::barrier_qp::{self as qp, Ball, Constraint, Program};
+use super::barrier_qp::{self as qp, Ball, Constraint, Key, Program};
 use super::decentralized::{self, Mode};
 use super::rows::{cutoff, Barrier, Row, SpeedNorm};
 use super::speed_polygon::SpeedPolygon;
@@ -82,6 +82,10 @@ pub struct Team {
     pub min_lambda2: Option<f64>,
     /// One QP for the team, or one per agent.
     pub mode: Mode,
+    /// The rows believed active, e.g. at the last tick's answer
+    /// (`TeamOutcome::warm`): the active set's start. A stale or foreign
+    /// list costs time, never correctness.
+    pub warm: Vec<Key<Row>>,
 }
 
 /// The rows of a team, before solving.
@@ -114,6 +118,8 @@ pub struct TeamOutcome {
     pub lambda2: Option<f64>,
     /// Each agent's status (decentralized).
     pub statuses: Option<Vec<SolveStatus>>,
+    /// The rows with a positive multiplier: the next tick's warm start.
+    pub warm: Vec<Key<Row>>,
 }
 
 /// a - b.
@@ -328,15 +334,22 @@ impl Team {
 
     /// Solves the filter (pruned rows).
     pub fn solve(&self, settings: &Settings, deadline: &Deadline) -> TeamOutcome {
-        self.solve_rows(self.rows(deadline, true), settings, deadline)
+        self.solve_rows(self.rows(deadline, true), &self.warm, settings, deadline)
     }
 
     /// Solves given rows; the speed limit holds exactly in the answer.
-    pub fn solve_rows(&self, rows: Rows, settings: &Settings, deadline: &Deadline) -> TeamOutcome {
+    pub fn solve_rows(
+        &self,
+        rows: Rows,
+        warm: &[Key<Row>],
+        settings: &Settings,
+        deadline: &Deadline,
+    ) -> TeamOutcome {
         let d = self.dim;
         let n = self.positions.len();
         let (ans, statuses) = decentralized::solve_as(
             &rows.program,
+            warm,
             self.mode,
             d,
             &vec![1.0; n],
@@ -353,8 +366,10 @@ impl Team {
                 pairs_considered: rows.pairs_considered,
                 lambda2: rows.lambda2,
                 statuses,
+                warm: Vec::new(),
             };
         };
+        let warm = ans.multipliers.iter().map(|&(k, _)| k).collect();
         let mut controls: Vec<P3> = x
             .chunks(d)
             .map(|c| {
@@ -414,6 +429,7 @@ impl Team {
             pairs_considered: rows.pairs_considered,
             lambda2: rows.lambda2,
             statuses,
+            warm,
         }
     }
 }

@@ -12,7 +12,7 @@
 
 use super::barrier_qp::Constraint;
 use super::rows::{Limit, Row};
-use super::team::{Team, TeamOutcome, P3};
+use super::team::{Rows, Team, TeamOutcome, P3};
 use super::Settings;
 use crate::deadline::Deadline;
 
@@ -178,17 +178,17 @@ impl Unicycle {
         }
     }
 
-    /// Filters (v^, omega^) for unicycles at `poses`. `team` carries the
-    /// filter's parameters with the body radii; its positions, nominal and
-    /// speed limit are replaced here.
-    pub fn solve(
+    /// The team at the projection points and its program (the team's rows
+    /// with radii grown by l, and each unicycle's v, omega and wheel rows).
+    /// `team` carries the filter's parameters with the body radii; its
+    /// positions, nominal and speed limit are replaced here.
+    pub fn program(
         &self,
         team: &Team,
         poses: &[[f64; 3]],
         nominal: &[[f64; 2]],
-        settings: &Settings,
         deadline: &Deadline,
-    ) -> UnicycleOutcome {
+    ) -> (Team, Rows) {
         let l = self.projection_distance;
         let mut t = team.clone();
         t.dim = 2;
@@ -207,7 +207,21 @@ impl Unicycle {
         for (i, p) in poses.iter().enumerate() {
             self.limits(i, p[2], &mut rows.program.limits);
         }
-        let points = t.solve_rows(rows, settings, deadline);
+        (t, rows)
+    }
+
+    /// Filters (v^, omega^) for unicycles at `poses` (see [`Unicycle::program`]).
+    pub fn solve(
+        &self,
+        team: &Team,
+        poses: &[[f64; 3]],
+        nominal: &[[f64; 2]],
+        settings: &Settings,
+        deadline: &Deadline,
+    ) -> UnicycleOutcome {
+        let l = self.projection_distance;
+        let (t, rows) = self.program(team, poses, nominal, deadline);
+        let points = t.solve_rows(rows, &team.warm, settings, deadline);
         let controls: Option<Vec<[f64; 2]>> = points.controls.as_ref().map(|us| {
             poses
                 .iter()

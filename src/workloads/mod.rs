@@ -7,6 +7,7 @@
 use rand::{Rng, SeedableRng};
 
 pub mod planar;
+pub mod rollout;
 
 use planar::{Obstacle, Problem};
 

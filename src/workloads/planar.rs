@@ -131,6 +131,7 @@ impl Problem {
             speed_norm: self.speed_norm,
             speed_polygon: None,
             speed_bound: None,
+            warm: Vec::new(),
             keep_edges: self.keep_edges.clone(),
             range: self.range,
             min_lambda2: self.min_lambda2,
@@ -164,7 +165,7 @@ pub fn solve(p: &Problem, settings: &Settings, deadline: &Deadline) -> Outcome {
 pub fn solve_all_pairs(p: &Problem, settings: &Settings) -> Outcome {
     let team = p.team();
     let rows = team.rows(&Deadline::never(), false);
-    planar(team.solve_rows(rows, settings, &Deadline::never()))
+    planar(team.solve_rows(rows, &[], settings, &Deadline::never()))
 }
 
 /// Largest violation by `u` of every barrier row, unpruned (<= 0 when all hold).

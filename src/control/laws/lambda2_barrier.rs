@@ -161,7 +161,8 @@ impl Behaviour for Lambda2Barrier {
             .filter
             .needs_range()
             .then(|| cx.range(self.filter.range));
-        let out = self.filter.apply(cx.scene(), x, &v, range, deadline);
+        let warm = state.filter.as_deref().unwrap_or(&[]);
+        let out = self.filter.apply(cx.scene(), x, &v, range, warm, deadline);
         match &out.controls {
             Some(c) if c.iter().flatten().all(|z| z.is_finite()) => super::super::add(u, c),
             _ => eval.failure = Some((Self::KIND, out.info.status.name())),

@@ -31,7 +31,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::filter::Filter;
-use super::{norm, Scene, P3};
+use super::{norm, P3};
 use crate::deadline::Deadline;
 use crate::optimize::rows::Barrier;
 use crate::optimize::team::{Team, TeamOutcome};
@@ -182,19 +182,24 @@ pub trait Dynamics {
         team
     }
 
-    /// The model's filter with the rows of a law-level `filter` and the
-    /// scene's obstacles, as a period applies it.
+    /// The model's filter over `team`, the rows of a law-level `filter`
+    /// at the model's points (`Filter::team`, with its warm start), as a
+    /// period applies it.
     fn safe(
         &self,
         filter: &Filter,
-        scene: &Scene,
+        team: Team,
         body: &Body,
         inputs: &[P3],
-        range: Option<f64>,
         deadline: &Deadline,
     ) -> Safe {
-        let team = self.own_rows(filter.team(scene, &self.points(body), inputs, range));
-        self.filter(team, body, inputs, &filter.settings, deadline)
+        self.filter(
+            self.own_rows(team),
+            body,
+            inputs,
+            &filter.settings,
+            deadline,
+        )
     }
 
     /// The size of an input in the filter's own metric; control effort and

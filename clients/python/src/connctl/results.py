@@ -34,6 +34,7 @@ class SafeVelocity:
     dim: int
     objective: Optional[float]
     iterations: int
+    method: str
     solve_time_us: int
     active_constraints: list[Json]
     slacks: list[Json]
@@ -47,8 +48,8 @@ class SafeVelocity:
     def of(cls, r: Json) -> "SafeVelocity":
         return cls(
             status=r["status"], controls=rows(r["controls"]), model=r["model"], dim=r["dim"],
-            objective=r["objective"], iterations=r["iterations"], solve_time_us=r["solve_time_us"],
-            active_constraints=r["active_constraints"], slacks=r["slacks"],
+            objective=r["objective"], iterations=r["iterations"], method=r["method"],
+            solve_time_us=r["solve_time_us"], active_constraints=r["active_constraints"], slacks=r["slacks"],
             pairs_considered=r["pairs_considered"], lambda2=r["lambda2"], mode=r["mode"],
             statuses=r["statuses"], raw=r,
         )
