@@ -110,7 +110,7 @@ fn safe_velocity(c: &mut Criterion) {
 /// warm tick >= 5x faster than clarabel's, <= 0.1 ms at N = 50). Times are
 /// per 300 ticks; the iterations per tick are printed once.
 fn warm_filter(c: &mut Criterion) {
-    use connctl::optimize::barrier_qp::{solve_by_clarabel, solve_from};
+    use connctl::optimize::barrier_qp::{solve_by_active_set, solve_by_clarabel};
     use connctl::workloads::rollout::swap;
     let mut group = c.benchmark_group("warm_filter_300_ticks");
     group
@@ -123,8 +123,8 @@ fn warm_filter(c: &mut Criterion) {
         let warm = |t: usize| if t == 0 { &[][..] } else { &ticks[t - 1].1[..] };
         let (mut cold_it, mut warm_it, mut clar_it, mut worst) = (0u32, 0u32, 0u32, 0.0f64);
         for (t, (p, _)) in ticks.iter().enumerate() {
-            let a = solve_from(p, &[], &settings, &never);
-            let b = solve_from(p, warm(t), &settings, &never);
+            let a = solve_by_active_set(p, &[], &never).expect("solved");
+            let b = solve_by_active_set(p, warm(t), &never).expect("solved");
             let r = solve_by_clarabel(p, &settings, &never);
             cold_it += a.info.iterations;
             warm_it += b.info.iterations;
@@ -151,14 +151,14 @@ fn warm_filter(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("active_set_cold", n), |b| {
             b.iter(|| {
                 for (p, _) in &ticks {
-                    black_box(solve_from(p, &[], &settings, &never));
+                    black_box(solve_by_active_set(p, &[], &never));
                 }
             })
         });
         group.bench_function(BenchmarkId::new("active_set_warm", n), |b| {
             b.iter(|| {
                 for (t, (p, _)) in ticks.iter().enumerate() {
-                    black_box(solve_from(p, warm(t), &settings, &never));
+                    black_box(solve_by_active_set(p, warm(t), &never));
                 }
             })
         });

@@ -167,20 +167,25 @@ pub fn solve_from<L: Copy + Eq + Hash>(
     } else {
         cols <= ACTIVE_SET_MAX_COLS
     };
-    if p.balls.is_empty() && fits {
-        if let Some(a) = exact(p, warm, deadline) {
+    if fits {
+        if let Some(a) = solve_by_active_set(p, warm, deadline) {
             return a;
         }
     }
     solve_by_clarabel(p, settings, deadline)
 }
 
-/// The active set's answer, or None when it did not finish with one.
-fn exact<L: Copy + Eq + Hash>(
+/// The active set's answer whatever the program's size, or None when it
+/// did not finish with one (the benches' road; [`solve_from`] decides).
+pub fn solve_by_active_set<L: Copy + Eq + Hash>(
     p: &Program<L>,
     warm: &[Key<L>],
     deadline: &Deadline,
 ) -> Option<Answer<L>> {
+    if !p.balls.is_empty() {
+        // Cones are not rows: the active set cannot hold them.
+        return None;
+    }
     let began = std::time::Instant::now();
     let rows: Vec<&Constraint<L>> = p.barriers.iter().chain(&p.limits).collect();
     let view: Vec<active_set::Row> = rows
