@@ -32,6 +32,18 @@ fn solve(
     active_set::solve(w, t, &view, warm, cap, deadline)
 }
 
+/// The active set on `p` from `warm`, with the filters' cap and no deadline.
+fn outcome(p: &Program<usize>, warm: &[usize]) -> Outcome {
+    solve(
+        &p.weights,
+        &p.target,
+        &rows(p),
+        warm,
+        cap(p),
+        &Deadline::never(),
+    )
+}
+
 /// The cap the filters give the active set.
 fn cap(p: &Program<usize>) -> f64 {
     qp::active_set_flops(p.target.len(), rows(p).iter().map(|r| r.a.len()).sum())
@@ -107,14 +119,7 @@ fn kkt(p: &Program<usize>, x: &[f64], lambda: &[(usize, f64)]) -> [f64; 4] {
 }
 
 fn optimal(p: &Program<usize>, warm: &[usize]) -> (Vec<f64>, Vec<(usize, f64)>, u32) {
-    match solve(
-        &p.weights,
-        &p.target,
-        &rows(p),
-        warm,
-        cap(p),
-        &Deadline::never(),
-    ) {
+    match outcome(p, warm) {
         Outcome::Optimal {
             x,
             multipliers,
@@ -142,14 +147,7 @@ fn random_programs_meet_kkt_and_agree_with_clarabel() {
         let agents = rng.random_range(1..=20);
         let p = random(&mut rng, agents, d);
         let clar = reference(&p);
-        match solve(
-            &p.weights,
-            &p.target,
-            &rows(&p),
-            &[],
-            cap(&p),
-            &Deadline::never(),
-        ) {
+        match outcome(&p, &[]) {
             Outcome::Optimal { x, multipliers, .. } => {
                 assert_kkt(&p, &x, &multipliers);
                 assert_eq!(clar.info.status, SolveStatus::Solved, "trial {trial}");
@@ -243,14 +241,7 @@ fn degenerate_vertices_meet_kkt_and_agree_with_clarabel() {
     for trial in 0..1500 {
         let p = degenerate(&mut rng, 2 + trial % 2);
         let clar = reference(&p);
-        let Outcome::Optimal { x, multipliers, .. } = solve(
-            &p.weights,
-            &p.target,
-            &rows(&p),
-            &[],
-            cap(&p),
-            &Deadline::never(),
-        ) else {
+        let Outcome::Optimal { x, multipliers, .. } = outcome(&p, &[]) else {
             // Rows through x0 always hold there: only the limits can make
             // it infeasible, and clarabel agrees.
             assert_ne!(clar.info.status, SolveStatus::Solved, "trial {trial}");
@@ -318,17 +309,7 @@ fn contradictory_rows_are_infeasible_and_zero_rows_are_judged_by_their_side() {
     // x <= -1 and x >= 1.
     let mut p: Program<usize> = Program::new(vec![0.0]);
     p.barriers = vec![row(vec![(0, 1.0)], -1.0), row(vec![(0, -1.0)], -1.0)];
-    assert!(matches!(
-        solve(
-            &p.weights,
-            &p.target,
-            &rows(&p),
-            &[],
-            cap(&p),
-            &Deadline::never()
-        ),
-        Outcome::Infeasible { .. }
-    ));
+    assert!(matches!(outcome(&p, &[]), Outcome::Infeasible { .. }));
     // A triangle's three half planes turned outwards, in 2-D: x + y <= -1,
     // -x <= -1, -y <= -1 (a dependent row in a two-row basis).
     let mut p: Program<usize> = Program::new(vec![0.0, 0.0]);
@@ -337,31 +318,11 @@ fn contradictory_rows_are_infeasible_and_zero_rows_are_judged_by_their_side() {
         row(vec![(0, -1.0)], -1.0),
         row(vec![(1, -1.0)], -1.0),
     ];
-    assert!(matches!(
-        solve(
-            &p.weights,
-            &p.target,
-            &rows(&p),
-            &[],
-            cap(&p),
-            &Deadline::never()
-        ),
-        Outcome::Infeasible { .. }
-    ));
+    assert!(matches!(outcome(&p, &[]), Outcome::Infeasible { .. }));
     // 0 <= -1 is infeasible; 0 <= 1 holds and binds nothing.
     let mut p: Program<usize> = Program::new(vec![2.0]);
     p.barriers = vec![row(vec![], -1.0)];
-    assert!(matches!(
-        solve(
-            &p.weights,
-            &p.target,
-            &rows(&p),
-            &[],
-            cap(&p),
-            &Deadline::never()
-        ),
-        Outcome::Infeasible { .. }
-    ));
+    assert!(matches!(outcome(&p, &[]), Outcome::Infeasible { .. }));
     p.barriers = vec![row(vec![], 1.0), row(vec![(0, 1.0)], 1.0)];
     let (x, lambda, _) = optimal(&p, &[0, 1]);
     assert_eq!(x, vec![1.0]);
@@ -378,14 +339,7 @@ fn warm_starts_right_wrong_and_stale_change_the_work_not_the_answer() {
             x,
             multipliers,
             iterations,
-        } = solve(
-            &p.weights,
-            &p.target,
-            &rows(&p),
-            &[],
-            cap(&p),
-            &Deadline::never(),
-        )
+        } = outcome(&p, &[])
         else {
             continue;
         };
@@ -413,14 +367,7 @@ fn warm_starts_right_wrong_and_stale_change_the_work_not_the_answer() {
         }
         let Outcome::Optimal {
             iterations: cold, ..
-        } = solve(
-            &next.weights,
-            &next.target,
-            &rows(&next),
-            &[],
-            cap(&next),
-            &Deadline::never(),
-        )
+        } = outcome(&next, &[])
         else {
             continue;
         };
