@@ -262,3 +262,20 @@ fn the_duality_gap_certifies_each_optimum() {
         assert!(gap <= 1e-6 * scale, "seed {seed}: duality gap {gap}");
     }
 }
+
+#[test]
+fn the_linear_barriers_cutoff_is_its_closed_form_at_every_gain() {
+    // gamma (d^2 - d0^2) = 2 d v has the root d = (v + sqrt(v^2 + gamma^2 d0^2)) / gamma,
+    // v = 2 u_max: from a centimetre to a million kilometres.
+    use connctl::optimize::rows::cutoff;
+    let (d0, u): (f64, f64) = (0.15, 0.5);
+    for gamma in [1e-9f64, 1e-3, 1.0, 100.0, 1e4] {
+        let v = 2.0 * u;
+        let exact = (v + (v * v + gamma * gamma * d0 * d0).sqrt()) / gamma;
+        let r = cutoff(d0, gamma, Barrier::Linear, u, SpeedNorm::Euclidean);
+        assert!(
+            (r - exact).abs() <= 1e-12 * exact,
+            "gamma {gamma}: {r} vs {exact}"
+        );
+    }
+}
