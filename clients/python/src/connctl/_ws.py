@@ -16,7 +16,7 @@ from collections import deque
 from typing import Optional
 
 from websockets.client import ClientProtocol
-from websockets.exceptions import ConnectionClosed, ConnectionClosedError
+from websockets.exceptions import ConnectionClosed, ConnectionClosedError, ConnectionClosedOK
 from websockets.frames import Frame, Opcode
 from websockets.http11 import Response
 from websockets.protocol import State
@@ -92,10 +92,22 @@ class Connection:
             self._texts.append(self._partial.decode())
             self._partial = None
 
+    def _gone(self) -> ConnectionClosed:
+        """Why the connection is gone. The protocol's own ``close_exc`` is for
+        the CLOSED state only (it asserts so); after the server's close frame
+        and our reply the state is CLOSING until the TCP stream ends."""
+        if self._p.state is State.CLOSED:
+            return self._p.close_exc
+        rcvd, sent = self._p.close_rcvd, self._p.close_sent
+        order = self._p.close_rcvd_then_sent
+        if rcvd is not None and rcvd.code in (1000, 1001):
+            return ConnectionClosedOK(rcvd, sent, order)
+        return ConnectionClosedError(rcvd, sent, order)
+
     def send(self, text: str) -> None:
         """Sends one text message; ``ConnectionClosed`` if the connection is gone."""
         if self._p.state is not State.OPEN:
-            raise self._p.close_exc
+            raise self._gone()
         self._p.send_text(text.encode())
         try:
             self._flush()
@@ -107,7 +119,7 @@ class Connection:
         closed with none left, ``ConnctlTimeout`` after the timeout."""
         while not self._texts:
             if self._p.state is State.CLOSED or self._p.close_rcvd is not None:
-                raise self._p.close_exc
+                raise self._gone()
             self._read()
         return self._texts.popleft()
 
