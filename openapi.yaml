@@ -1323,8 +1323,9 @@ components:
           enum: [clarabel, active_set, enumeration, mixed]
           description: >-
             Which method answered: a program with linear rows only (no
-            euclidean speed limit) of at most 160 variables goes to the exact
-            dual active set; clarabel answers the others, every infeasible
+            euclidean speed limit) goes to the exact dual active set with at
+            most 64 variables, or 160 when the request's `state.filter` names
+            the last answer's rows; clarabel answers the others, every infeasible
             program (its slack relaxation) and any the active set stops on
             (work cap); a decentralized agent's small program is solved by
             enumeration when it can be; `mixed` when a decentralized team's
