@@ -498,12 +498,14 @@ def test_a_running_comparison_shows_how_far_it_has_got(page):
     # report, before the answer arrives.
     laws = ["consensus", "connectivity_potential", "hybrid_links"]
     page.goto(f"{page.base}/ui?scenario=stress_split&laws=" + ",".join(laws))
+    # Bar, note and results read in one frame: read from here, the note can
+    # already say the run is done.
     page.wait_for_function(
         """() => { const b = document.getElementById('compare-bar');
+                   const n = document.getElementById('compare-progress').textContent;
                    return !b.hidden && b.value > 0 && b.value < 1
+                     && n.includes('period') && n.includes('of 3')
                      && document.getElementById('compare-results').hidden; }""", timeout=60_000)
-    note = page.locator("#compare-progress").text_content()
-    assert "period" in note and "of 3" in note, note
     page.wait_for_selector("#compare-results:not([hidden])", timeout=60_000)
     assert page.locator("#compare-bar").is_hidden()
     assert page.locator("#compare-error").is_hidden()
