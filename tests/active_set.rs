@@ -590,6 +590,18 @@ fn crowd_step(state: Option<&serde_json::Value>) -> serde_json::Value {
     .expect("a 200")
 }
 
+/// The largest entry-wise difference of two answers' control rows.
+fn largest_difference(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
+    let rows =
+        |v: &serde_json::Value| -> Vec<Vec<f64>> { serde_json::from_value(v.clone()).unwrap() };
+    let (a, b) = (rows(a), rows(b));
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .fold(0.0, |m, (u, v)| m.max((u - v).abs()))
+}
+
 #[test]
 fn a_steps_state_carries_the_active_rows_and_the_next_step_starts_from_them() {
     // 80 columns: cold, clarabel answers; warm from the state, the active set.
@@ -605,30 +617,13 @@ fn a_steps_state_carries_the_active_rows_and_the_next_step_starts_from_them() {
         "{}",
         again["diagnostics"]["qp"]
     );
-    for (a, b) in first["controls"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(again["controls"].as_array().unwrap())
-    {
-        for (u, v) in a.as_array().unwrap().iter().zip(b.as_array().unwrap()) {
-            let (u, v) = (u.as_f64().unwrap(), v.as_f64().unwrap());
-            assert!((u - v).abs() < 1e-4, "{u} vs {v}");
-        }
-    }
+    let d = largest_difference(&first["controls"], &again["controls"]);
+    assert!(d < 1e-4, "{d}");
     // From the active set's own rows, the same program needs no row added
     // or removed, and gives the same answer to rounding.
     let third = crowd_step(Some(&again["state"]));
     assert_eq!(third["diagnostics"]["qp"]["iterations"], 0);
     assert_eq!(third["state"]["filter"], again["state"]["filter"]);
-    for (a, b) in again["controls"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(third["controls"].as_array().unwrap())
-    {
-        for (u, v) in a.as_array().unwrap().iter().zip(b.as_array().unwrap()) {
-            assert!((u.as_f64().unwrap() - v.as_f64().unwrap()).abs() < 1e-12);
-        }
-    }
+    let d = largest_difference(&again["controls"], &third["controls"]);
+    assert!(d < 1e-12, "{d}");
 }
