@@ -816,7 +816,7 @@ components:
         version: {type: string}
         limits:
           type: object
-          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_agents, sdp_max_nodes, max_sim_steps, max_body_bytes,
+          required: [max_nodes, max_edges, dense_max_nodes, matrix_max_nodes, rigidity_dense_max_nodes, max_agents, max_fleet_agents, sdp_max_nodes, max_sim_steps, max_body_bytes,
                      max_body_in_flight_bytes, max_connections, solve_workers, max_pending, request_timeout_ms, body_timeout_ms, drain_delay_ms, drain_timeout_ms,
                      max_request_memory_bytes, memory_budget_bytes, max_step_ms, max_sessions, session_idle_ms, session_max_message_bytes,
                      tick_timeout_ms, session_send_timeout_ms]
@@ -827,6 +827,7 @@ components:
             matrix_max_nodes: {type: integer, minimum: 1}
             rigidity_dense_max_nodes: {type: integer, minimum: 1}
             max_agents: {type: integer, minimum: 1}
+            max_fleet_agents: {type: integer, minimum: 1, description: Most agents in one decentralized safe-velocity request (its work is linear in the team).}
             sdp_max_nodes: {type: integer, minimum: 1}
             max_sim_steps: {type: integer, minimum: 1, description: Most control periods (horizon / dt) in one simulated run.}
             max_body_bytes: {type: integer, minimum: 1}

@@ -20,7 +20,7 @@ use connctl::workloads::qp_instance;
 /// Every robot model's filter on the same 100-agent crowd as the planar QP
 /// (issue target: each within 2x the single-integrator QP), and the
 /// decentralized filter at n = 1000 against the centralized one (target:
-/// at most 1/5 of its time).
+/// at most 1/5 of its time), and at n = 10^5.
 fn robot_model_filters(c: &mut Criterion) {
     use connctl::optimize::decentralized::Mode;
     use connctl::optimize::double_integrator::{DoubleIntegrators, SecondOrder};
@@ -80,6 +80,14 @@ fn robot_model_filters(c: &mut Criterion) {
     group.bench_function("decentralized/1000", |b| {
         b.iter(|| black_box(&split).solve(&settings, &never))
     });
+    // Issue 32's fleet: 10^5 agents on a jittered lattice, planar and in
+    // space, the whole filter (pairs on the grid, one program per agent).
+    for dim in [2, 3] {
+        let fleet = connctl::workloads::fleet::team(100_000, dim, 7);
+        group.bench_function(format!("decentralized_fleet_{dim}d/100000"), |b| {
+            b.iter(|| black_box(&fleet).solve(&settings, &never))
+        });
+    }
     group.finish();
 }
 

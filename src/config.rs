@@ -25,6 +25,10 @@ pub struct Config {
     pub rigidity_dense_max_nodes: usize,
     /// Most agents in one control request. Default 5000.
     pub max_agents: usize,
+    /// Most agents in one decentralized safe-velocity request, whose work
+    /// is linear in the team (one small program per agent). Default 100 000
+    /// (`CONNCTL_MAX_FLEET_AGENTS`).
+    pub max_fleet_agents: usize,
     /// Largest graph for the interior-point edge-weight SDP. Default 300.
     pub sdp_max_nodes: usize,
     /// Most control periods (horizon / dt) one simulated run may take.
@@ -110,6 +114,7 @@ impl Default for Config {
             matrix_max_nodes: 1000,
             rigidity_dense_max_nodes: 1000,
             max_agents: 5000,
+            max_fleet_agents: 100_000,
             sdp_max_nodes: 300,
             max_sim_steps: 100_000,
             max_body_bytes: 32 << 20,
@@ -201,6 +206,9 @@ impl Config {
         }
         if let Some(v) = var("CONNCTL_MAX_AGENTS")? {
             c.max_agents = v;
+        }
+        if let Some(v) = var("CONNCTL_MAX_FLEET_AGENTS")? {
+            c.max_fleet_agents = v;
         }
         if let Some(v) = var("CONNCTL_MAX_SIM_STEPS")? {
             c.max_sim_steps = v;

@@ -88,9 +88,9 @@ struct Measured {
     status: &'static str,
 }
 
-/// Prices and runs `body` as the server does; `None` when admission
+/// Prices and runs `body` as the server does; admission's reason when it
 /// refuses it (then nothing ran, which is the price doing its job).
-fn measure<U: UseCase>(config: &Config, body: &Value) -> Option<Measured> {
+fn measure<U: UseCase>(config: &Config, body: &Value) -> Result<Measured, String> {
     let bytes = serde_json::to_vec(body).unwrap();
     let req = match app::decode::parse::<U::Request>(&bytes) {
         Ok(r) => r,
@@ -114,7 +114,7 @@ fn measure<U: UseCase>(config: &Config, body: &Value) -> Option<Measured> {
             reserved(e) / MIB
         );
     }
-    let cost = cost.ok()?;
+    let cost = cost.map_err(|e| e.to_string())?;
     let inline = if cost.is_trivial() {
         U::inline_work(config, &req).filter(|&w| w <= connctl::cost::INLINE_WORK)
     } else {
@@ -138,7 +138,7 @@ fn measure<U: UseCase>(config: &Config, body: &Value) -> Option<Measured> {
         Err(app::ServiceError::Malformed(_)) => "malformed",
         Err(app::ServiceError::Internal(_)) => "internal",
     };
-    Some(Measured {
+    Ok(Measured {
         priced,
         used,
         inline,
@@ -330,9 +330,28 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
     f.push((
         "/v1/control/safe-velocity",
         "decentralized, agents".into(),
-        grow(&[10, 100, 1000], &|n| {
+        grow(&[10, 100, 1000, 10_000, 100_000], &|n| {
             let side = side_for(n, 0.5, 4.0);
             json!({"mode": "decentralized", "positions": uniform(n, side, 12, 2), "nominal": vec![[0.1, 0.0]; n], "u_max": 0.3})
+        }),
+    ));
+    // A 3-D fleet with about as many neighbours per agent as the planar one.
+    f.push((
+        "/v1/control/safe-velocity",
+        "decentralized 3-D, agents".into(),
+        grow(&[10, 1000, 100_000], &|n| {
+            let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 0.125 / 4.0).cbrt();
+            json!({"mode": "decentralized", "positions": uniform(n, side, 13, 3), "nominal": vec![[0.1, 0.0, 0.05]; n], "u_max": 0.3})
+        }),
+    ));
+    // Stacked: a vertical gap counts a third, so thrice the neighbours.
+    f.push((
+        "/v1/control/safe-velocity",
+        "decentralized 3-D stacked, agents".into(),
+        grow(&[1000, 10_000], &|n| {
+            let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 0.125 / 4.0).cbrt();
+            json!({"mode": "decentralized", "positions": uniform(n, side, 14, 3), "nominal": vec![[0.1, 0.0, 0.05]; n],
+                   "u_max": 0.3, "vertical_scale": 3.0})
         }),
     ));
     for kind in connctl::control::KINDS {
@@ -553,10 +572,13 @@ impl VisitUseCases for Runner<'_> {
         for (path, name, samples) in self.families.iter().filter(|f| f.0 == U::PATH) {
             self.covered.push(path);
             for (k, body) in samples.iter().enumerate() {
-                let Some(m) = measure::<U>(self.config, body) else {
-                    self.rows
-                        .push(format!("{path} {name} #{k}: refused by admission"));
-                    continue;
+                let m = match measure::<U>(self.config, body) {
+                    Ok(m) => m,
+                    Err(why) => {
+                        self.rows
+                            .push(format!("{path} {name} #{k}: refused by admission: {why}"));
+                        continue;
+                    }
                 };
                 let ratio = m.priced / m.used.max(1.0);
                 self.rows.push(format!(

@@ -40,6 +40,7 @@ pub async fn version(State(state): State<AppState>) -> impl IntoResponse {
             "matrix_max_nodes": c.matrix_max_nodes,
             "rigidity_dense_max_nodes": c.rigidity_dense_max_nodes,
             "max_agents": c.max_agents,
+            "max_fleet_agents": c.max_fleet_agents,
             "sdp_max_nodes": c.sdp_max_nodes,
             "max_sim_steps": c.max_sim_steps,
             "max_body_bytes": c.max_body_bytes,

@@ -153,16 +153,14 @@ fn validate(config: &Config, req: SafeVelocityRequest) -> Result<Parts, ServiceE
         body,
     } = prepare(&mut errs, Some(&model), state_rows(&req));
     let n = body.x.len();
-    if n > config.max_agents {
+    let limit = agent_limit(config, req.mode);
+    if n > limit {
         let at = if layout == State::Poses {
             "/poses"
         } else {
             "/positions"
         };
-        errs.push(
-            at,
-            format!("{n} agents exceed the limit of {}", config.max_agents),
-        );
+        errs.push(at, format!("{n} agents exceed the limit of {limit}"));
     }
     // Without a state (n = 0) its own error says enough.
     if req.nominal.len() != n && n > 0 {
@@ -258,6 +256,16 @@ pub fn safe_velocity_response(
     Ok(Report::of_team(p.model.name(), d, controls, safe.objective, safe.outcome).wire())
 }
 
+/// Most agents a request of `mode` may send: a decentralized filter's work
+/// and memory are linear in the team, so it takes fleets the coupled
+/// program cannot.
+fn agent_limit(config: &Config, mode: Mode) -> usize {
+    match mode {
+        Mode::Centralized => config.max_agents,
+        Mode::Decentralized => config.max_fleet_agents,
+    }
+}
+
 /// `POST /v1/control/safe-velocity`.
 pub struct SafeVelocity;
 
@@ -271,7 +279,7 @@ impl super::UseCase for SafeVelocity {
         }) else {
             return Ok(Cost::default());
         };
-        if state.len() > config.max_agents {
+        if state.len() > agent_limit(config, req.mode) {
             // Validation names the agent limit before anything is built.
             return Ok(Cost::default());
         }

@@ -278,9 +278,17 @@ impl Filter {
             obstacles: scene.obstacles,
             workspace: self.workspace.is_some(),
             keep_edges: self.keep_edges.len(),
+            vertical_scale: if scene.dim == 3 {
+                self.vertical_scale
+            } else {
+                1.0
+            },
         };
         let qp = QpSize::of(x, &shape);
-        let mut cost = qp.cost();
+        let mut cost = match self.mode {
+            Mode::Centralized => qp.cost(),
+            Mode::Decentralized => qp.decentralized_cost(),
+        };
         if let (Some(_), Some(r)) = (self.min_lambda2, scene.range) {
             let edges = crate::graph::crowding::Crowding::of(x, r).pairs;
             cost = cost.and(crate::spectral::cost::fiedler(

@@ -1,5 +1,6 @@
 //! Standard graph families and proximity (disk) graphs from positions.
 
+use super::cells;
 use super::Graph;
 use crate::validate::Invalids;
 
@@ -194,7 +195,9 @@ fn all_pairs(
 }
 
 /// All pairs i < j with squared distance <= radius^2, sorted by (i, j), with
-/// their squared distances. Uses the first two coordinates for bucketing.
+/// their squared distances. Points are bucketed in cells of side `radius`
+/// in every coordinate (up to three), each pair of neighbouring cells
+/// visited once: a column of stacked agents is not one bucket.
 pub fn grid_pairs(
     positions: &[Vec<f64>],
     radius: f64,
@@ -203,43 +206,36 @@ pub fn grid_pairs(
     if positions.len() <= SMALL_TEAM {
         return all_pairs(positions, radius, max_pairs);
     }
-    use std::collections::HashMap;
     let r2 = radius * radius;
-    let key = |p: &[f64]| -> (i64, i64) {
-        let cx = (p[0] / radius).floor() as i64;
-        let cy = p.get(1).map_or(0, |y| (y / radius).floor() as i64);
-        (cx, cy)
-    };
-    let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    for (i, p) in positions.iter().enumerate() {
-        cells.entry(key(p)).or_default().push(i);
-    }
+    let dim = positions.first().map_or(2, Vec::len);
+    // Callers pass finite positions; a coordinate past the integer cells
+    // lands in one far cell, still paired by distance.
+    let keys: Vec<cells::Cell> = positions
+        .iter()
+        .map(|p| cells::of(p, radius).unwrap_or([i64::MAX; 3]))
+        .collect();
     let mut out = Vec::new();
-    for (i, p) in positions.iter().enumerate() {
-        let (cx, cy) = key(p);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                let Some(bucket) = cells.get(&(cx + dx, cy + dy)) else {
-                    continue;
-                };
-                for &j in bucket {
-                    if j <= i {
-                        continue;
+    let full = cells::neighbouring(&keys, dim, |a, b, same| {
+        for (k, &i) in a.iter().enumerate() {
+            let rest = if same { &a[k + 1..] } else { b };
+            for &j in rest {
+                let d2: f64 = positions[i]
+                    .iter()
+                    .zip(&positions[j])
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum();
+                if d2 <= r2 {
+                    if out.len() >= max_pairs {
+                        return std::ops::ControlFlow::Break(());
                     }
-                    let d2: f64 = p
-                        .iter()
-                        .zip(&positions[j])
-                        .map(|(a, b)| (a - b) * (a - b))
-                        .sum();
-                    if d2 <= r2 {
-                        if out.len() >= max_pairs {
-                            return Err(too_many(max_pairs));
-                        }
-                        out.push((i, j, d2));
-                    }
+                    out.push((i.min(j), i.max(j), d2));
                 }
             }
         }
+        std::ops::ControlFlow::Continue(())
+    });
+    if full.is_break() {
+        return Err(too_many(max_pairs));
     }
     out.sort_unstable_by_key(|&(i, j, _)| (i, j));
     Ok(out)

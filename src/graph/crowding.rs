@@ -4,7 +4,9 @@
 //! factorisation of a proximity-coupled system cannot avoid). The cost model
 //! ([`crate::cost`]) sizes pair rows, proximity graphs and fill from these.
 
-use std::collections::HashMap;
+use std::ops::ControlFlow;
+
+use super::cells::{self, Cell};
 
 /// Up to this many candidate pairs (the cell bound) are checked one by
 /// one for the exact count; above it the bound stands (such requests are
@@ -23,8 +25,36 @@ pub struct Crowding {
     /// same or neighbouring cells of side `radius` number at most
     /// [`EXACT_BELOW`], else that upper bound.
     pub pairs: f64,
-    /// Points in the fullest strip of width `radius`, along the better axis.
+    /// Points in the fullest strip (a slab in 3-D) of width `radius`, along
+    /// the better axis.
     pub strip: f64,
+}
+
+/// Up to three coordinates of a point, the third divided by `vertical`
+/// (absent ones are 0, so planar points lie in one layer).
+fn coords<P: AsRef<[f64]>>(p: &P, vertical: f64) -> [f64; 3] {
+    let p = p.as_ref();
+    let at = |k: usize| p.get(k).copied().unwrap_or(0.0);
+    [at(0), at(1), at(2) / vertical]
+}
+
+fn near(a: [f64; 3], b: [f64; 3], r2: f64) -> bool {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2) <= r2
+}
+
+/// Points in the fullest slab of one cell's width, along the better axis.
+fn fullest_slab(cells: &[Cell]) -> f64 {
+    (0..3)
+        .map(|axis| {
+            let mut v: Vec<i64> = cells.iter().map(|c| c[axis]).collect();
+            v.sort_unstable();
+            v.chunk_by(|a, b| a == b)
+                .map(<[i64]>::len)
+                .max()
+                .unwrap_or(0) as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+        .min(cells.len() as f64)
 }
 
 impl Crowding {
@@ -38,133 +68,80 @@ impl Crowding {
         }
     }
 
-    /// The crowding of `points` (their first two coordinates) at `radius`;
-    /// an infinite or non-positive radius, or non-finite coordinates, count
-    /// as "every pair".
+    /// The crowding of `points` (up to three coordinates, Euclidean) at
+    /// `radius`; an infinite or non-positive radius, or non-finite
+    /// coordinates, count as "every pair".
     pub fn of<P: AsRef<[f64]>>(points: &[P], radius: f64) -> Self {
-        // The count uses the first two coordinates: in 3-D it counts the
-        // pairs of the top view, an upper bound.
+        Self::of_scaled(points, radius, 1.0)
+    }
+
+    /// As [`Crowding::of`] in the metric where the third coordinate counts
+    /// `1 / vertical` as much (a filter's `vertical_scale`: agents stacked
+    /// closer than they stand side by side).
+    pub fn of_scaled<P: AsRef<[f64]>>(points: &[P], radius: f64, vertical: f64) -> Self {
         let n = points.len();
-        if !(radius.is_finite() && radius > 0.0) {
+        if !(radius.is_finite() && radius > 0.0 && vertical.is_finite() && vertical > 0.0) {
             return Self::all(n);
         }
-        if n <= SMALL {
-            return Self::of_all_pairs(points, radius);
+        let mut xs = Vec::with_capacity(n);
+        let mut keys = Vec::with_capacity(n);
+        for p in points {
+            let x = coords(p, vertical);
+            let Some(c) = cells::of(&x, radius) else {
+                return Self::all(n);
+            };
+            xs.push(x);
+            keys.push(c);
         }
-        Self::of_cells(points, radius)
+        let dim = points.first().map_or(2, |p| p.as_ref().len());
+        let strip = fullest_slab(&keys);
+        let pairs = if n <= SMALL {
+            Self::all_pairs(&xs, radius)
+        } else {
+            Self::by_cells(&xs, &keys, dim, radius)
+        };
+        Self {
+            n,
+            pairs: pairs.min(Self::all(n).pairs),
+            strip,
+        }
     }
 
     /// A small team, pair by pair: hashing cells costs more than the pairs
     /// (a control step at n = 10 spent 5 % of its server time in SipHash).
-    fn of_all_pairs<P: AsRef<[f64]>>(points: &[P], radius: f64) -> Self {
-        let n = points.len();
-        let xy = |p: &P| {
-            let p = p.as_ref();
-            (
-                p.first().copied().unwrap_or(0.0),
-                p.get(1).copied().unwrap_or(0.0),
-            )
-        };
-        let (mut cols, mut rows) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for p in points {
-            let (x, y) = xy(p);
-            let (cx, cy) = ((x / radius).floor(), (y / radius).floor());
-            if !(cx.abs() < 1e15 && cy.abs() < 1e15) {
-                return Self::all(n);
-            }
-            cols.push(cx as i64);
-            rows.push(cy as i64);
-        }
+    fn all_pairs(xs: &[[f64; 3]], radius: f64) -> f64 {
         let r2 = radius * radius;
         let mut pairs = 0usize;
-        for i in 0..n {
-            let (xi, yi) = xy(&points[i]);
-            pairs += points[i + 1..]
-                .iter()
-                .filter(|q| {
-                    let (xj, yj) = xy(q);
-                    (xi - xj).powi(2) + (yi - yj).powi(2) <= r2
-                })
-                .count();
+        for (i, &a) in xs.iter().enumerate() {
+            pairs += xs[i + 1..].iter().filter(|&&b| near(a, b, r2)).count();
         }
-        let fullest = |mut v: Vec<i64>| -> f64 {
-            v.sort_unstable();
-            v.chunk_by(|a, b| a == b)
-                .map(<[i64]>::len)
-                .max()
-                .unwrap_or(0) as f64
-        };
-        Self {
-            n,
-            pairs: pairs as f64,
-            strip: fullest(cols).min(fullest(rows)),
-        }
+        pairs as f64
     }
 
-    fn of_cells<P: AsRef<[f64]>>(points: &[P], radius: f64) -> Self {
-        let n = points.len();
-        let cell = |x: f64| (x / radius).floor();
-        let xy = |p: &P| {
-            let p = p.as_ref();
-            (
-                p.first().copied().unwrap_or(0.0),
-                p.get(1).copied().unwrap_or(0.0),
-            )
-        };
-        let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-        let (mut cols, mut rows): (HashMap<i64, f64>, HashMap<i64, f64>) = Default::default();
-        for (i, p) in points.iter().enumerate() {
-            let (x, y) = xy(p);
-            let (cx, cy) = (cell(x), cell(y));
-            if !(cx.abs() < 1e15 && cy.abs() < 1e15) {
-                return Self::all(n);
-            }
-            let (cx, cy) = (cx as i64, cy as i64);
-            cells.entry((cx, cy)).or_default().push(i);
-            *cols.entry(cx).or_default() += 1.0;
-            *rows.entry(cy).or_default() += 1.0;
-        }
-        // Each unordered pair of neighbouring cells once.
-        const FORWARD: [(i64, i64); 4] = [(1, -1), (1, 0), (1, 1), (0, 1)];
+    fn by_cells(xs: &[[f64; 3]], keys: &[Cell], dim: usize, radius: f64) -> f64 {
         let mut bound = 0.0;
-        for (&(cx, cy), a) in &cells {
-            let c = a.len() as f64;
-            bound += c * (c - 1.0) / 2.0;
-            for (dx, dy) in FORWARD {
-                if let Some(b) = cells.get(&(cx + dx, cy + dy)) {
-                    bound += c * b.len() as f64;
-                }
-            }
-        }
-        let pairs = if bound <= EXACT_BELOW {
-            let r2 = radius * radius;
-            let near = |i: usize, j: usize| {
-                let ((xi, yi), (xj, yj)) = (xy(&points[i]), xy(&points[j]));
-                (xi - xj).powi(2) + (yi - yj).powi(2) <= r2
+        let _ = cells::neighbouring::<()>(keys, dim, |a, b, same| {
+            let k = a.len() as f64;
+            bound += if same {
+                k * (k - 1.0) / 2.0
+            } else {
+                k * b.len() as f64
             };
-            let mut exact = 0usize;
-            for (&(cx, cy), a) in &cells {
-                for (k, &i) in a.iter().enumerate() {
-                    exact += a[k + 1..].iter().filter(|&&j| near(i, j)).count();
-                }
-                for (dx, dy) in FORWARD {
-                    if let Some(b) = cells.get(&(cx + dx, cy + dy)) {
-                        for &i in a {
-                            exact += b.iter().filter(|&&j| near(i, j)).count();
-                        }
-                    }
-                }
-            }
-            exact as f64
-        } else {
-            bound
-        };
-        let fullest = |m: &HashMap<i64, f64>| m.values().copied().fold(0.0, f64::max);
-        Self {
-            n,
-            pairs: pairs.min(Self::all(n).pairs),
-            strip: fullest(&cols).min(fullest(&rows)),
+            ControlFlow::Continue(())
+        });
+        if bound > EXACT_BELOW {
+            return bound;
         }
+        let r2 = radius * radius;
+        let mut exact = 0usize;
+        let _ = cells::neighbouring::<()>(keys, dim, |a, b, same| {
+            for (k, &i) in a.iter().enumerate() {
+                let rest = if same { &a[k + 1..] } else { b };
+                exact += rest.iter().filter(|&&j| near(xs[i], xs[j], r2)).count();
+            }
+            ControlFlow::Continue(())
+        });
+        exact as f64
     }
 }
 
@@ -183,12 +160,53 @@ mod tests {
                 .map(|_| (0..d).map(|_| rng.random_range(-2.0..2.0)).collect())
                 .collect();
             let r = rng.random_range(0.05..1.5);
+            let xs: Vec<[f64; 3]> = pts.iter().map(|p| coords(p, 1.0)).collect();
+            let keys: Vec<[i64; 3]> = xs
+                .iter()
+                .map(|x| x.map(|v| (v / r).floor() as i64))
+                .collect();
             assert_eq!(
-                Crowding::of_all_pairs(&pts, r),
-                Crowding::of_cells(&pts, r),
+                Crowding::all_pairs(&xs, r),
+                Crowding::by_cells(&xs, &keys, 3, r),
                 "case {case}"
             );
         }
+    }
+
+    #[test]
+    fn in_space_the_pairs_are_the_brute_force_count_in_the_scaled_metric() {
+        let mut s = 3u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let pts: Vec<[f64; 3]> = (0..600)
+            .map(|_| [6.0 * rnd(), 6.0 * rnd(), 6.0 * rnd()])
+            .collect();
+        for (r, c) in [(0.5, 1.0), (1.0, 1.0), (0.7, 2.5)] {
+            let mut brute = 0.0;
+            for (i, a) in pts.iter().enumerate() {
+                for b in &pts[i + 1..] {
+                    let dz = (a[2] - b[2]) / c;
+                    if (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + dz * dz <= r * r {
+                        brute += 1.0;
+                    }
+                }
+            }
+            assert_eq!(Crowding::of_scaled(&pts, r, c).pairs, brute, "r={r} c={c}");
+        }
+        // A column 0.25 m apart: the next point is within 0.3; with c = 4
+        // the gaps count 0.0625 m and the next four are.
+        let column: Vec<[f64; 3]> = (0..40).map(|k| [0.0, 0.0, 0.25 * k as f64]).collect();
+        assert_eq!(Crowding::of(&column, 0.3).pairs, 39.0);
+        assert_eq!(
+            Crowding::of_scaled(&column, 0.3, 4.0).pairs,
+            39.0 + 38.0 + 37.0 + 36.0
+        );
+        // A slab across the column holds one or two of its points.
+        assert!(Crowding::of(&column, 0.3).strip <= 2.0);
     }
 
     /// Brute force: the pairs within `r`.

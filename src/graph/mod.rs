@@ -11,6 +11,7 @@
 //!   rooted out-branchings, balance.
 
 pub mod builders;
+pub mod cells;
 pub mod components;
 pub mod crowding;
 pub mod matrices;

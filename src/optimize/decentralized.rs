@@ -180,6 +180,19 @@ fn solve_part<L: Copy + Eq + std::hash::Hash>(
     qp::solve(p, settings, deadline)
 }
 
+/// An agent whose part the deadline left unsolved.
+fn out_of_time<L>() -> Answer<L> {
+    let mut info = super::RunInfo::not_started();
+    info.status = SolveStatus::MaxTime;
+    Answer {
+        x: None,
+        info,
+        multipliers: Vec::new(),
+        active: Vec::new(),
+        slacks: Vec::new(),
+    }
+}
+
 /// How bad a status is, for reporting the team's worst.
 fn rank(s: SolveStatus) -> u8 {
     match s {
@@ -214,6 +227,12 @@ pub fn solve<L: Copy + Eq + std::hash::Hash + Send + Sync>(
         for (c, slot) in answers.chunks_mut(chunk).enumerate() {
             scope.spawn(move || {
                 for (k, out) in slot.iter_mut().enumerate() {
+                    // A fleet's parts are many and short: the deadline is
+                    // polled between them, not only inside clarabel.
+                    if deadline.expired() {
+                        *out = Some(out_of_time());
+                        continue;
+                    }
                     let i = c * chunk + k;
                     let mine = part(p, index, i, width, weights);
                     *out = Some(solve_part(&mine, settings, deadline));

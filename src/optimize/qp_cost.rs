@@ -14,6 +14,15 @@ use crate::graph::crowding::Crowding;
 /// hard solve and its slack relaxation (calibrated on the hostile suite).
 pub const ROW_BYTES: f64 = 1500.0;
 
+/// Bytes per row of a decentralized filter: the row in the team's program,
+/// its grid pair, the index entry and its restriction to a part
+/// (calibrated by `tests/admission_conformance.rs`).
+pub const PART_ROW_BYTES: f64 = 400.0;
+
+/// Bytes per agent of a decentralized filter: its answer, status and active
+/// rows, and its share of the encoded response.
+pub const PART_AGENT_BYTES: f64 = 1200.0;
+
 /// The QP's shape.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QpSize {
@@ -50,6 +59,9 @@ pub struct QpShape {
     pub workspace: bool,
     /// Kept edges.
     pub keep_edges: usize,
+    /// How much less a vertical gap counts than a horizontal one (1 in the
+    /// plane).
+    pub vertical_scale: f64,
 }
 
 impl QpSize {
@@ -65,7 +77,7 @@ impl QpSize {
                 shape.speed_norm,
             )
         });
-        let crowd = Crowding::of(positions, radius);
+        let crowd = Crowding::of_scaled(positions, radius, shape.vertical_scale);
         let nf = n as f64;
         let others = nf * (shape.obstacles as f64 + if shape.workspace { 4.0 } else { 0.0 })
             + shape.keep_edges as f64
@@ -88,6 +100,21 @@ impl QpSize {
         Cost::sparse(
             self.rows * ROW_BYTES + 8.0 * f * f + vectors,
             f * f * f / 3.0 + 50.0 * self.rows,
+        )
+    }
+
+    /// Memory and the longest part of the decentralized filter (one small
+    /// program per agent, `super::decentralized`): every row held once in
+    /// the team's program and once more in its parts, an answer per agent,
+    /// and no coupled factorisation, so the cost is linear in the team. A
+    /// part holds the agent's pair rows (its neighbours lie in the three
+    /// strips around it, at most 1.5 fronts) and its own rows whole.
+    pub fn decentralized_cost(&self) -> Cost {
+        let n = self.agents.max(1) as f64;
+        let part_rows = 1.5 * self.front + (self.rows - self.pair_rows) / n;
+        Cost::sparse(
+            self.rows * PART_ROW_BYTES + n * PART_AGENT_BYTES,
+            50.0 * part_rows,
         )
     }
 
@@ -122,6 +149,7 @@ mod tests {
             obstacles: 2,
             workspace: true,
             keep_edges: 3,
+            vertical_scale: 1.0,
         }
     }
 

@@ -13,7 +13,7 @@
 //! an infeasible program that needs the relaxation) returns None and the
 //! caller solves with clarabel.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{Matrix3, Vector3};
 
 use super::barrier_qp::{Constraint, Program, ACTIVE_TOL};
 
@@ -26,62 +26,66 @@ fn rows<L>(p: &Program<L>) -> Vec<&Constraint<L>> {
     p.barriers.iter().chain(&p.limits).collect()
 }
 
-fn dense(row: &[(usize, f64)], d: usize) -> DVector<f64> {
-    let mut v = DVector::zeros(d);
+/// A row in three coordinates (a planar program's third is 0, and so stays
+/// its answer's).
+fn dense(row: &[(usize, f64)]) -> Vector3<f64> {
+    let mut v = Vector3::zeros();
     for &(c, x) in row {
         v[c] += x;
     }
     v
 }
 
-/// The candidate for active set `set` (indices into `a`, `b`).
+/// The candidate for active set `set` (indices into `a`, `b`). Everything
+/// is 3 x 3 on the stack: A_S is padded with zero rows, and its Gram matrix
+/// with ones on the padded diagonal, which keeps it positive definite and
+/// gives the padded rows zero multipliers. Millions of candidates a second
+/// is what a fleet needs; a heap matrix per candidate was half its time.
 fn candidate(
-    a: &[DVector<f64>],
+    a: &[Vector3<f64>],
     b: &[f64],
     set: &[usize],
-    t: &DVector<f64>,
+    t: &Vector3<f64>,
     radius: Option<f64>,
-) -> Option<(DVector<f64>, DVector<f64>, f64)> {
-    let d = t.len();
-    let s = set.len();
-    let am = DMatrix::from_fn(s, d, |r, c| a[set[r]][c]);
-    let gram = &am * am.transpose();
-    let chol = if s > 0 { Some(gram.cholesky()?) } else { None };
-    let bs = DVector::from_fn(s, |r, _| b[set[r]]);
+) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
+    let mut am = Matrix3::zeros();
+    let mut bs = Vector3::zeros();
+    for (r, &k) in set.iter().enumerate() {
+        am.set_row(r, &a[k].transpose());
+        bs[r] = b[k];
+    }
+    let mut gram = am * am.transpose();
+    for r in set.len()..3 {
+        gram[(r, r)] = 1.0;
+    }
+    let chol = gram.cholesky()?;
     // Projection of t onto the affine set, and its least-norm point x0.
-    let proj = |y: &DVector<f64>| -> DVector<f64> {
-        match &chol {
-            Some(ch) => y - am.transpose() * ch.solve(&(&am * y - &bs)),
-            None => y.clone(),
-        }
-    };
+    let proj =
+        |y: &Vector3<f64>| -> Vector3<f64> { y - am.transpose() * chol.solve(&(am * y - bs)) };
     let mut x = proj(t);
     let mut mu = 0.0;
     if let Some(r) = radius {
         if x.norm() > r * (1.0 + FEAS_TOL) {
-            let x0 = proj(&DVector::zeros(d));
+            let x0 = proj(&Vector3::zeros());
             let rho2 = r * r - x0.norm_squared();
             if rho2 < 0.0 {
                 return None;
             }
-            let along = &x - &x0; // V z with z the free part of t
+            let along = x - x0; // V z with z the free part of t
             let len = along.norm();
             if len <= 0.0 {
                 return None;
             }
             let rho = rho2.sqrt();
-            x = &x0 + along * (rho / len);
+            x = x0 + along * (rho / len);
             // Stationarity: t - (1 + mu) x in the row space of A_S.
             mu = (len / rho - 1.0).max(0.0);
         }
     }
-    let resid = t - &x * (1.0 + mu);
-    let lambda = match &chol {
-        Some(ch) => ch.solve(&(&am * &resid)),
-        None => DVector::zeros(0),
-    };
-    let back = am.transpose() * &lambda;
-    if (&back - &resid).norm() > 1e-9 * (1.0 + resid.norm()) {
+    let resid = t - x * (1.0 + mu);
+    let lambda = chol.solve(&(am * resid));
+    let back = am.transpose() * lambda;
+    if (back - resid).norm() > 1e-9 * (1.0 + resid.norm()) {
         return None;
     }
     Some((x, lambda, mu))
@@ -131,10 +135,11 @@ pub fn solve<L: Copy>(p: &Program<L>) -> Option<(Vec<f64>, Vec<L>)> {
         return None;
     }
     let radius = p.balls.first().map(|b| b.radius);
-    let t = DVector::from_column_slice(&p.target);
-    let a: Vec<DVector<f64>> = all.iter().map(|r| dense(&r.a, d)).collect();
+    let mut t = Vector3::zeros();
+    t.as_mut_slice()[..d].copy_from_slice(&p.target);
+    let a: Vec<Vector3<f64>> = all.iter().map(|r| dense(&r.a)).collect();
     let b: Vec<f64> = all.iter().map(|r| r.b).collect();
-    let feasible = |x: &DVector<f64>| {
+    let feasible = |x: &Vector3<f64>| {
         a.iter()
             .zip(&b)
             .all(|(ak, &bk)| ak.dot(x) <= bk + FEAS_TOL * (1.0 + bk.abs()))
@@ -158,7 +163,7 @@ pub fn solve<L: Copy>(p: &Program<L>) -> Option<(Vec<f64>, Vec<L>)> {
         .filter(|(row, ak)| ak.dot(&x) >= row.b - ACTIVE_TOL * (1.0 + row.b.abs()))
         .map(|(row, _)| row.label)
         .collect();
-    Some((x.as_slice().to_vec(), active))
+    Some((x.as_slice()[..d].to_vec(), active))
 }
 
 #[cfg(test)]

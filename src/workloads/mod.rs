@@ -6,6 +6,7 @@
 
 use rand::{Rng, SeedableRng};
 
+pub mod fleet;
 pub mod planar;
 pub mod rollout;
 

@@ -10,6 +10,7 @@ mod auth;
 mod control;
 mod errors;
 mod events;
+mod fleet;
 mod graph;
 mod law_combinations;
 mod ops;
