@@ -195,3 +195,58 @@ fn an_unknown_law_is_named_with_the_ones_there_are() {
         assert!(err.contains(kind), "{err}");
     }
 }
+
+/// Every number in a JSON value, in document order.
+fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Number(x) => out.push(x.as_f64().unwrap()),
+        serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+        serde_json::Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+        _ => {}
+    }
+}
+
+/// The estimator moves at the rate of the law's own gains: with every gain
+/// at 1e-9 a step of dt = 0.1 leaves its state where it was (to 1e-6),
+/// while the default gains move it by far more. A step that advanced the
+/// estimator with any gains but the law's fails one of the two.
+#[test]
+fn the_estimator_advances_with_the_laws_gains() {
+    let step = |law: serde_json::Value, state: Option<&serde_json::Value>| {
+        let mut body = serde_json::json!({
+            "positions": [[0.0, 0.0], [0.6, 0.0], [0.6, 0.6], [0.0, 0.7]],
+            "law": law, "graph": {"communication_radius": 1.5}, "dt": 0.1,
+        });
+        if let Some(s) = state {
+            body["state"] = s.clone();
+        }
+        let out = connctl::app::handle(
+            "/v1/control/step",
+            body.to_string().as_bytes(),
+            &connctl::config::Config::default(),
+            &connctl::deadline::Deadline::never(),
+        )
+        .expect("the endpoint exists")
+        .expect("the step answers");
+        out["state"].clone()
+    };
+    let moved = |law: serde_json::Value| {
+        let first = step(law.clone(), None);
+        let second = step(law, Some(&first));
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        numbers(&first["estimator"], &mut a);
+        numbers(&second["estimator"], &mut b);
+        assert_eq!(a.len(), b.len());
+        assert!(!a.is_empty());
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let tiny = 1e-9;
+    let slow = moved(serde_json::json!({"kind": "lambda2_ascent",
+        "k1": tiny, "k2": tiny, "k3": tiny, "gamma": tiny, "kp": tiny, "ki": tiny}));
+    assert!(slow < 1e-6, "{slow}");
+    let default = moved(serde_json::json!({"kind": "lambda2_ascent"}));
+    assert!(default > 1e-3, "{default}");
+}

@@ -1078,6 +1078,29 @@ fn the_step_filter_and_safe_velocity_are_one_filter_for_every_model() {
     }
 }
 
+/// The report of a model's own filter gives the inputs the step applied,
+/// in the model's input space ([v, omega] for unicycles), not the
+/// projection points' velocities its program solved for.
+#[test]
+fn a_unicycle_filters_report_holds_the_applied_wheel_inputs() {
+    let r = step(json!({
+        "model": {"kind": "unicycle"},
+        "poses": [[0.0, 0.0, 0.0], [0.4, 0.0, 3.14159]],
+        "goal": [[2.0, 0.0], [-2.0, 0.0]],
+        "law": {"kind": "goal", "gain": 1.0},
+        "filter": {"safety_distance": 0.2},
+    }))
+    .unwrap();
+    assert_eq!(r["status"], "ok", "{r}");
+    let qp = &r["diagnostics"]["qp"];
+    assert_eq!(qp["model"], "unicycle", "{qp}");
+    assert!(
+        !qp["active_constraints"].as_array().unwrap().is_empty(),
+        "{qp}"
+    );
+    assert_eq!(qp["controls"], r["controls"], "{r}");
+}
+
 #[test]
 fn a_model_filter_that_finds_no_inputs_says_so_and_sends_none() {
     // Two double integrators closing on each other; their filter is given

@@ -133,6 +133,45 @@ async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
     assert_eq!(r.status, 200, "{}", r.text);
 }
 
+/// The other side of the rule above: a small team under local laws is
+/// answered on the async thread, so a full solve budget does not hold it
+/// back (a price that reads "trivial" is not enough: the whole step's work
+/// must be bounded, and here it is). A formation with its rows and a link
+/// state counts its given rows, which a bound that lost them would read
+/// as wrapped around (and refuse to run inline).
+#[tokio::test]
+async fn small_local_steps_are_answered_while_the_budget_is_full() {
+    let s = Server::with_config(Config {
+        solve_workers: 1,
+        max_pending: 1,
+        ..Config::default()
+    })
+    .await;
+    let running = s.hold_a_worker().await;
+    let consensus = json!({"positions": [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], "law": "consensus",
+                           "graph": {"communication_radius": 2.0}});
+    let r = s.post("/v1/control/step", &consensus).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    let formation = json!({"positions": [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+                           "law": "formation_displacement",
+                           "formation": [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]});
+    let r = s.post("/v1/control/step", &formation).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    let links = json!({"positions": [[0.0, 0.0], [0.3, 0.0], [0.0, 0.3]], "law": "edge_tension"});
+    let first = s.post("/v1/control/step", &links).await;
+    assert_eq!(first.status, 200, "{}", first.text);
+    assert!(
+        !first.json["state"]["links"].as_array().unwrap().is_empty(),
+        "{}",
+        first.text
+    );
+    let mut again = links.clone();
+    again["state"] = first.json["state"].clone();
+    let r = s.post("/v1/control/step", &again).await;
+    assert_eq!(r.status, 200, "{}", r.text);
+    assert_eq!(running.await.unwrap(), 200);
+}
+
 #[tokio::test]
 async fn version_reports_the_cost_limits() {
     let s = Server::start().await;
