@@ -1085,7 +1085,7 @@ fn the_step_filter_and_safe_velocity_are_one_filter_for_every_model() {
 fn a_unicycle_filters_report_holds_the_applied_wheel_inputs() {
     let r = step(json!({
         "model": {"kind": "unicycle"},
-        "poses": [[0.0, 0.0, 0.0], [0.4, 0.0, 3.14159]],
+        "poses": [[0.0, 0.0, 0.0], [0.4, 0.0, std::f64::consts::PI]],
         "goal": [[2.0, 0.0], [-2.0, 0.0]],
         "law": {"kind": "goal", "gain": 1.0},
         "filter": {"safety_distance": 0.2},
