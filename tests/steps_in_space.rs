@@ -8,6 +8,10 @@ use connctl::config::Config;
 use connctl::deadline::Deadline;
 use serde_json::{json, Value};
 
+#[path = "common/mod.rs"]
+mod common;
+use common::rows;
+
 fn call(path: &str, body: &Value) -> Result<Value, ServiceError> {
     handle(
         path,
@@ -20,20 +24,6 @@ fn call(path: &str, body: &Value) -> Result<Value, ServiceError> {
 
 fn step(body: Value) -> Result<Value, ServiceError> {
     call("/v1/control/step", &body)
-}
-
-fn rows(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect()
 }
 
 fn pointers(e: ServiceError) -> Vec<String> {

@@ -106,6 +106,21 @@ impl Server {
     }
 }
 
+/// A JSON array of number arrays (controls, positions) as rows.
+pub fn rows(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
 /// The value of the unlabelled sample `connctl_<name>` in a `/metrics` text.
 pub fn gauge_in(text: &str, name: &str) -> f64 {
     let key = format!("connctl_{name} ");

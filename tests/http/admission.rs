@@ -113,11 +113,9 @@ async fn the_kim_mesbahi_sdp_is_admitted_by_its_psd_block() {
     assert_eq!(r.status, 200, "{}", r.text);
 }
 
-/// Whatever a step's price reads (a two-agent `lambda2_max` prices its 1 x 1
-/// PSD block at next to nothing), a law that is not local never runs on the
-/// async thread: with the one worker busy and no room to wait, it is a 503.
-#[tokio::test]
-async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
+/// A server with one solve worker, held by a long request, and no room to
+/// wait: what is not answered inline is a 503.
+async fn one_worker_held() -> (Server, tokio::task::JoinHandle<u16>) {
     let s = Server::with_config(Config {
         solve_workers: 1,
         max_pending: 1,
@@ -125,6 +123,15 @@ async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
     })
     .await;
     let running = s.hold_a_worker().await;
+    (s, running)
+}
+
+/// Whatever a step's price reads (a two-agent `lambda2_max` prices its 1 x 1
+/// PSD block at next to nothing), a law that is not local never runs on the
+/// async thread: with the one worker busy and no room to wait, it is a 503.
+#[tokio::test]
+async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
+    let (s, running) = one_worker_held().await;
     let two = json!({"positions": [[0.0, 0.0], [0.5, 0.0]], "law": {"kind": "lambda2_max", "range": 1.0}});
     let r = s.post("/v1/control/step", &two).await;
     r.assert_problem(503);
@@ -141,13 +148,7 @@ async fn a_two_agent_sdp_step_waits_for_the_budget_like_any_other() {
 /// as wrapped around (and refuse to run inline).
 #[tokio::test]
 async fn small_local_steps_are_answered_while_the_budget_is_full() {
-    let s = Server::with_config(Config {
-        solve_workers: 1,
-        max_pending: 1,
-        ..Config::default()
-    })
-    .await;
-    let running = s.hold_a_worker().await;
+    let (s, running) = one_worker_held().await;
     let consensus = json!({"positions": [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], "law": "consensus",
                            "graph": {"communication_radius": 2.0}});
     let r = s.post("/v1/control/step", &consensus).await;

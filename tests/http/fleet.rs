@@ -3,9 +3,9 @@
 //! barrier condition checked on the answer by the lattice's own neighbours
 //! (not the crate's grid).
 
-use serde_json::{json, Value};
+use serde_json::json;
 
-use crate::common::Server;
+use crate::common::{rows, Server};
 
 /// Lattice spacing (m): only the 4 (planar) or 6 (space) nearest neighbours
 /// lie inside the pruning radius, (2 u + sqrt(4 u^2 + gamma^2 D^2)) / gamma =
@@ -73,20 +73,6 @@ fn neighbours(k: usize, side: usize, dim: usize) -> Vec<usize> {
         }
     }
     out
-}
-
-fn rows(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect()
 }
 
 /// Posts the fleet and checks the barrier condition of every lattice pair,
