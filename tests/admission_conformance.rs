@@ -344,6 +344,17 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
             json!({"mode": "decentralized", "positions": uniform(n, side, 13, 3), "nominal": vec![[0.1, 0.0, 0.05]; n], "u_max": 0.3})
         }),
     ));
+    // One coupled program over a stacked team: its pair rows are counted in
+    // the filter's metric, where a vertical gap counts a third.
+    f.push((
+        "/v1/control/safe-velocity",
+        "3-D stacked crowd, agents".into(),
+        grow(&[100, 400, 1600], &|n| {
+            let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 0.125 / 4.0).cbrt();
+            json!({"positions": uniform(n, side, 15, 3), "nominal": vec![[0.1, 0.0, 0.05]; n],
+                   "u_max": 0.3, "vertical_scale": 3.0})
+        }),
+    ));
     // Stacked: a vertical gap counts a third, so thrice the neighbours.
     f.push((
         "/v1/control/safe-velocity",

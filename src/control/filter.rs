@@ -278,10 +278,16 @@ impl Filter {
             obstacles: scene.obstacles,
             workspace: self.workspace.is_some(),
             keep_edges: self.keep_edges.len(),
-            vertical_scale: if scene.dim == 3 {
-                self.vertical_scale
-            } else {
-                1.0
+            // The coupled program is priced on the top view (infinite
+            // scale: every pair within reach in space is within reach
+            // there), the upper count ROW_BYTES and the front were
+            // calibrated with; counted exactly in space, a stacked crowd's
+            // 3-D rows and fill came out 20 % over its price. A fleet's
+            // parts are counted in the filter's own metric.
+            vertical_scale: match (self.mode, scene.dim) {
+                (Mode::Centralized, _) => f64::INFINITY,
+                (Mode::Decentralized, 3) => self.vertical_scale,
+                (Mode::Decentralized, _) => 1.0,
             },
         };
         let qp = QpSize::of(x, &shape);

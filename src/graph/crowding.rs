@@ -77,10 +77,11 @@ impl Crowding {
 
     /// As [`Crowding::of`] in the metric where the third coordinate counts
     /// `1 / vertical` as much (a filter's `vertical_scale`: agents stacked
-    /// closer than they stand side by side).
+    /// closer than they stand side by side); an infinite `vertical` counts
+    /// the top view, an upper bound for every scale.
     pub fn of_scaled<P: AsRef<[f64]>>(points: &[P], radius: f64, vertical: f64) -> Self {
         let n = points.len();
-        if !(radius.is_finite() && radius > 0.0 && vertical.is_finite() && vertical > 0.0) {
+        if !(radius.is_finite() && radius > 0.0 && vertical > 0.0) {
             return Self::all(n);
         }
         let mut xs = Vec::with_capacity(n);
@@ -197,6 +198,12 @@ mod tests {
             }
             assert_eq!(Crowding::of_scaled(&pts, r, c).pairs, brute, "r={r} c={c}");
         }
+        // An infinite scale is the top view: the planar count of the shadows.
+        let shadows: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[1]]).collect();
+        assert_eq!(
+            Crowding::of_scaled(&pts, 0.5, f64::INFINITY),
+            Crowding::of(&shadows, 0.5)
+        );
         // A column 0.25 m apart: the next point is within 0.3; with c = 4
         // the gaps count 0.0625 m and the next four are.
         let column: Vec<[f64; 3]> = (0..40).map(|k| [0.0, 0.0, 0.25 * k as f64]).collect();

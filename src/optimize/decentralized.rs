@@ -274,3 +274,28 @@ pub fn solve<L: Copy + Eq + std::hash::Hash + Send + Sync>(
         statuses,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optimize::SolveStatus;
+
+    /// A fleet whose deadline has passed stops between its parts: every
+    /// part is `max_time`, and no controls are given. The parts here are
+    /// all for the enumeration, which never looks at the deadline itself,
+    /// so only the poll between parts can stop them.
+    #[test]
+    fn a_passed_deadline_stops_the_parts_it_has_not_reached() {
+        let team = crate::workloads::fleet::team(2000, 2, 3);
+        let settings = Settings::default();
+        let solved = team.solve(&settings, &Deadline::never());
+        assert_eq!(solved.info.status, SolveStatus::Solved);
+        assert_eq!(solved.info.solver, crate::optimize::Solver::Enumeration);
+        let late = team.solve(&settings, &Deadline::after(std::time::Duration::ZERO));
+        assert_eq!(late.info.status, SolveStatus::MaxTime);
+        assert!(late.controls.is_none());
+        let statuses = late.statuses.expect("one per agent");
+        assert_eq!(statuses.len(), 2000);
+        assert!(statuses.iter().all(|&s| s == SolveStatus::MaxTime));
+    }
+}

@@ -60,7 +60,7 @@ pub struct QpShape {
     /// Kept edges.
     pub keep_edges: usize,
     /// How much less a vertical gap counts than a horizontal one (1 in the
-    /// plane).
+    /// plane; infinite counts the top view).
     pub vertical_scale: f64,
 }
 
