@@ -1453,7 +1453,17 @@ components:
         wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma (0.4 reproduces the Robotarium).'}
         radii: {type: [array, 'null'], items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}, description: 'One radius per agent (m): pair (i, j) keeps r_i + r_j apart; replaces safety_distance / 2.'}
         mode: {type: [string, 'null'], enum: [centralized, decentralized, null], default: centralized, description: 'One QP for the team, or one per agent with its share of each pair row.'}
+        deadlock: {oneOf: [{$ref: '#/components/schemas/Deadlock'}, {type: 'null'}]}
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
+      additionalProperties: false
+    Deadlock:
+      type: object
+      description: 'A deadlock-resolution rule on the filter''s nominal, off by default. `keep_right`: each agent with a neighbour ahead within `reach` times their safety distance gains a sideways term to its right (clockwise about the vertical) of up to `gain` times its nominal speed, weighted by closeness and by how head-on the neighbour is; the barrier rows are unchanged. Breaks symmetric standoffs at the price of longer paths; no guarantee.'
+      required: [rule]
+      properties:
+        rule: {type: string, enum: [keep_right]}
+        gain: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.5, description: 'kappa: the largest sideways term as a fraction of the nominal speed.'}
+        reach: {type: number, minimum: 1, maximum: 1000, default: 3, description: 'Neighbours within reach times the pair''s safety distance count.'}
       additionalProperties: false
     Lambda2BarrierLaw:
       type: object
@@ -1473,6 +1483,7 @@ components:
         wall_gain_factor: {type: [number, 'null'], exclusiveMinimum: 0, maximum: 1.0e+9, default: 1, description: 'f: wall rows use f gamma.'}
         radii: {type: [array, 'null'], items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9}}
         mode: {type: [string, 'null'], enum: [centralized, decentralized, null], default: centralized}
+        deadlock: {oneOf: [{$ref: '#/components/schemas/Deadlock'}, {type: 'null'}]}
         settings: {oneOf: [{$ref: '#/components/schemas/SolverSettings'}, {type: 'null'}]}
       additionalProperties: false
     Lambda2MaxLaw:

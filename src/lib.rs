@@ -38,6 +38,7 @@
 
 pub mod api;
 pub mod app;
+pub mod benchmark;
 pub mod cli;
 pub mod config;
 pub mod control;

@@ -129,8 +129,9 @@ fn the_numerics_know_nothing_of_the_application_or_http() {
         ("optimize", &["control", "app", "api", "sim", "scenario"]),
         ("control", &["app", "api", "sim", "scenario"]),
         ("sim", &["app", "api", "scenario"]),
-        ("scenario", &["app", "api"]),
-        ("app", &["api"]),
+        ("scenario", &["app", "api", "benchmark"]),
+        ("benchmark", &["app", "api", "cli"]),
+        ("app", &["api", "benchmark"]),
     ];
     let mut broken = Vec::new();
     for (layer, above) in layers {

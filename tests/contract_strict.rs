@@ -239,3 +239,52 @@ fn the_filter_checks_what_depends_on_the_team_at_each_field() {
     fits["keep_edges"] = json!([[0, 1]]);
     assert!(call(SV, fits).is_ok());
 }
+
+#[test]
+fn the_deadlock_rule_is_checked_at_its_fields_and_turns_a_standoff() {
+    let step = "/v1/control/step";
+    // Two agents head on, 0.3 m apart, each pulled to the other's place.
+    let body = |deadlock: Value| {
+        json!({"positions": [[-0.15, 0], [0.15, 0]], "goal": [[0.15, 0], [-0.15, 0]],
+               "law": "goal", "u_max": 0.5, "filter": {"safety_distance": 0.2, "deadlock": deadlock}})
+    };
+    for (rule, pointer) in [
+        (
+            json!({"rule": "keep_right", "gain": 0}),
+            "/filter/deadlock/gain",
+        ),
+        (
+            json!({"rule": "keep_right", "reach": 0.5}),
+            "/filter/deadlock/reach",
+        ),
+        (
+            json!({"rule": "keep_right", "gain": 1e300}),
+            "/filter/deadlock/gain",
+        ),
+    ] {
+        let (p, d) = refused(step, body(rule.clone()));
+        assert_eq!(p, pointer, "{rule}: {d}");
+    }
+    for rule in [
+        json!({"rule": "keep_left"}),
+        json!({"rule": "keep_right", "speed": 1}),
+    ] {
+        let (p, d) = refused(step, body(rule.clone()));
+        assert!(p.starts_with("/filter/deadlock"), "{rule}: {p} {d}");
+        assert_no_type_name(&d);
+    }
+    let plain = call(step, body(Value::Null)).unwrap();
+    let turned = call(step, body(json!({"rule": "keep_right"}))).unwrap();
+    let v = |r: &Value, i: usize, k: usize| r["controls"][i][k].as_f64().unwrap();
+    // Without the rule the answer keeps the symmetry: no sideways motion.
+    assert!(
+        v(&plain, 0, 1).abs() < 1e-9 && v(&plain, 1, 1).abs() < 1e-9,
+        "{plain}"
+    );
+    // With it each agent moves to its own right: agent 0 (heading +x) to
+    // -y, agent 1 (heading -x) to +y.
+    assert!(
+        v(&turned, 0, 1) < -1e-3 && v(&turned, 1, 1) > 1e-3,
+        "{turned}"
+    );
+}

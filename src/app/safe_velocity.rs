@@ -115,6 +115,9 @@ fn filter_of(req: &SafeVelocityRequest, model: &Model, polygon: Option<SpeedPoly
         wall_gain_factor: req.wall_gain_factor,
         radii: req.radii.clone(),
         mode: req.mode,
+        // The client's nominal is the model's own inputs, which the rule,
+        // on velocities at the law's points, does not turn.
+        deadlock: None,
         settings: req.settings,
         vertical_scale: req.vertical_scale,
         speed_polygon: polygon,

@@ -430,16 +430,7 @@ pub fn law_for(
 
 /// How a run ended, on the wire.
 pub fn ending_name(e: &Ending) -> &'static str {
-    match e {
-        Ending::Completed => "completed",
-        Ending::Stopped => "stopped",
-        Ending::SolverFailed(..) => "solver_failed",
-        Ending::Failed(_) => "failed",
-        Ending::OutOfTime => "out_of_time",
-        Ending::Diverged => "diverged",
-        Ending::StepLimit => "step_limit",
-        Ending::Crowded(_) => "crowded",
-    }
+    e.name()
 }
 
 fn finite(x: f64) -> Option<f64> {

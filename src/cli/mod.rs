@@ -1,6 +1,7 @@
 //! The `connctl` command line: `serve`, and one-shot commands that print
 //! exactly the JSON the matching endpoint returns.
 
+mod benchmark;
 mod io;
 mod runs;
 pub mod sweep;
@@ -103,6 +104,49 @@ pub enum Command {
         #[arg(long, value_delimiter = ',')]
         servers: Vec<String>,
     },
+    /// The seeded benchmark (`docs/benchmark.md`): families x robots x team
+    /// sizes x seeds, with the filter's deadlock rule off, on or both, on
+    /// all cores; one CSV row per run.
+    Benchmark {
+        /// Families (comma-separated, or `all`): antipodal_circle,
+        /// antipodal_sphere, crossing, obstacle_field[_DENSITY], corridor,
+        /// doorway, connectivity.
+        #[arg(long, value_delimiter = ',', default_value = "all")]
+        families: Vec<String>,
+        /// Robots (comma-separated, or `all`): single_integrator, unicycle,
+        /// double_integrator.
+        #[arg(long, value_delimiter = ',', default_value = "all")]
+        robots: Vec<String>,
+        /// Team sizes (comma-separated).
+        #[arg(long, value_delimiter = ',', default_value = "8,16,32,64")]
+        sizes: Vec<usize>,
+        /// Seeds: `a..b` (inclusive), `a`, or `a,b,c`.
+        #[arg(long)]
+        seeds: String,
+        /// The deadlock rule: off, on or both.
+        #[arg(long, default_value = "both")]
+        deadlock: String,
+        /// The CSV table to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// Run shard i of N (0-based), `i/N`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Run the shard a batch engine names (JOB_COMPLETION_INDEX or
+        /// SLURM_ARRAY_TASK_ID) out of this many.
+        #[arg(long)]
+        shards: Option<usize>,
+    },
+    /// The benchmark's table and figures from its runs' CSV files (any
+    /// shards, any order): writes benchmark.md and SVGs into `--dir`.
+    BenchmarkReport {
+        /// Where the table and figures go.
+        #[arg(long)]
+        dir: PathBuf,
+        /// The runs' tables.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+    },
     /// Mean and spread of every metric per law in a sweep table; with
     /// `--plot` a figure of one metric.
     SweepSummary {
@@ -202,6 +246,30 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             &servers,
             &out,
         ),
+        Command::Benchmark {
+            families,
+            robots,
+            sizes,
+            seeds,
+            deadlock,
+            out,
+            shard,
+            shards,
+        } => {
+            let plan = benchmark::Plan::parse(
+                &families,
+                &robots,
+                &sizes,
+                sweep::seeds(&seeds)?,
+                &deadlock,
+            )?;
+            benchmark::run(
+                &plan,
+                sweep::Shard::resolve(shard.as_deref(), shards)?,
+                &out,
+            )
+        }
+        Command::BenchmarkReport { dir, inputs } => benchmark::report(&inputs, &dir),
         Command::SweepMerge { out, inputs } => {
             let (out, inputs) = merge_output(out, inputs)?;
             sweep::merge(&out, &inputs)

@@ -7,6 +7,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::deadlock::Deadlock;
 use super::{Scene, P3};
 use crate::deadline::Deadline;
 use crate::optimize::barrier_qp::Key;
@@ -109,6 +110,10 @@ pub struct Filter {
     /// One QP for the team, or one per agent with its share of each pair
     /// row (`docs/dynamics.md` §3: kept edges and the lambda_2 row stay whole).
     pub mode: Mode,
+    /// A deadlock-resolution rule on the nominal ([`super::deadlock`]);
+    /// none by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deadlock: Option<Deadlock>,
     /// Solver settings.
     pub settings: Settings,
     /// c_z >= 1: the pair keep-out is c_z times taller (3-D).
@@ -136,6 +141,7 @@ impl Default for Filter {
             wall_gain_factor: 1.0,
             radii: None,
             mode: Mode::Centralized,
+            deadlock: None,
             settings: Settings::default(),
             vertical_scale: 1.0,
             speed_polygon: None,
@@ -184,6 +190,9 @@ impl Filter {
                 format!("{at}/vertical_scale"),
                 format!("must be at least 1, got {}", self.vertical_scale),
             );
+        }
+        if let Some(d) = &self.deadlock {
+            d.validate(&format!("{at}/deadlock"), errs);
         }
         self.settings.validate(&format!("{at}/settings"), errs);
     }
@@ -303,7 +312,26 @@ impl Filter {
                 dense_max_nodes,
             ));
         }
+        if let Some(d) = &self.deadlock {
+            cost = cost.plus(d.cost(x, self.widest(), scene.obstacles));
+        }
         (cost, qp)
+    }
+
+    /// The nominal the QP tracks: `u`, with the deadlock rule's term when
+    /// the filter has one.
+    pub fn nominal(&self, scene: &Scene, x: &[P3], u: &[P3]) -> Vec<P3> {
+        match &self.deadlock {
+            Some(d) => d.nominal(x, u, &self.radii(x.len()), &scene.obstacles),
+            None => u.to_vec(),
+        }
+    }
+
+    /// Each agent's radius: its own, else half the safety distance.
+    fn radii(&self, n: usize) -> Vec<f64> {
+        self.radii
+            .clone()
+            .unwrap_or_else(|| vec![self.safety_distance / 2.0; n])
     }
 
     /// The QP instance for nominal `u` at `x`.
@@ -323,10 +351,7 @@ impl Filter {
             dim: scene.dim,
             positions: x.to_vec(),
             nominal: u.to_vec(),
-            radii: self
-                .radii
-                .clone()
-                .unwrap_or_else(|| vec![self.safety_distance / 2.0; x.len()]),
+            radii: self.radii(x.len()),
             gamma: self.gamma,
             barrier: self.barrier,
             obstacles: scene.obstacles.clone(),
@@ -356,7 +381,7 @@ impl Filter {
         warm: &[Key<Row>],
         deadline: &Deadline,
     ) -> TeamOutcome {
-        let mut team = self.team(scene, x, u, range);
+        let mut team = self.team(scene, x, &self.nominal(scene, x, u), range);
         team.warm = warm.to_vec();
         team.solve(&self.settings, deadline)
     }

@@ -21,6 +21,7 @@
 //! the lambda_2 barrier), [`kim_mesbahi`] (SDP on the step) and [`ascent`]
 //! (supergradient ascent on the distributed estimate of [`estimator`]).
 
+pub mod deadlock;
 pub mod filter;
 mod law;
 pub mod laws;

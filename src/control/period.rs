@@ -77,9 +77,15 @@ impl Drive {
         let Some(f) = &self.filter else {
             return Driven::new(&self.model, Some(unfiltered.clone()), unfiltered, None);
         };
-        let mut team = f.team(scene, &self.model.points(body), &unfiltered, self.range);
+        let points = self.model.points(body);
+        // The deadlock rule turns the law's velocities, before the mapping.
+        let target = match f.deadlock {
+            Some(_) => self.model.inputs(body, &f.nominal(scene, &points, u)),
+            None => unfiltered.clone(),
+        };
+        let mut team = f.team(scene, &points, &target, self.range);
         team.warm = warm.to_vec();
-        let safe = self.model.safe(f, team, body, &unfiltered, deadline);
+        let safe = self.model.safe(f, team, body, &target, deadline);
         Driven::new(&self.model, safe.inputs, unfiltered, Some(safe.outcome))
     }
 }

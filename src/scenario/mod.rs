@@ -221,6 +221,21 @@ pub fn run(
     admits: crate::sim::Admits,
     mut progress: impl FnMut(usize),
 ) -> Result<Outcome, Invalids> {
+    run_watched(sc, law, sample_every, deadline, admits, |r| {
+        progress(r.step)
+    })
+}
+
+/// [`run`], handing `watch` every period's record (and the final one)
+/// after the metrics have seen it.
+pub fn run_watched(
+    sc: &Scenario,
+    law: Option<&Law>,
+    sample_every: usize,
+    deadline: &Deadline,
+    admits: crate::sim::Admits,
+    mut watch: impl FnMut(&crate::sim::Record),
+) -> Result<Outcome, Invalids> {
     let unfiltered = law.unwrap_or(&sc.law).clone();
     // Invasiveness is measured against the law before the filter, or
     // against the nominal inside a filtering law.
@@ -260,7 +275,7 @@ pub fn run(
             traj.lambda2.push(sample.lambda2);
             traj.min_distance.push(sample.min_distance);
         }
-        progress(r.step);
+        watch(r);
         true
     };
     // Single integrators flow with the law inside each period; the other

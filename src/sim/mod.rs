@@ -135,6 +135,22 @@ pub enum Ending {
     Crowded(String),
 }
 
+impl Ending {
+    /// The ending's name on the wire and in tables.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Completed => "completed",
+            Self::Stopped => "stopped",
+            Self::SolverFailed(..) => "solver_failed",
+            Self::Failed(_) => "failed",
+            Self::OutOfTime => "out_of_time",
+            Self::Diverged => "diverged",
+            Self::StepLimit => "step_limit",
+            Self::Crowded(_) => "crowded",
+        }
+    }
+}
+
 impl From<DopriExhausted> for Ending {
     fn from(_: DopriExhausted) -> Self {
         Self::StepLimit
