@@ -403,6 +403,17 @@ fn families() -> Vec<(&'static str, String, Vec<Value>)> {
                    "filter": {"safety_distance": 0.15}})
         }),
     ));
+    // The deadlock rule's neighbour search on top of the filter's rows, in
+    // a crowd whose every agent has neighbours within its reach.
+    f.push((
+        "/v1/control/step",
+        "goal under the filter with the keep-right rule, agents".into(),
+        grow(&[10, 40, 160, 640], &|n| {
+            let side = side_for(n, 0.5, 4.0);
+            json!({"positions": uniform(n, side, 22, 2), "goal": [side + 1.0, side / 2.0], "law": "goal",
+                   "u_max": 0.3, "filter": {"safety_distance": 0.15, "deadlock": {"rule": "keep_right", "reach": 4}}})
+        }),
+    ));
     f.push((
         "/v1/control/step",
         "double integrators, agents".into(),
