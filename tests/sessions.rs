@@ -607,6 +607,33 @@ async fn a_tick_over_a_full_solve_budget_is_a_503_error_with_a_retry_hint_not_a_
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_open_without_an_inline_bound_waits_for_the_budget() {
+    let s = Server::with_config(Config {
+        solve_workers: 1,
+        max_pending: 1,
+        ..Config::default()
+    })
+    .await;
+    // Three agents under a filter: a filter's work has no inline bound, so
+    // validating it is the budget's.
+    let (mut scene, rows) = consensus_scene(3);
+    scene.insert("filter".into(), json!({"safety_distance": 0.1}));
+    let held = s.hold_a_worker().await;
+    let mut ws = connect(&s).await;
+    let e = open(&mut ws, &scene, &rows, None).await;
+    assert_eq!(e["type"], "error", "{e}");
+    assert_eq!(e["problem"]["status"], 503, "{e}");
+    assert_eq!(held.await.unwrap(), 200);
+    assert_eq!(open(&mut ws, &scene, &rows, None).await["type"], "opened");
+    // Unfiltered and small, the same open is answered while the worker is held.
+    let (plain, rows) = consensus_scene(3);
+    let held = s.hold_a_worker().await;
+    let mut ws = connect(&s).await;
+    assert_eq!(open(&mut ws, &plain, &rows, None).await["type"], "opened");
+    assert_eq!(held.await.unwrap(), 200);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_client_that_stops_reading_is_disconnected_not_buffered_for() {
     let s = Server::with_config(Config {
         session_send_timeout: Duration::from_millis(300),

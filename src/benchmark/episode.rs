@@ -58,7 +58,9 @@ pub struct Episode {
     pub effort: f64,
     /// Smallest lambda_2 of the smooth proximity graph.
     pub lambda2_min: f64,
-    /// lambda_2 kept above the filter's bound (connectivity family only).
+    /// The filter's lambda_2 bound (connectivity family only).
+    pub lambda2_bound: Option<f64>,
+    /// lambda_2 kept above that bound.
     pub lambda2_kept: Option<bool>,
     /// Fraction of QPs whose hard problem was infeasible.
     pub relaxed_rate: f64,
@@ -170,6 +172,7 @@ pub fn score(
         deadlock_time: stall.detected,
         effort: m.control_effort,
         lambda2_min: m.lambda2_min,
+        lambda2_bound: min_lambda2,
         lambda2_kept: min_lambda2.map(|b| m.lambda2_min >= b - LAMBDA2_TOLERANCE),
         relaxed_rate: m.infeasible_rate.unwrap_or(0.0),
         step_us: 1e6 * wall / out.steps.max(1) as f64,

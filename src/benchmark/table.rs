@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use super::Episode;
 
 /// The columns of a run's row, in order.
-pub const COLUMNS: [&str; 18] = [
+pub const COLUMNS: [&str; 19] = [
     "family",
     "robot",
     "n",
@@ -23,6 +23,7 @@ pub const COLUMNS: [&str; 18] = [
     "deadlock_time",
     "effort",
     "lambda2_min",
+    "lambda2_bound",
     "lambda2_kept",
     "relaxed_rate",
     "step_us",
@@ -47,6 +48,7 @@ pub fn row(family: &str, robot: &str, n: usize, seed: u64, rule: bool, e: &Episo
         opt(e.deadlock_time),
         format!("{:.6e}", e.effort),
         format!("{:.6e}", e.lambda2_min),
+        opt(e.lambda2_bound),
         e.lambda2_kept.map_or(String::new(), |k| k.to_string()),
         format!("{:.6e}", e.relaxed_rate),
         format!("{:.1}", e.step_us),
@@ -109,6 +111,8 @@ pub struct Summary {
     pub deadlocked: Rate,
     /// Runs that kept lambda_2 (connectivity family).
     pub lambda2_kept: Rate,
+    /// Median over runs of the smallest lambda_2 over its bound.
+    pub lambda2_ratio: Option<f64>,
     /// Mean time to goal over the runs that reached (s).
     pub time_to_goal: Option<f64>,
     /// Mean control effort.
@@ -127,7 +131,7 @@ pub type Key = (String, String, usize, bool);
 /// Summaries by group from the runs' rows (the CSV's records, header
 /// stripped); a row that does not parse is an error naming its line.
 pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String> {
-    let mut acc: BTreeMap<Key, (Summary, Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    let mut acc: BTreeMap<Key, (Summary, Vec<f64>, Vec<f64>, Vec<f64>)> = BTreeMap::new();
     for (line, r) in rows.iter().enumerate() {
         let bad = |what: &str| format!("row {}: {what}", line + 1);
         if r.len() != COLUMNS.len() {
@@ -148,7 +152,7 @@ pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String>
         };
         let n: usize = r[2].parse().map_err(|_| bad("n"))?;
         let key = (r[0].clone(), r[1].clone(), n, flag(4)?);
-        let (s, times, steps) = acc.entry(key).or_default();
+        let (s, times, steps, ratios) = acc.entry(key).or_default();
         s.runs += 1;
         s.safe.add(flag(5)?);
         s.reached.add(flag(8)?);
@@ -158,17 +162,20 @@ pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String>
         s.deadlocked.add(flag(10)?);
         s.effort += num(12)?;
         if !r[14].is_empty() {
-            s.lambda2_kept.add(flag(14)?);
+            ratios.push(num(13)? / num(14)?);
         }
-        s.relaxed_rate += num(15)?;
-        steps.push(num(16)?);
-        if r[17] != "completed" {
+        if !r[15].is_empty() {
+            s.lambda2_kept.add(flag(15)?);
+        }
+        s.relaxed_rate += num(16)?;
+        steps.push(num(17)?);
+        if r[18] != "completed" {
             s.stopped += 1;
         }
     }
     Ok(acc
         .into_iter()
-        .map(|(k, (mut s, times, mut steps))| {
+        .map(|(k, (mut s, times, mut steps, mut ratios))| {
             let runs = s.runs as f64;
             s.effort /= runs;
             s.relaxed_rate /= runs;
@@ -176,6 +183,8 @@ pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String>
                 (!times.is_empty()).then(|| times.iter().sum::<f64>() / times.len() as f64);
             steps.sort_by(f64::total_cmp);
             s.step_us = steps[steps.len() / 2];
+            ratios.sort_by(f64::total_cmp);
+            s.lambda2_ratio = ratios.get(ratios.len() / 2).copied();
             (k, s)
         })
         .collect())
@@ -184,7 +193,7 @@ pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String>
 /// The summaries as a markdown table.
 pub fn markdown(groups: &BTreeMap<Key, Summary>) -> String {
     let mut out = String::from(
-        "| family | robot | n | deadlock rule | runs | safe | reached | deadlocked | lambda_2 kept | relaxed QPs | time to goal (s) | effort | step (ms) |\n\
+        "| family | robot | n | deadlock rule | runs | safe | reached | deadlocked | lambda_2 kept (min / bound) | relaxed QPs | time to goal (s) | effort | step (ms) |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for ((family, robot, n, rule), s) in groups {
@@ -200,7 +209,10 @@ pub fn markdown(groups: &BTreeMap<Key, Summary>) -> String {
             s.safe.cell(),
             s.reached.cell(),
             s.deadlocked.cell(),
-            s.lambda2_kept.cell(),
+            match s.lambda2_ratio {
+                Some(r) => format!("{} ({r:.3})", s.lambda2_kept.cell()),
+                None => s.lambda2_kept.cell(),
+            },
             100.0 * s.relaxed_rate,
             s.time_to_goal.map_or("–".into(), |t| format!("{t:.1}")),
             s.effort,
@@ -229,7 +241,7 @@ mod tests {
         assert!((hi - 0.5 - half).abs() < 1e-12, "{hi}");
         // 10 of 10 mirrors 0 of 10.
         let (lo10, hi10) = wilson(10, 10);
-        assert!((lo10 - (1.0 - z2 / (10.0 + z2))).abs() < 1e-12 && hi10 == 1.0);
+        assert!((lo10 - (1.0 - z2 / (10.0 + z2))).abs() < 1e-12 && (hi10 - 1.0).abs() < 1e-12);
     }
 
     fn episode(safe: bool, reached: bool, deadlocked: bool, step_us: f64) -> Episode {
@@ -243,6 +255,7 @@ mod tests {
             deadlock_time: deadlocked.then_some(5.0),
             effort: 2.0,
             lambda2_min: 0.3,
+            lambda2_bound: None,
             lambda2_kept: None,
             relaxed_rate: 0.0,
             step_us,
