@@ -258,3 +258,95 @@ fn a_sweep_is_the_same_table_however_it_is_split() {
     assert_eq!(whole, std::fs::read_to_string(path("old.csv")).unwrap());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn benchmark_shards_partition_the_runs_and_the_report_joins_them() {
+    let dir = std::env::temp_dir().join(format!("connctl-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    let run = |extra: &[&str], out: &str| {
+        let mut args = vec![
+            "benchmark",
+            "--families",
+            "antipodal_circle",
+            "--robots",
+            "unicycle",
+            "--sizes",
+            "4",
+            "--seeds",
+            "0..2",
+            "--deadlock",
+            "both",
+            "--out",
+        ];
+        args.push(out);
+        args.extend_from_slice(extra);
+        let (code, _, err) = connctl(&args, None);
+        assert_eq!(code, 0, "{err}");
+    };
+    run(&[], &path("all.csv"));
+    run(&["--shard", "0/2"], &path("a.csv"));
+    run(&["--shard", "1/2"], &path("b.csv"));
+    // The rows but the wall time: a run is a function of its case alone.
+    let rows = |names: &[&str]| {
+        let mut out = Vec::new();
+        for n in names {
+            let text = std::fs::read_to_string(path(n)).unwrap();
+            for line in text.lines().skip(1) {
+                let mut f: Vec<&str> = line.split(',').collect();
+                f.remove(17);
+                out.push(f.join(","));
+            }
+        }
+        out.sort();
+        out
+    };
+    let whole = rows(&["all.csv"]);
+    assert_eq!(whole.len(), 6, "3 seeds x 2 rules");
+    assert_eq!(rows(&["a.csv", "b.csv"]), whole);
+    assert_eq!(rows(&["a.csv"]).len(), 3);
+    let (code, table, err) = connctl(
+        &[
+            "benchmark-report",
+            "--dir",
+            &path("report"),
+            &path("a.csv"),
+            &path("b.csv"),
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        table.matches("| antipodal_circle | unicycle | 4 |").count(),
+        2,
+        "{table}"
+    );
+    assert!(
+        table.contains("| off | 3 |") && table.contains("| keep right | 3 |"),
+        "{table}"
+    );
+    for f in [
+        "benchmark.md",
+        "step_time.svg",
+        "safe_rate.svg",
+        "reached_rate.svg",
+        "deadlocked_rate.svg",
+    ] {
+        assert!(dir.join("report").join(f).exists(), "{f}");
+    }
+    let (code, _, err) = connctl(
+        &[
+            "benchmark",
+            "--families",
+            "maze",
+            "--seeds",
+            "0",
+            "--out",
+            &path("x.csv"),
+        ],
+        None,
+    );
+    assert_ne!(code, 0);
+    assert!(err.contains("unknown family"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -126,6 +126,16 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// Starts and goals in open space.
+    fn open(starts: Vec<P3>, goals: Vec<P3>) -> Self {
+        Self {
+            starts,
+            goals,
+            obstacles: Vec::new(),
+            passage: None,
+        }
+    }
+
     /// The longest straight start-to-goal distance (m).
     pub fn longest_path(&self) -> f64 {
         self.starts
@@ -204,6 +214,26 @@ fn wall(a: [f64; 2], b: [f64; 2], r: f64) -> Vec<Disc> {
         .collect()
 }
 
+/// The layout whose goals are the starts mirrored in x = 0, through a
+/// passage `passage` wide.
+fn mirrored(starts: Vec<P3>, obstacles: Vec<Disc>, passage: f64) -> Layout {
+    let goals = starts.iter().map(|p| [-p[0], p[1], 0.0]).collect();
+    Layout {
+        starts,
+        goals,
+        obstacles,
+        passage: Some(passage),
+    }
+}
+
+/// A wall along x = `x` with an opening between y = -`y0` and `y0` (the
+/// first discs' centres), reaching `reach` beyond it on each side.
+fn door_wall(x: f64, y0: f64, reach: f64, r: f64) -> Vec<Disc> {
+    let mut discs = wall([x, y0], [x, y0 + reach], r);
+    discs.extend(wall([x, -y0], [x, -y0 - reach], r));
+    discs
+}
+
 /// The layout of `family` for `n` agents `spacing` apart (agents `width`
 /// across), drawn from `seed`. `None` when the random field cannot place
 /// its agents (a density the square cannot hold).
@@ -218,12 +248,7 @@ pub fn layout(family: &Family, n: usize, spacing: f64, width: f64, seed: u64) ->
                 circle(n, s, &mut rng)
             };
             let goals = starts.iter().map(|p| p.map(|c| -c)).collect();
-            Layout {
-                starts,
-                goals,
-                obstacles: Vec::new(),
-                passage: None,
-            }
+            Layout::open(starts, goals)
         }
         Family::Crossing => {
             // Pitch 1.6 s with jitter 0.2 s keeps the draw s apart:
@@ -249,12 +274,7 @@ pub fn layout(family: &Family, n: usize, spacing: f64, width: f64, seed: u64) ->
                     }
                 })
                 .collect();
-            Layout {
-                starts,
-                goals,
-                obstacles: Vec::new(),
-                passage: None,
-            }
+            Layout::open(starts, goals)
         }
         Family::ObstacleField { density } => field(n, s, width, density, &mut rng)?,
         Family::Corridor => {
@@ -268,26 +288,16 @@ pub fn layout(family: &Family, n: usize, spacing: f64, width: f64, seed: u64) ->
             // enough that going round is the longer way.
             let y = w / 2.0 + r;
             let reach = side + 8.0 * s;
-            let mut obstacles = Vec::new();
-            for x in [-len / 2.0, len / 2.0] {
-                for sign in [1.0, -1.0] {
-                    obstacles.extend(wall([x, sign * y], [x, sign * (y + reach)], r));
-                }
-            }
+            let mut obstacles = door_wall(-len / 2.0, y, reach, r);
+            obstacles.extend(door_wall(len / 2.0, y, reach, r));
             obstacles.extend(wall([-len / 2.0, y], [len / 2.0, y], r));
             obstacles.extend(wall([-len / 2.0, -y], [len / 2.0, -y], r));
             let start_x = len / 2.0 + 2.0 * s;
             let mut starts = block(half, pitch, [-start_x - side, -side / 2.0]);
             starts.extend(block(n - half, pitch, [start_x, -side / 2.0]));
             jitter(&mut starts, 0.2 * s, &mut rng);
-            // Each block ends where the other started: mirrored in x.
-            let goals = starts.iter().map(|p| [-p[0], p[1], 0.0]).collect();
-            Layout {
-                starts,
-                goals,
-                obstacles,
-                passage: Some(w),
-            }
+            // Each block ends where the other started.
+            mirrored(starts, obstacles, w)
         }
         Family::Doorway => {
             let pitch = 1.6 * s;
@@ -297,18 +307,10 @@ pub fn layout(family: &Family, n: usize, spacing: f64, width: f64, seed: u64) ->
             let reach = side + 8.0 * s;
             // A wall along x = 0 with the door centred at y = 0, long
             // enough that going round is the longer way.
-            let y0 = door / 2.0 + r;
-            let mut obstacles = wall([0.0, y0], [0.0, y0 + reach], r);
-            obstacles.extend(wall([0.0, -y0], [0.0, -y0 - reach], r));
+            let obstacles = door_wall(0.0, door / 2.0 + r, reach, r);
             let mut starts = block(n, pitch, [-3.0 * s - side, -side / 2.0]);
             jitter(&mut starts, 0.2 * s, &mut rng);
-            let goals = starts.iter().map(|p| [-p[0], p[1], 0.0]).collect();
-            Layout {
-                starts,
-                goals,
-                obstacles,
-                passage: Some(door),
-            }
+            mirrored(starts, obstacles, door)
         }
         Family::Connectivity => {
             // Twice as long as it is tall, so lambda_2 is the mode along
@@ -337,12 +339,7 @@ pub fn layout(family: &Family, n: usize, spacing: f64, width: f64, seed: u64) ->
                     [p[0] + dir * pull, p[1], 0.0]
                 })
                 .collect();
-            Layout {
-                starts,
-                goals,
-                obstacles: Vec::new(),
-                passage: None,
-            }
+            Layout::open(starts, goals)
         }
     };
     Some(lay)

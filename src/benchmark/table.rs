@@ -131,7 +131,10 @@ pub type Key = (String, String, usize, bool);
 /// Summaries by group from the runs' rows (the CSV's records, header
 /// stripped); a row that does not parse is an error naming its line.
 pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String> {
-    let mut acc: BTreeMap<Key, (Summary, Vec<f64>, Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    // Per group: the summary, and the times to goal, step times and
+    // lambda_2 ratios whose mean or median it takes at the end.
+    type Samples = (Summary, Vec<f64>, Vec<f64>, Vec<f64>);
+    let mut acc: BTreeMap<Key, Samples> = BTreeMap::new();
     for (line, r) in rows.iter().enumerate() {
         let bad = |what: &str| format!("row {}: {what}", line + 1);
         if r.len() != COLUMNS.len() {

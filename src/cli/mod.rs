@@ -89,16 +89,9 @@ pub enum Command {
         /// Seeds: `a..b` (inclusive), `a`, or `a,b,c`.
         #[arg(long)]
         seeds: String,
-        /// The CSV table to write.
-        #[arg(long)]
-        out: PathBuf,
-        /// Run shard i of N (0-based), `i/N`.
-        #[arg(long)]
-        shard: Option<String>,
-        /// Run the shard a batch engine names (JOB_COMPLETION_INDEX or
-        /// SLURM_ARRAY_TASK_ID) out of this many.
-        #[arg(long)]
-        shards: Option<usize>,
+        /// Where the rows go, and which shard of the jobs runs.
+        #[command(flatten)]
+        split: Split,
         /// Send the runs to these connctl servers (comma-separated URLs)
         /// instead of running them here.
         #[arg(long, value_delimiter = ',')]
@@ -126,16 +119,9 @@ pub enum Command {
         /// The deadlock rule: off, on or both.
         #[arg(long, default_value = "both")]
         deadlock: String,
-        /// The CSV table to write.
-        #[arg(long)]
-        out: PathBuf,
-        /// Run shard i of N (0-based), `i/N`.
-        #[arg(long)]
-        shard: Option<String>,
-        /// Run the shard a batch engine names (JOB_COMPLETION_INDEX or
-        /// SLURM_ARRAY_TASK_ID) out of this many.
-        #[arg(long)]
-        shards: Option<usize>,
+        /// Where the rows go, and which shard of the jobs runs.
+        #[command(flatten)]
+        split: Split,
     },
     /// The benchmark's table and figures from its runs' CSV files (any
     /// shards, any order): writes benchmark.md and SVGs into `--dir`.
@@ -233,18 +219,16 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             file,
             laws,
             seeds,
-            out,
-            shard,
-            shards,
+            split,
             servers,
         } => sweep::run(
             &config,
             &file,
             &laws,
             &sweep::seeds(&seeds)?,
-            sweep::Shard::resolve(shard.as_deref(), shards)?,
+            split.shard()?,
             &servers,
-            &out,
+            &split.out,
         ),
         Command::Benchmark {
             families,
@@ -252,9 +236,7 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             sizes,
             seeds,
             deadlock,
-            out,
-            shard,
-            shards,
+            split,
         } => {
             let plan = benchmark::Plan::parse(
                 &families,
@@ -263,11 +245,7 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
                 sweep::seeds(&seeds)?,
                 &deadlock,
             )?;
-            benchmark::run(
-                &plan,
-                sweep::Shard::resolve(shard.as_deref(), shards)?,
-                &out,
-            )
+            benchmark::run(&plan, split.shard()?, &split.out)
         }
         Command::BenchmarkReport { dir, inputs } => benchmark::report(&inputs, &dir),
         Command::SweepMerge { out, inputs } => {
@@ -279,6 +257,27 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             plot,
             metric,
         } => sweep::summary(&table, plot.as_deref(), metric.as_deref()),
+    }
+}
+
+/// A table's path and the shard of a job list that writes it.
+#[derive(clap::Args, Debug)]
+pub struct Split {
+    /// The CSV table to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Run shard i of N (0-based), `i/N`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Run the shard a batch engine names (JOB_COMPLETION_INDEX or
+    /// SLURM_ARRAY_TASK_ID) out of this many.
+    #[arg(long)]
+    shards: Option<usize>,
+}
+
+impl Split {
+    fn shard(&self) -> anyhow::Result<sweep::Shard> {
+        sweep::Shard::resolve(self.shard.as_deref(), self.shards)
     }
 }
 
