@@ -625,11 +625,13 @@ async fn an_open_without_an_inline_bound_waits_for_the_budget() {
     assert_eq!(e["problem"]["status"], 503, "{e}");
     assert_eq!(held.await.unwrap(), 200);
     assert_eq!(open(&mut ws, &scene, &rows, None).await["type"], "opened");
-    // Unfiltered and small, the same open is answered while the worker is held.
+    // Unfiltered and small, the same open is answered inline, while the
+    // worker is still held (about a second), not after it.
     let (plain, rows) = consensus_scene(3);
     let held = s.hold_a_worker().await;
     let mut ws = connect(&s).await;
     assert_eq!(open(&mut ws, &plain, &rows, None).await["type"], "opened");
+    assert!(!held.is_finished(), "the open waited for the held worker");
     assert_eq!(held.await.unwrap(), 200);
 }
 
