@@ -4,6 +4,8 @@
 //! `min_lambda2` it is the centralized lambda_2 barrier law (Capelli &
 //! Sabattini 2020); without it, a collision and obstacle certificate.
 
+use std::borrow::Cow;
+
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -320,10 +322,11 @@ impl Filter {
 
     /// The nominal the QP tracks: `u`, with the deadlock rule's term when
     /// the filter has one.
-    pub fn nominal(&self, scene: &Scene, x: &[P3], u: &[P3]) -> Vec<P3> {
+    pub fn nominal<'a>(&self, scene: &Scene, x: &[P3], u: &'a [P3]) -> Cow<'a, [P3]> {
         match &self.deadlock {
-            Some(d) => d.nominal(x, u, &self.radii(x.len()), &scene.obstacles),
-            None => u.to_vec(),
+            Some(d) => Cow::Owned(d.nominal(x, u, &self.radii(x.len()), &scene.obstacles)),
+            // Off by default: no copy of the nominal on every solve.
+            None => Cow::Borrowed(u),
         }
     }
 
