@@ -1,6 +1,6 @@
 //! Limits and faults: too many agents, a solve past its time budget that
-//! really stops, slow-loris bodies, and SIGTERM with requests in flight on
-//! the real binary.
+//! really stops, slow-loris bodies, and SIGTERM on the real binary with
+//! requests in flight and a session's tick queued.
 
 mod common;
 
@@ -11,7 +11,9 @@ use std::time::{Duration, Instant};
 
 use common::Server;
 use connctl::config::Config;
+use futures_util::{SinkExt, StreamExt};
 use serde_json::json;
+use tokio_tungstenite::tungstenite::Message;
 
 fn chain(n: usize) -> Vec<[f64; 2]> {
     (0..n).map(|i| [0.3 * i as f64, 0.0]).collect()
@@ -107,66 +109,175 @@ async fn a_slow_loris_body_is_cut_off() {
     assert!(text.contains("application/problem+json"), "{text}");
 }
 
-#[test]
-fn sigterm_drains_in_flight_requests_and_exits_cleanly() {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_connctl"))
-        .args(["serve", "--bind", &format!("127.0.0.1:{port}")])
-        .env("CONNCTL_DRAIN_MS", "600")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let base = format!("http://127.0.0.1:{port}");
-    let client = reqwest::blocking_free_client();
-    let rt = tokio::runtime::Runtime::new().unwrap();
-    rt.block_on(async {
+/// The real binary on a free loopback port, with `env` set.
+struct Binary {
+    child: std::process::Child,
+    base: String,
+}
+
+impl Binary {
+    fn start(env: &[(&str, &str)]) -> Self {
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let child = Command::new(env!("CARGO_BIN_EXE_connctl"))
+            .args(["serve", "--bind", &format!("127.0.0.1:{port}")])
+            .envs(env.iter().copied())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        Self {
+            child,
+            base: format!("127.0.0.1:{port}"),
+        }
+    }
+
+    fn url(&self, path: &str) -> String {
+        format!("http://{}{path}", self.base)
+    }
+
+    async fn ready(&self, client: &reqwest::Client) {
         for _ in 0..100 {
-            if client.get(format!("{base}/readyz")).send().await.is_ok() {
-                break;
+            if client.get(self.url("/readyz")).send().await.is_ok() {
+                return;
             }
             tokio::time::sleep(Duration::from_millis(50)).await;
         }
+        panic!("the server never became ready");
+    }
+
+    /// Starts the dense spectrum of a 2000-node path (about a second of
+    /// one worker) and returns once a worker runs it.
+    async fn hold_a_worker(&self, client: &reqwest::Client) -> tokio::task::JoinHandle<u16> {
         let n = 2000;
         let body = json!({"n": n, "edges": (1..n).map(|i| [i - 1, i]).collect::<Vec<_>>(), "method": "dense"});
-        let (c, url) = (client.clone(), format!("{base}/v1/graph/spectrum"));
-        let in_flight = tokio::spawn(async move {
-            c.post(url).header("content-type", "application/json").body(body.to_string()).send().await.unwrap().status()
+        let (c, url) = (client.clone(), self.url("/v1/graph/spectrum"));
+        let running = tokio::spawn(async move {
+            let res = c
+                .post(url)
+                .header("content-type", "application/json")
+                .body(body.to_string())
+                .send()
+                .await;
+            res.unwrap().status().as_u16()
         });
-        // In flight, not yet answered: SIGTERM must find it running.
         let started = Instant::now();
         loop {
-            let text = client.get(format!("{base}/metrics")).send().await.unwrap().text().await.unwrap();
+            let text = client
+                .get(self.url("/metrics"))
+                .send()
+                .await
+                .unwrap()
+                .text()
+                .await
+                .unwrap();
             if common::gauge_in(&text, "solve_workers_busy") >= 1.0 {
-                break;
+                return running;
             }
-            assert!(started.elapsed() < Duration::from_secs(5), "the request never started");
+            assert!(
+                started.elapsed() < Duration::from_secs(5),
+                "the request never started"
+            );
             tokio::time::sleep(Duration::from_millis(5)).await;
         }
-        // The shell's builtin kill: no procps needed on the test machine.
-        let killed = Command::new("sh").args(["-c", &format!("kill -TERM {}", child.id())]).status().unwrap();
-        assert!(killed.success());
-        tokio::time::sleep(Duration::from_millis(100)).await;
-        let ready = client.get(format!("{base}/readyz")).send().await.unwrap();
-        assert_eq!(ready.status(), 503, "readiness goes false first");
-        assert_eq!(in_flight.await.unwrap(), 200, "the in-flight request finishes");
-    });
-    let started = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            assert!(status.success(), "exit status {status}");
-            break;
-        }
-        assert!(
-            started.elapsed() < Duration::from_secs(10),
-            "the server did not exit"
-        );
-        std::thread::sleep(Duration::from_millis(50));
     }
+
+    fn terminate(&self) {
+        // The shell's builtin kill: no procps needed on the test machine.
+        let killed = Command::new("sh")
+            .args(["-c", &format!("kill -TERM {}", self.child.id())])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+    }
+
+    fn exits_cleanly(mut self) {
+        let started = Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                assert!(status.success(), "exit status {status}");
+                return;
+            }
+            assert!(
+                started.elapsed() < Duration::from_secs(10),
+                "the server did not exit"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+#[test]
+fn sigterm_drains_in_flight_requests_and_exits_cleanly() {
+    let server = Binary::start(&[("CONNCTL_DRAIN_MS", "600")]);
+    let client = reqwest::blocking_free_client();
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    rt.block_on(async {
+        server.ready(&client).await;
+        // In flight, not yet answered: SIGTERM must find it running.
+        let in_flight = server.hold_a_worker(&client).await;
+        server.terminate();
+        tokio::time::sleep(Duration::from_millis(100)).await;
+        let ready = client.get(server.url("/readyz")).send().await.unwrap();
+        assert_eq!(ready.status(), 503, "readiness goes false first");
+        assert_eq!(
+            in_flight.await.unwrap(),
+            200,
+            "the in-flight request finishes"
+        );
+    });
+    server.exits_cleanly();
+}
+
+/// The next text message parsed, the close frame as `{"close": code}`, or
+/// what broke.
+async fn read(ws: &mut Ws) -> serde_json::Value {
+    match tokio::time::timeout(Duration::from_secs(30), ws.next()).await {
+        Ok(Some(Ok(Message::Text(t)))) => serde_json::from_str(&t).unwrap(),
+        Ok(Some(Ok(Message::Close(f)))) => json!({"close": f.map(|f| u16::from(f.code))}),
+        other => json!({"broken": format!("{other:?}")}),
+    }
+}
+
+type Ws =
+    tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
+
+#[test]
+fn sigterm_answers_a_sessions_queued_tick_then_closes_it_with_1001_before_exiting() {
+    // One worker: the session's tick queues behind a held request and is
+    // still to run when the HTTP side of the drain is done.
+    let server = Binary::start(&[("CONNCTL_SOLVE_WORKERS", "1")]);
+    let client = reqwest::blocking_free_client();
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    rt.block_on(async {
+        server.ready(&client).await;
+        let url = format!("ws://{}/v1/control/session", server.base);
+        let (mut ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
+        // A filtered team above the inline size: its tick needs a worker.
+        let n = 200;
+        let positions: Vec<[f64; 2]> = (0..n).map(|i| [i as f64 * 0.5, 0.0]).collect();
+        let edges: Vec<[usize; 2]> = (1..n).map(|i| [i - 1, i]).collect();
+        let request = json!({"law": "consensus", "graph": {"edges": edges}, "dt": 0.05, "u_max": 1.0,
+            "filter": {"safety_distance": 0.1}, "positions": positions});
+        ws.send(Message::text(json!({"type": "open", "request": request}).to_string())).await.unwrap();
+        assert_eq!(read(&mut ws).await["type"], "opened");
+        let held = server.hold_a_worker(&client).await;
+        let tick = json!({"type": "tick", "seq": 1, "positions": positions});
+        ws.send(Message::text(tick.to_string())).await.unwrap();
+        server.terminate();
+        assert_eq!(held.await.unwrap(), 200, "the held request finishes");
+        let controls = read(&mut ws).await;
+        assert_eq!(controls["type"], "controls", "the queued tick is answered: {controls}");
+        assert_eq!(controls["seq"], 1);
+        let closed = read(&mut ws).await;
+        assert_eq!(closed["type"], "closed", "{closed}");
+        assert_eq!(closed["ticks"], 1);
+        assert_eq!(read(&mut ws).await["close"], 1001);
+    });
+    server.exits_cleanly();
 }
 
 mod reqwest {
