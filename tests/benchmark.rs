@@ -4,7 +4,7 @@
 
 use connctl::benchmark::episode::{score, SAFETY_TOLERANCE};
 use connctl::benchmark::family::layout;
-use connctl::benchmark::{Case, Family, Robot};
+use connctl::benchmark::{Case, Certificate, Family, Robot};
 use connctl::control::deadlock::Deadlock;
 use connctl::control::P3;
 use connctl::deadline::Deadline;
@@ -86,6 +86,7 @@ fn case(family: Family, robot: Robot, n: usize) -> Case {
         n,
         seed: 0,
         deadlock: false,
+        certificate: Certificate::Connctl,
     }
 }
 
@@ -215,4 +216,175 @@ fn families_a_robot_cannot_run_say_why() {
         .scenario()
         .unwrap_err();
     assert!(e.contains("double integrator"), "{e}");
+}
+
+fn peer(family: Family, robot: Robot, n: usize) -> Case {
+    Case {
+        certificate: Certificate::Robotarium,
+        ..case(family, robot, n)
+    }
+}
+
+/// Each agent's velocity over the first period of `sc`.
+fn first_velocities(sc: &connctl::scenario::Scenario) -> Vec<P3> {
+    let mut at: Vec<Vec<P3>> = Vec::new();
+    let mut one = sc.clone();
+    one.steps = 1;
+    connctl::scenario::run_watched(
+        &one,
+        None,
+        1,
+        &Deadline::never(),
+        &connctl::sim::admit_every_period,
+        |r| at.push(r.x.to_vec()),
+    )
+    .unwrap();
+    let (a, b) = (&at[0], at.last().unwrap());
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| std::array::from_fn(|k| (q[k] - p[k]) / sc.dt))
+        .collect()
+}
+
+#[test]
+fn the_peers_speed_limit_is_the_robotariums_octagon_row_for_row() {
+    // Three agents 20 m apart, each 5 m from its goal along +x, along the
+    // diagonal and along +y: no pair row binds, so each moves at its
+    // octagon's limit in its heading, m along +x (rps writes that facet
+    // at m) and m cos(pi/8) along the others, where connctl's disc gives
+    // m in every heading.
+    let m = Robot::SingleIntegrator.speed();
+    let starts: Vec<P3> = vec![[0.0, 0.0, 0.0], [20.0, 0.0, 0.0], [0.0, 20.0, 0.0]];
+    let s = 5.0 / 2f64.sqrt();
+    let heading = [[5.0, 0.0], [s, s], [0.0, 5.0]];
+    let goals: Vec<P3> = starts
+        .iter()
+        .zip(heading)
+        .map(|(p, h)| [p[0] + h[0], p[1] + h[1], 0.0])
+        .collect();
+    let speeds = |c: Case| {
+        let (mut sc, _, _) = c.scenario().unwrap();
+        sc.x0 = starts.clone();
+        sc.body.x = starts.clone();
+        sc.scene.goals = Some(goals.clone());
+        first_velocities(&sc)
+            .iter()
+            .map(|v| v[0].hypot(v[1]))
+            .collect::<Vec<_>>()
+    };
+    let c8 = m * (std::f64::consts::PI / 8.0).cos();
+    // cvxopt's 1e-2 stopping rule, given to clarabel, leaves the answer
+    // within about 1 % of the facet.
+    let rps = speeds(peer(Family::Crossing, Robot::SingleIntegrator, 3));
+    for (v, want) in rps.iter().zip([m, c8, c8]) {
+        assert!((v - want).abs() < 0.01 * m, "{rps:?} against {want}");
+    }
+    let ours = speeds(case(Family::Crossing, Robot::SingleIntegrator, 3));
+    for v in &ours {
+        assert!((v - m).abs() < 1e-6, "{ours:?}");
+    }
+}
+
+#[test]
+fn the_peer_commands_zeros_where_its_program_is_not_solved() {
+    use connctl::benchmark::certificate::robotarium;
+    use connctl::control::filter::Fallback;
+    use connctl::control::Scene;
+    // Two agents 0.1 mm apart: no velocities within the octagon separate
+    // them at the rate the cubic barrier asks (gamma |h|^3 = 6.4e-3 against
+    // at most 2e-4), so the hard program is infeasible.
+    let x: Vec<P3> = vec![[0.0, 0.0, 0.0], [1e-4, 0.0, 0.0]];
+    let u: Vec<P3> = vec![[0.3, 0.1, 0.0], [-0.3, 0.1, 0.0]];
+    let scene = Scene::default();
+    let rps = robotarium(0.2, 0.5);
+    let out = rps.apply(&scene, &x, &u, None, &[], &Deadline::never());
+    assert_eq!(out.info.status.name(), "infeasible_relaxed");
+    assert_eq!(out.controls, Some(vec![[0.0; 3]; 2]));
+    // connctl's fallback answers the relaxed program: the agents part.
+    let relaxed = connctl::control::filter::Filter {
+        fallback: Fallback::Relaxed,
+        ..rps.clone()
+    };
+    let out = relaxed.apply(&scene, &x, &u, None, &[], &Deadline::never());
+    assert_eq!(out.info.status.name(), "infeasible_relaxed");
+    let c = out.controls.unwrap();
+    assert!(c[1][0] - c[0][0] > 0.1, "{c:?}");
+    // Where the program is solved, the peer's answer is its solution.
+    let apart: Vec<P3> = vec![[0.0, 0.0, 0.0], [5.0, 0.0, 0.0]];
+    let out = rps.apply(&scene, &apart, &u, None, &[], &Deadline::never());
+    assert_eq!(out.info.status.name(), "solved");
+    let c = out.controls.unwrap();
+    assert!(
+        (c[0][0] - 0.3).abs() < 5e-3 && (c[1][1] - 0.1).abs() < 5e-3,
+        "{c:?}"
+    );
+}
+
+#[test]
+fn a_model_that_filters_its_own_inputs_stops_too_when_its_fallback_says_so() {
+    use connctl::control::filter::Fallback;
+    // Two unicycles face to face whose projection points nearly meet:
+    // connctl's own filter, whose program is infeasible here, with the
+    // Robotarium's fallback: both poses stay where they are.
+    let c = case(Family::Crossing, Robot::Unicycle, 2);
+    let (mut sc, _, _) = c.scenario().unwrap();
+    sc.body.x = vec![[0.0, 0.0, 0.0], [0.1 + 1e-4, 0.0, std::f64::consts::PI]];
+    sc.x0 = sc.model.centres(&sc.body);
+    sc.scene.goals = Some(vec![[2.0, 0.0, 0.0], [-2.0, 0.0, 0.0]]);
+    let f = sc.filter.as_mut().unwrap();
+    f.fallback = Fallback::Stop;
+    let v = first_velocities(&sc);
+    assert_eq!(v, vec![[0.0; 3]; 2]);
+    sc.filter.as_mut().unwrap().fallback = Fallback::Relaxed;
+    let v = first_velocities(&sc);
+    assert!(v.iter().any(|v| v[0].hypot(v[1]) > 1e-3), "{v:?}");
+}
+
+#[test]
+fn the_peers_unicycles_keep_their_projection_points_d_plus_2l_apart() {
+    // rps filters the projection points at D + 2l (0.15 + 2 x 0.05 m), so
+    // the centres, l from them, keep D: crossing flows at the periods'
+    // starts, where the rows are written.
+    let (sc, _, _) = peer(Family::Crossing, Robot::Unicycle, 8)
+        .scenario()
+        .unwrap();
+    let mut closest = f64::INFINITY;
+    connctl::scenario::run_watched(
+        &sc,
+        None,
+        1,
+        &Deadline::never(),
+        &connctl::sim::admit_every_period,
+        |r| {
+            for (i, p) in r.points.iter().enumerate() {
+                for q in &r.points[..i] {
+                    closest = closest.min((p[0] - q[0]).hypot(p[1] - q[1]));
+                }
+            }
+        },
+    )
+    .unwrap();
+    assert!(closest >= 0.25 - 1e-3, "{closest}");
+}
+
+#[test]
+fn the_peer_runs_where_the_robotarium_has_a_certificate_and_says_why_not_elsewhere() {
+    let no = |c: Case| c.scenario().unwrap_err();
+    assert!(no(peer(Family::Crossing, Robot::DoubleIntegrator, 8)).contains("single integrators"));
+    assert!(no(peer(
+        Family::Antipodal { dim: 3 },
+        Robot::SingleIntegrator,
+        8
+    ))
+    .contains("planar"));
+    let ruled = Case {
+        deadlock: true,
+        ..peer(Family::Crossing, Robot::SingleIntegrator, 8)
+    };
+    assert!(no(ruled).contains("deadlock rule"));
+    // In the connectivity family it is scored against connctl's bound,
+    // without the lambda_2 row it does not have.
+    let c = peer(Family::Connectivity, Robot::SingleIntegrator, 8);
+    let (sc, _, bound) = c.scenario().unwrap();
+    assert!(bound.is_some() && sc.filter.is_none());
 }

@@ -277,6 +277,8 @@ fn benchmark_shards_partition_the_runs_and_the_report_joins_them() {
             "0..2",
             "--deadlock",
             "both",
+            "--certificate",
+            "both",
             "--out",
         ];
         args.push(out);
@@ -302,9 +304,10 @@ fn benchmark_shards_partition_the_runs_and_the_report_joins_them() {
         out
     };
     let whole = rows(&["all.csv"]);
-    assert_eq!(whole.len(), 6, "3 seeds x 2 rules");
+    // The peer has no deadlock rule: its rows are the rule-free ones.
+    assert_eq!(whole.len(), 9, "3 seeds x (2 rules + the peer)");
     assert_eq!(rows(&["a.csv", "b.csv"]), whole);
-    assert_eq!(rows(&["a.csv"]).len(), 3);
+    assert_eq!(rows(&["a.csv"]).len(), 5);
     let (code, table, err) = connctl(
         &[
             "benchmark-report",
@@ -318,13 +321,12 @@ fn benchmark_shards_partition_the_runs_and_the_report_joins_them() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(
         table.matches("| antipodal_circle | unicycle | 4 |").count(),
-        2,
+        3,
         "{table}"
     );
-    assert!(
-        table.contains("| off | 3 |") && table.contains("| keep right | 3 |"),
-        "{table}"
-    );
+    for certificate in ["connctl", "connctl, keep right", "Robotarium (peer)"] {
+        assert!(table.contains(&format!("| {certificate} | 3 |")), "{table}");
+    }
     for f in [
         "benchmark.md",
         "step_time.svg",

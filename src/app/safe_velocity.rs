@@ -18,7 +18,7 @@ use super::obstacle_wire::{obstacles_of, ObstacleWire};
 use super::row::Row as WireRow;
 use super::ServiceError;
 use crate::config::Config;
-use crate::control::filter::{Filter, Workspace};
+use crate::control::filter::{Fallback, Filter, Workspace};
 use crate::control::model::{Body, Model, State};
 use crate::control::{CostScene, Scene, P3};
 use crate::cost::Cost;
@@ -122,6 +122,8 @@ fn filter_of(req: &SafeVelocityRequest, model: &Model, polygon: Option<SpeedPoly
         vertical_scale: req.vertical_scale,
         speed_polygon: polygon,
         keep_edges: edges_of(Some(req.keep_edges.clone())).unwrap_or_default(),
+        // The answer says how the solve ended; the client chooses.
+        fallback: Fallback::Relaxed,
     }
 }
 

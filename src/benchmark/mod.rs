@@ -8,8 +8,10 @@
 //! centralized safety filter of its model, with the filter's deadlock rule
 //! off or on ([`crate::control::deadlock`]); the connectivity family's
 //! filter also keeps lambda_2 of the smooth proximity graph above half its
-//! value at the start.
+//! value at the start. The peer row runs the same cases through the
+//! Robotarium's certificate instead ([`certificate`]).
 
+pub mod certificate;
 pub mod episode;
 pub mod family;
 pub mod table;
@@ -26,6 +28,7 @@ use crate::graph::builders::ProximityWeight;
 use crate::scenario::Scenario;
 use crate::sim::Integrator;
 
+pub use certificate::Certificate;
 pub use episode::{Episode, Stall};
 pub use family::{Family, Layout};
 
@@ -152,6 +155,8 @@ pub struct Case {
     pub seed: u64,
     /// The filter's deadlock rule on (its default keep-right rule).
     pub deadlock: bool,
+    /// The certificate that keeps the team safe.
+    pub certificate: Certificate,
 }
 
 /// Starts and goals are this many filter distances apart.
@@ -206,6 +211,18 @@ impl Case {
             return Err("unicycles are planar: no sphere family".into());
         }
         let connect = self.family == Family::Connectivity;
+        let peer = self.certificate == Certificate::Robotarium;
+        if peer && self.robot == Robot::DoubleIntegrator {
+            return Err(
+                "the Robotarium's certificate is for single integrators and unicycles".into(),
+            );
+        }
+        if peer && self.deadlock {
+            return Err("the Robotarium's certificate has no deadlock rule".into());
+        }
+        if peer && self.family.dim() == 3 {
+            return Err("the Robotarium's octagon is a planar speed limit".into());
+        }
         if connect && self.robot == Robot::DoubleIntegrator {
             return Err(
                 "the lambda_2 row is on velocities, which a double integrator's filter does not hold"
@@ -261,7 +278,8 @@ impl Case {
                     velocity: [0.0; 3],
                 })
                 .collect(),
-            u_max: (self.robot != Robot::Unicycle).then_some(self.robot.speed()),
+            // The peer's octagon is its speed limit.
+            u_max: (self.robot != Robot::Unicycle && !peer).then_some(self.robot.speed()),
         };
         // The connectivity family's filter is `lambda2_barrier`'s: a
         // linear barrier at gamma 5 (the cubic collision default lets a
@@ -279,6 +297,27 @@ impl Case {
             }),
             ..defaults
         };
+        let goal: crate::control::Law = Goal {
+            gain: self.robot.gain(),
+            ..Goal::default()
+        }
+        .into();
+        // The peer filters the law's velocities at the points (a unicycle's
+        // projection points, D + 2l apart) before the mapping, as rps does.
+        let (law, filter) = match self.certificate {
+            Certificate::Connctl => (goal, Some(filter)),
+            Certificate::Robotarium => {
+                let widen = match &model {
+                    Model::Unicycle(u) => 2.0 * u.projection_distance,
+                    _ => 0.0,
+                };
+                let rps = certificate::robotarium(
+                    self.robot.filter_distance() + widen,
+                    self.robot.speed(),
+                );
+                (goal.filtered(Some(&rps)), None)
+            }
+        };
         let dt = self.robot.dt();
         let horizon = self.horizon(&lay);
         let sc = Scenario {
@@ -293,12 +332,8 @@ impl Case {
             model,
             body,
             scene,
-            law: Goal {
-                gain: self.robot.gain(),
-                ..Goal::default()
-            }
-            .into(),
-            filter: Some(filter),
+            law,
+            filter,
             dt,
             steps: (horizon / dt).ceil() as usize,
             integrator: Integrator::Rk4 { substeps: 1 },

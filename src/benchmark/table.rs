@@ -1,14 +1,14 @@
 //! The benchmark's tables: one row per run in CSV (so shards join by
-//! concatenation), and per (family, robot, n, deadlock rule) the rates with
-//! their 95 % Wilson score intervals, the means of the rest, and the
-//! median wall time per step.
+//! concatenation), and per (family, robot, n, certificate, deadlock rule)
+//! the rates with their 95 % Wilson score intervals, the means of the
+//! rest, and the median wall time per step.
 
 use std::collections::BTreeMap;
 
-use super::Episode;
+use super::{Case, Episode};
 
 /// The columns of a run's row, in order.
-pub const COLUMNS: [&str; 19] = [
+pub const COLUMNS: [&str; 20] = [
     "family",
     "robot",
     "n",
@@ -28,17 +28,18 @@ pub const COLUMNS: [&str; 19] = [
     "relaxed_rate",
     "step_us",
     "ending",
+    "certificate",
 ];
 
 /// A run's row: the case, then the episode's scores (empty for none).
-pub fn row(family: &str, robot: &str, n: usize, seed: u64, rule: bool, e: &Episode) -> Vec<String> {
+pub fn row(c: &Case, e: &Episode) -> Vec<String> {
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6e}"));
     vec![
-        family.into(),
-        robot.into(),
-        n.to_string(),
-        seed.to_string(),
-        rule.to_string(),
+        c.family.name(),
+        c.robot.name().into(),
+        c.n.to_string(),
+        c.seed.to_string(),
+        c.deadlock.to_string(),
         e.safe.to_string(),
         format!("{:.6e}", e.pair_margin),
         opt(e.obstacle_margin),
@@ -53,6 +54,7 @@ pub fn row(family: &str, robot: &str, n: usize, seed: u64, rule: bool, e: &Episo
         format!("{:.6e}", e.relaxed_rate),
         format!("{:.1}", e.step_us),
         e.ending.clone(),
+        c.certificate.name().into(),
     ]
 }
 
@@ -125,8 +127,8 @@ pub struct Summary {
     pub stopped: usize,
 }
 
-/// The group key: family, robot, n, deadlock rule.
-pub type Key = (String, String, usize, bool);
+/// The group key: family, robot, n, certificate, deadlock rule.
+pub type Key = (String, String, usize, String, bool);
 
 /// Summaries by group from the runs' rows (the CSV's records, header
 /// stripped); a row that does not parse is an error naming its line.
@@ -154,7 +156,7 @@ pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String>
                 .map_err(|_| bad(&format!("{} is {:?}", COLUMNS[k], r[k])))
         };
         let n: usize = r[2].parse().map_err(|_| bad("n"))?;
-        let key = (r[0].clone(), r[1].clone(), n, flag(4)?);
+        let key = (r[0].clone(), r[1].clone(), n, r[19].clone(), flag(4)?);
         let (s, times, steps, ratios) = acc.entry(key).or_default();
         s.runs += 1;
         s.safe.add(flag(5)?);
@@ -196,13 +198,18 @@ pub fn summarise(rows: &[Vec<String>]) -> Result<BTreeMap<Key, Summary>, String>
 /// The summaries as a markdown table.
 pub fn markdown(groups: &BTreeMap<Key, Summary>) -> String {
     let mut out = String::from(
-        "| family | robot | n | deadlock rule | runs | safe | reached | deadlocked | lambda_2 kept (min / bound) | relaxed QPs | time to goal (s) | effort | step (ms) |\n\
+        "| family | robot | n | certificate | runs | safe | reached | deadlocked | lambda_2 kept (min / bound) | relaxed QPs | time to goal (s) | effort | step (ms) |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
-    for ((family, robot, n, rule), s) in groups {
+    for ((family, robot, n, certificate, rule), s) in groups {
         out.push_str(&format!(
             "| {family} | {robot} | {n} | {} | {}{} | {} | {} | {} | {} | {:.2} % | {} | {:.3} | {:.3} |\n",
-            if *rule { "keep right" } else { "off" },
+            match (certificate.as_str(), rule) {
+                ("connctl", false) => "connctl".to_string(),
+                ("connctl", true) => "connctl, keep right".to_string(),
+                ("robotarium", _) => "Robotarium (peer)".to_string(),
+                (other, _) => other.to_string(),
+            },
             s.runs,
             if s.stopped > 0 {
                 format!(" ({} stopped)", s.stopped)
@@ -277,18 +284,25 @@ mod tests {
         .iter()
         .enumerate()
         .map(|(k, &(s, r, d, t))| {
-            row(
-                "doorway",
-                "unicycle",
-                8,
-                k as u64,
-                false,
-                &episode(s, r, d, t),
-            )
+            let case = Case {
+                family: super::super::Family::Doorway,
+                robot: super::super::Robot::Unicycle,
+                n: 8,
+                seed: k as u64,
+                deadlock: false,
+                certificate: super::super::Certificate::Robotarium,
+            };
+            row(&case, &episode(s, r, d, t))
         })
         .collect();
         let g = summarise(&rows).unwrap();
-        let s = &g[&("doorway".into(), "unicycle".into(), 8, false)];
+        let s = &g[&(
+            "doorway".into(),
+            "unicycle".into(),
+            8,
+            "robotarium".into(),
+            false,
+        )];
         assert_eq!(
             (s.runs, s.safe.k, s.reached.k, s.deadlocked.k),
             (3, 2, 1, 2)

@@ -1,10 +1,11 @@
 //! `connctl benchmark`: the seeded benchmark of [`crate::benchmark`] over
-//! families, robots, team sizes, seeds and the deadlock rule, on all cores,
+//! families, robots, team sizes, seeds, certificates (connctl's, the
+//! Robotarium's peer) and the deadlock rule, on all cores,
 //! one CSV row per run; `connctl benchmark-report` turns the rows (any
 //! number of shards' files) into the markdown table and the figures.
 //!
-//! The job list is fixed by the arguments alone (family, robot, size, rule,
-//! then seed), and `--shard i/N` runs the jobs j with j mod N = i, as
+//! The job list is fixed by the arguments alone (family, robot, size,
+//! certificate, rule, then seed), and `--shard i/N` runs the jobs j with j mod N = i, as
 //! `connctl sweep` does; the shards' files are joined by the report, which
 //! groups rows by case, so their order does not matter.
 
@@ -15,7 +16,7 @@ use std::sync::Mutex;
 use anyhow::Context;
 
 use super::sweep::Shard;
-use crate::benchmark::{table, Case, Family, Robot};
+use crate::benchmark::{table, Case, Certificate, Family, Robot};
 use crate::deadline::Deadline;
 
 /// What `connctl benchmark` runs.
@@ -30,17 +31,21 @@ pub struct Plan {
     pub seeds: Vec<u64>,
     /// The deadlock rule off, on, or both.
     pub rules: Vec<bool>,
+    /// The certificates.
+    pub certificates: Vec<Certificate>,
 }
 
 impl Plan {
     /// The plan the arguments name (`all` for every family or robot; rules
-    /// `off`, `on` or `both`).
+    /// `off`, `on` or `both`; certificates `connctl`, `robotarium` or
+    /// `both`).
     pub fn parse(
         families: &[String],
         robots: &[String],
         sizes: &[usize],
         seeds: Vec<u64>,
         rule: &str,
+        certificate: &str,
     ) -> anyhow::Result<Self> {
         let families = if families.iter().any(|f| f == "all") {
             Family::ALL.to_vec()
@@ -81,35 +86,42 @@ impl Plan {
             "both" => vec![false, true],
             other => anyhow::bail!("--deadlock {other:?}: off, on or both"),
         };
+        let certificates = match certificate {
+            "both" => Certificate::ALL.to_vec(),
+            c => vec![Certificate::parse(c)
+                .with_context(|| format!("--certificate {c:?}: connctl, robotarium or both"))?],
+        };
         Ok(Self {
             families,
             robots,
             sizes: sizes.to_vec(),
             seeds,
             rules,
+            certificates,
         })
     }
 
-    /// Every case, in job order; pairs a family cannot run (unicycles on
-    /// the sphere, double integrators in the connectivity family) are left
-    /// out.
+    /// Every case, in job order; cases that cannot run (unicycles on the
+    /// sphere, double integrators in the connectivity family, the peer with
+    /// a deadlock rule, in 3-D or for double integrators) are left out.
     pub fn cases(&self) -> Vec<Case> {
         let mut out = Vec::new();
         for &family in &self.families {
             for &robot in &self.robots {
-                if !runs(family, robot) {
-                    continue;
-                }
                 for &n in &self.sizes {
-                    for &deadlock in &self.rules {
-                        for &seed in &self.seeds {
-                            out.push(Case {
+                    for &certificate in &self.certificates {
+                        for &deadlock in &self.rules {
+                            if !runs(family, robot, certificate, deadlock) {
+                                continue;
+                            }
+                            out.extend(self.seeds.iter().map(|&seed| Case {
                                 family,
                                 robot,
                                 n,
                                 seed,
                                 deadlock,
-                            });
+                                certificate,
+                            }));
                         }
                     }
                 }
@@ -119,13 +131,14 @@ impl Plan {
     }
 }
 
-/// Whether the family has a version for the robot.
-fn runs(family: Family, robot: Robot) -> bool {
+/// Whether the family has a version for the robot under the certificate.
+fn runs(family: Family, robot: Robot, certificate: Certificate, deadlock: bool) -> bool {
+    let peer = certificate == Certificate::Robotarium;
     !matches!(
         (family, robot),
         (Family::Antipodal { dim: 3 }, Robot::Unicycle)
             | (Family::Connectivity, Robot::DoubleIntegrator)
-    )
+    ) && !(peer && (deadlock || family.dim() == 3 || robot == Robot::DoubleIntegrator))
 }
 
 /// Runs the plan's shard on all cores and writes one row per run to `out`.
@@ -153,14 +166,7 @@ pub fn run(plan: &Plan, shard: Shard, out: &Path) -> anyhow::Result<i32> {
                 let c = &jobs[j];
                 match c.run(&Deadline::never()) {
                     Ok(e) => {
-                        let row = table::row(
-                            &c.family.name(),
-                            c.robot.name(),
-                            c.n,
-                            c.seed,
-                            c.deadlock,
-                            &e,
-                        );
+                        let row = table::row(c, &e);
                         rows.lock().expect("no panics")[j] = Some(row);
                     }
                     Err(e) => {
@@ -225,9 +231,14 @@ pub fn report(inputs: &[PathBuf], dir: &Path) -> anyhow::Result<i32> {
     type Lines = Vec<(String, Vec<(f64, f64)>)>;
     let mut step: Lines = Vec::new();
     let mut rates: [Lines; 3] = Default::default();
-    for ((family, robot, n, rule), s) in &groups {
+    for ((family, robot, n, certificate, rule), s) in &groups {
         let label = format!(
-            "{family} / {robot}{}",
+            "{family} / {robot}{}{}",
+            if certificate == "connctl" {
+                String::new()
+            } else {
+                format!(" / {certificate}")
+            },
             if *rule { " / keep right" } else { "" }
         );
         let at = |lines: &mut Lines, y: f64| match lines.iter_mut().find(|(l, _)| *l == label) {

@@ -119,6 +119,10 @@ pub enum Command {
         /// The deadlock rule: off, on or both.
         #[arg(long, default_value = "both")]
         deadlock: String,
+        /// The certificate: connctl, robotarium (the peer: the Robotarium's
+        /// own, as the drop-in spells it) or both.
+        #[arg(long, default_value = "connctl")]
+        certificate: String,
         /// Where the rows go, and which shard of the jobs runs.
         #[command(flatten)]
         split: Split,
@@ -236,6 +240,7 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
             sizes,
             seeds,
             deadlock,
+            certificate,
             split,
         } => {
             let plan = benchmark::Plan::parse(
@@ -244,6 +249,7 @@ pub fn run(cli: Cli) -> anyhow::Result<i32> {
                 &sizes,
                 sweep::seeds(&seeds)?,
                 &deadlock,
+                &certificate,
             )?;
             benchmark::run(&plan, split.shard()?, &split.out)
         }

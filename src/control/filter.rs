@@ -18,7 +18,7 @@ use crate::optimize::qp_cost::{QpShape, QpSize};
 use crate::optimize::rows::{self as sv, Barrier, Row, SpeedNorm};
 use crate::optimize::speed_polygon::SpeedPolygon;
 use crate::optimize::team::{Team, TeamOutcome};
-use crate::optimize::Settings;
+use crate::optimize::{Settings, SolveStatus};
 use crate::validate::{check_finite, Invalids, MAX_COORD};
 
 /// An axis-aligned box the agents' discs (balls) stay in: one entry per
@@ -127,6 +127,32 @@ pub struct Filter {
     /// Links kept within the range, besides the scene graph's.
     #[serde(skip)]
     pub keep_edges: Vec<[usize; 2]>,
+    /// What the filter commands when its program does not end solved.
+    #[serde(skip)]
+    pub fallback: Fallback,
+}
+
+/// What a filter commands when its program does not end solved.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Fallback {
+    /// The relaxed program's answer (`infeasible_relaxed`), or none: the
+    /// status says which.
+    #[default]
+    Relaxed,
+    /// Zero velocities unless the program ended solved: the Robotarium's
+    /// convention (rps commands zeros unless cvxopt ends `optimal`), for
+    /// the benchmark's peer row. The status still says how the solve ended.
+    Stop,
+}
+
+impl Fallback {
+    /// Leaves `controls` (of `n` agents) as this fallback commands them
+    /// after a solve that ended `status`.
+    pub fn command(self, controls: &mut Option<Vec<P3>>, status: SolveStatus, n: usize) {
+        if self == Self::Stop && status != SolveStatus::Solved {
+            *controls = Some(vec![[0.0; 3]; n]);
+        }
+    }
 }
 
 impl Default for Filter {
@@ -148,6 +174,7 @@ impl Default for Filter {
             vertical_scale: 1.0,
             speed_polygon: None,
             keep_edges: Vec::new(),
+            fallback: Fallback::Relaxed,
         }
     }
 }
@@ -386,6 +413,9 @@ impl Filter {
     ) -> TeamOutcome {
         let mut team = self.team(scene, x, &self.nominal(scene, x, u), range);
         team.warm = warm.to_vec();
-        team.solve(&self.settings, deadline)
+        let mut out = team.solve(&self.settings, deadline);
+        self.fallback
+            .command(&mut out.controls, out.info.status, x.len());
+        out
     }
 }

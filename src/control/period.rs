@@ -85,7 +85,9 @@ impl Drive {
         };
         let mut team = f.team(scene, &points, &target, self.range);
         team.warm = warm.to_vec();
-        let safe = self.model.safe(f, team, body, &target, deadline);
+        let mut safe = self.model.safe(f, team, body, &target, deadline);
+        f.fallback
+            .command(&mut safe.inputs, safe.outcome.info.status, body.x.len());
         Driven::new(&self.model, safe.inputs, unfiltered, Some(safe.outcome))
     }
 }
