@@ -58,10 +58,11 @@ fn consensus_in_space_is_the_laplacian_flow_in_every_axis() {
 
 /// The step's request-level filter for a unicycle or double-integrator team
 /// is the model's own filter: its controls are what the safe-velocity
-/// endpoint returns for the same model with the mapped law as nominal.
+/// endpoint returns for the same model with the mapped law as nominal,
+/// mapped but not clamped (the filter's actuator rows hold the limits).
 #[test]
 fn a_steps_model_filter_is_the_safe_velocity_filter_of_that_model() {
-    let poses = [[0.0, 0.0, 0.0], [0.3, 0.02, 3.1], [-0.2, 0.6, -1.2]];
+    let poses: [[f64; 3]; 3] = [[0.0, 0.0, 0.0], [0.3, 0.02, 3.1], [-0.2, 0.6, -1.2]];
     let model = json!({"kind": "unicycle", "v_max": 0.3, "omega_max": 3.0});
     let base = json!({
         "model": model, "poses": poses,
@@ -73,10 +74,23 @@ fn a_steps_model_filter_is_the_safe_velocity_filter_of_that_model() {
     let mut with = base.clone();
     with["filter"] = json!({"safety_distance": 0.15, "gamma": 20, "barrier": "linear"});
     let filtered = step(with).unwrap();
+    // v = e . u, omega = e_perp . u / l of the law's point velocities.
+    let l = bare["mapping"]["projection_distance"].as_f64().unwrap();
+    let mapped: Vec<[f64; 2]> = rows(&bare["velocities"])
+        .iter()
+        .zip(poses)
+        .map(|(u, p)| {
+            let (c, s) = (p[2].cos(), p[2].sin());
+            [c * u[0] + s * u[1], (-s * u[0] + c * u[1]) / l]
+        })
+        .collect();
+    // The far goals ask for more than the limits: clamped, the nominal
+    // would be another one.
+    assert_ne!(rows(&bare["controls"])[1][..2], mapped[1]);
     let direct = call(
         "/v1/control/safe-velocity",
         &json!({
-            "model": model, "poses": poses, "nominal": bare["controls"],
+            "model": model, "poses": poses, "nominal": mapped,
             "safety_distance": 0.15, "gamma": 20, "barrier": "linear",
             "obstacles": [{"center": [0.0, 0.3], "radius": 0.05, "velocity": [0.1, 0.0]}],
         }),

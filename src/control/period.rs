@@ -78,11 +78,9 @@ impl Drive {
             return Driven::new(&self.model, Some(unfiltered.clone()), unfiltered, None);
         };
         let points = self.model.points(body);
-        // The deadlock rule turns the law's velocities, before the mapping.
-        let target = match f.deadlock {
-            Some(_) => self.model.inputs(body, &f.nominal(scene, &points, u)),
-            None => unfiltered.clone(),
-        };
+        // The deadlock rule turns the law's velocities, before the mapping;
+        // the filter tracks them mapped but not clamped.
+        let target = self.model.targets(body, &f.nominal(scene, &points, u));
         let mut team = f.team(scene, &points, &target, self.range);
         team.warm = warm.to_vec();
         let mut safe = self.model.safe(f, team, body, &target, deadline);

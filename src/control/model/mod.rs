@@ -141,6 +141,17 @@ pub trait Dynamics {
     /// its limits.
     fn inputs(&self, body: &Body, u: &[P3]) -> Vec<P3>;
 
+    /// What the model's own filter tracks for the law's velocities `u` at
+    /// `body`: the inputs before the actuator limits, which the filter's
+    /// rows hold and never relax. Clamping first would shrink a far
+    /// nominal to the limit before the barrier rows act, and where a row
+    /// binds only its small sideways part would be left: a standstill in
+    /// symmetric standoffs (`docs/benchmark.md`, the peer row). The
+    /// default is [`Dynamics::inputs`].
+    fn targets(&self, body: &Body, u: &[P3]) -> Vec<P3> {
+        self.inputs(body, u)
+    }
+
     /// How [`Dynamics::inputs`] maps velocities (none: they are the inputs).
     fn mapping(&self) -> Option<Mapping> {
         None

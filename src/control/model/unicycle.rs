@@ -122,11 +122,24 @@ impl Dynamics for Unicycle {
     /// clamped into the actuator limits.
     fn inputs(&self, body: &Body, u: &[P3]) -> Vec<P3> {
         let m = self.program();
+        self.targets(body, u)
+            .into_iter()
+            .map(|[v, omega, _]| {
+                let [v, omega] = m.clamp([v, omega]);
+                [v, omega, 0.0]
+            })
+            .collect()
+    }
+
+    /// [v, omega, 0], each pose's near-identity image of the law's
+    /// velocity, unclamped: the filter's actuator rows hold the limits.
+    fn targets(&self, body: &Body, u: &[P3]) -> Vec<P3> {
+        let m = self.program();
         body.x
             .iter()
             .zip(u)
             .map(|(&p, &w)| {
-                let [v, omega] = m.clamp(m.lower(p, w));
+                let [v, omega] = m.lower(p, w);
                 [v, omega, 0.0]
             })
             .collect()
