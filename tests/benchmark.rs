@@ -388,3 +388,19 @@ fn the_peer_runs_where_the_robotarium_has_a_certificate_and_says_why_not_elsewhe
     let (sc, _, bound) = c.scenario().unwrap();
     assert!(bound.is_some() && sc.filter.is_none());
 }
+
+#[test]
+fn sixteen_unicycles_swap_places_without_a_deadlock_rule() {
+    // The filter tracks the law's velocities mapped but not clamped: a far
+    // nominal keeps its length along a binding row and the team slides
+    // past itself. Clamped first, the same seeds stood still (0 of 30
+    // reached at n = 16, docs/benchmark.md).
+    for seed in [0, 1] {
+        let c = Case {
+            seed,
+            ..case(Family::Antipodal { dim: 2 }, Robot::Unicycle, 16)
+        };
+        let e = c.run(&Deadline::never()).unwrap();
+        assert!(e.safe && e.reached && !e.deadlocked, "{e:?}");
+    }
+}
