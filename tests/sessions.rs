@@ -632,7 +632,58 @@ async fn an_open_without_an_inline_bound_waits_for_the_budget() {
     let mut ws = connect(&s).await;
     assert_eq!(open(&mut ws, &plain, &rows, None).await["type"], "opened");
     assert!(!held.is_finished(), "the open waited for the held worker");
+    // So is its tick, within the same inline bound.
+    send(&mut ws, &tick(1, &rows)).await;
+    assert_eq!(recv(&mut ws).await["type"], "controls");
+    assert!(!held.is_finished(), "the tick waited for the held worker");
     assert_eq!(held.await.unwrap(), 200);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_open_above_the_inline_size_waits_for_the_budget_though_priced_trivially() {
+    let s = Server::with_config(Config {
+        solve_workers: 1,
+        max_pending: 1,
+        ..Config::default()
+    })
+    .await;
+    // Forty agents under consensus: no solver and little memory (a trivial
+    // price), but above the inline size, where the work is not bounded by
+    // construction: validating it is the budget's, not the async thread's.
+    let (scene, rows) = consensus_scene(40);
+    let held = s.hold_a_worker().await;
+    let mut ws = connect(&s).await;
+    let e = open(&mut ws, &scene, &rows, None).await;
+    assert_eq!(e["type"], "error", "{e}");
+    assert_eq!(e["problem"]["status"], 503, "{e}");
+    assert_eq!(held.await.unwrap(), 200);
+    assert_eq!(open(&mut ws, &scene, &rows, None).await["type"], "opened");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_tick_is_priced_as_its_step_and_refused_when_it_can_never_fit() {
+    let s = Server::with_config(Config {
+        max_request_memory: 2 << 20,
+        ..Config::default()
+    })
+    .await;
+    // A small filtered team opens; a tick that brings thousands of
+    // obstacles is a step that can never fit in 2 MiB: a 422 for the
+    // tick, and the session goes on.
+    let (mut scene, rows) = consensus_scene(3);
+    scene.insert("filter".into(), json!({"safety_distance": 0.1}));
+    let mut ws = connect(&s).await;
+    assert_eq!(open(&mut ws, &scene, &rows, None).await["type"], "opened");
+    let mut t = tick(1, &rows);
+    t["obstacles"] = (0..8000)
+        .map(|i| json!({"center": [0.3 * (i % 100) as f64, 5.0 + 0.3 * (i / 100) as f64], "radius": 0.1}))
+        .collect();
+    send(&mut ws, &t).await;
+    let e = recv(&mut ws).await;
+    assert_eq!(e["type"], "error", "{e}");
+    assert_eq!(e["problem"]["status"], 422, "{e}");
+    send(&mut ws, &tick(2, &rows)).await;
+    assert_eq!(recv(&mut ws).await["type"], "controls");
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
