@@ -1,5 +1,7 @@
 //! The one-shot CLI commands print what the endpoints return.
 
+mod common;
+
 use std::io::Write;
 use std::process::{Command, Stdio};
 
@@ -135,17 +137,7 @@ fn a_sweep_is_the_same_table_however_it_is_split() {
     // Two servers on loopback run the same runs.
     let servers: Vec<(std::process::Child, String)> = (0..2)
         .map(|_| {
-            let port = std::net::TcpListener::bind("127.0.0.1:0")
-                .unwrap()
-                .local_addr()
-                .unwrap()
-                .port();
-            let child = Command::new(env!("CARGO_BIN_EXE_connctl"))
-                .args(["serve", "--bind", &format!("127.0.0.1:{port}")])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .unwrap();
+            let (child, port) = common::serve_binary(&[]);
             for _ in 0..200 {
                 if std::net::TcpStream::connect(("127.0.0.1", port)).is_ok() {
                     break;

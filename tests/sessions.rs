@@ -407,6 +407,17 @@ fn consensus_scene(n: usize) -> (Map<String, Value>, Rows) {
     (scene.as_object().unwrap().clone(), rows)
 }
 
+/// A server with one solve worker and one pending place: a held worker
+/// fills its budget.
+async fn one_worker() -> Server {
+    Server::with_config(Config {
+        solve_workers: 1,
+        max_pending: 1,
+        ..Config::default()
+    })
+    .await
+}
+
 fn tick(seq: u64, rows: &Rows) -> Value {
     let mut m = Map::new();
     m.insert("type".into(), json!("tick"));
@@ -578,12 +589,7 @@ async fn past_the_session_limit_an_upgrade_is_a_503_and_a_closed_session_frees_i
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_tick_over_a_full_solve_budget_is_a_503_error_with_a_retry_hint_not_a_drop() {
-    let s = Server::with_config(Config {
-        solve_workers: 1,
-        max_pending: 1,
-        ..Config::default()
-    })
-    .await;
+    let s = one_worker().await;
     // Above the inline size: the tick goes through the budget.
     let (scene, rows) = consensus_scene(40);
     let mut ws = connect(&s).await;
@@ -608,12 +614,7 @@ async fn a_tick_over_a_full_solve_budget_is_a_503_error_with_a_retry_hint_not_a_
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn an_open_without_an_inline_bound_waits_for_the_budget() {
-    let s = Server::with_config(Config {
-        solve_workers: 1,
-        max_pending: 1,
-        ..Config::default()
-    })
-    .await;
+    let s = one_worker().await;
     // Three agents under a filter: a filter's work has no inline bound, so
     // validating it is the budget's.
     let (mut scene, rows) = consensus_scene(3);
@@ -641,12 +642,7 @@ async fn an_open_without_an_inline_bound_waits_for_the_budget() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn an_open_above_the_inline_size_waits_for_the_budget_though_priced_trivially() {
-    let s = Server::with_config(Config {
-        solve_workers: 1,
-        max_pending: 1,
-        ..Config::default()
-    })
-    .await;
+    let s = one_worker().await;
     // Forty agents under consensus: no solver and little memory (a trivial
     // price), but above the inline size, where the work is not bounded by
     // construction: validating it is the budget's, not the async thread's.

@@ -279,3 +279,21 @@ pub mod geom {
             .fold(0.0, f64::max)
     }
 }
+
+/// `connctl serve`, the real binary, on a free loopback port with `env`
+/// set and its output discarded; the child and its port.
+pub fn serve_binary(env: &[(&str, &str)]) -> (std::process::Child, u16) {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_connctl"))
+        .args(["serve", "--bind", &format!("127.0.0.1:{port}")])
+        .envs(env.iter().copied())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    (child, port)
+}
